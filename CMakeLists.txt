@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.25)
+project(pistonopt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PISTONOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PISTONOPT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(PISTONOPT_WERROR "Treat warnings as errors" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus 3.3 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+
+function(pistonopt_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+  if(PISTONOPT_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# The simulator: pure numerics, no TOML, no CLI.
+file(GLOB PISTONOPT_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cc)
+add_library(pistonopt_model ${PISTONOPT_MODEL_SOURCES})
+add_library(pistonopt::model ALIAS pistonopt_model)
+target_include_directories(pistonopt_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(pistonopt_model PUBLIC cxx_std_20)
+target_link_libraries(pistonopt_model PUBLIC Eigen3::Eigen)
+pistonopt_warnings(pistonopt_model)
+
+# The edge: config loading, outputs, drivers. Depends on the model only.
+file(GLOB PISTONOPT_OPTIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/optim/*.cc)
+list(FILTER PISTONOPT_OPTIM_SOURCES EXCLUDE REGEX ".*/pistonopt_main\\.cc$")
+add_library(pistonopt_optim ${PISTONOPT_OPTIM_SOURCES})
+add_library(pistonopt::optim ALIAS pistonopt_optim)
+target_include_directories(pistonopt_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pistonopt_optim PUBLIC pistonopt::model tomlplusplus::tomlplusplus)
+pistonopt_warnings(pistonopt_optim)
+
+if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/optim/pistonopt_main.cc)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/placeholder_main.cc "int main() { return 1; }\n")
+  set(PISTONOPT_MAIN ${CMAKE_CURRENT_BINARY_DIR}/placeholder_main.cc)
+else()
+  set(PISTONOPT_MAIN optim/pistonopt_main.cc)
+endif()
+add_executable(pistonopt ${PISTONOPT_MAIN})
+target_link_libraries(pistonopt PRIVATE pistonopt::optim CLI11::CLI11)
+pistonopt_warnings(pistonopt)
+
+if(PISTONOPT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest 1.12 REQUIRED)
+  include(GoogleTest)
+  # One executable per test file. Files named *_verification_test.cc are the
+  # slower convergence/verification studies and get the "verification" label;
+  # the rest are "unit".
+  function(pistonopt_add_test source)
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE pistonopt::optim GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      PISTONOPT_BINARY="$<TARGET_FILE:pistonopt>")
+    pistonopt_warnings(${name})
+    if(name MATCHES "_verification_test$")
+      set(label verification)
+    else()
+      set(label unit)
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endfunction()
+  file(GLOB PISTONOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cc)
+  foreach(source ${PISTONOPT_TEST_SOURCES})
+    pistonopt_add_test(${source})
+  endforeach()
+  # CLI tests run the executable.
+  foreach(source ${PISTONOPT_TEST_SOURCES})
+    get_filename_component(name ${source} NAME_WE)
+    add_dependencies(${name} pistonopt)
+  endforeach()
+endif()
+
+if(PISTONOPT_BUILD_BENCHMARKS)
+  find_package(benchmark 1.7 REQUIRED)
+  file(GLOB PISTONOPT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_benchmark.cc)
+  foreach(source ${PISTONOPT_BENCH_SOURCES})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE pistonopt::optim benchmark::benchmark)
+    target_compile_definitions(${name} PRIVATE PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    pistonopt_warnings(${name})
+  endforeach()
+endif()

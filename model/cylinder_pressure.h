@@ -1,0 +1,67 @@
+// Cylinder pressure p_cyl(alpha), absolute, periodic in the crank angle.
+//
+// Two sources (MODEL.md section 2):
+//  - a table of (crank angle, absolute pressure) points, periodic over 360 deg,
+//    interpolated by a periodic monotone (Fritsch-Carlson) cubic or linearly;
+//  - an ideal compressor cycle: re-expansion of the clearance volume from the
+//    discharge pressure, suction at suction pressure (minus the suction-valve
+//    pressure drop), polytropic compression, discharge at discharge pressure (plus
+//    the discharge-valve over-pressure) until top dead centre. The cylinder volume
+//    comes from the slider-crank kinematics: V = V_c + A (z_top - z(alpha)), with
+//    the clearance volume V_c = clearance_volume_fraction * A * stroke.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "model/kinematics.h"
+
+namespace pistonopt {
+
+enum class PressureInterpolation { monotone_cubic, linear };
+
+struct IdealCycleOptions {
+  double suction_Pa = 0.624e5;              // suction (shell) pressure, absolute [Pa]
+  double discharge_Pa = 7.6e5;              // discharge pressure, absolute [Pa]
+  double polytropic_exponent = 1.1;         // n [-]
+  double clearance_volume_fraction = 0.03;  // V_c / swept volume [-]
+  double suction_valve_drop_Pa = 0.0;       // pressure below suction while the valve is open [Pa]
+  double discharge_valve_overpressure_Pa = 0.0;  // pressure above discharge while open [Pa]
+
+  // Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+class CylinderPressure {
+ public:
+  // angles in degrees (strictly increasing, spanning less than 360 deg; the curve
+  // is closed periodically), pressures absolute in Pa (> 0). Throws
+  // std::invalid_argument on malformed input.
+  static CylinderPressure from_table(
+      const std::vector<double>& angle_deg, const std::vector<double>& pressure_Pa,
+      PressureInterpolation interpolation = PressureInterpolation::monotone_cubic);
+
+  // Reads a CSV file: two columns, crank angle [deg] and absolute pressure [bar].
+  // Lines starting with '#' and one optional non-numeric header line are skipped.
+  // Throws std::runtime_error naming the file and line on any malformed content.
+  static CylinderPressure from_csv(
+      const std::string& path,
+      PressureInterpolation interpolation = PressureInterpolation::monotone_cubic);
+
+  static CylinderPressure ideal_cycle(const IdealCycleOptions& options,
+                                      const SliderCrank& kinematics, double bore_area_m2);
+
+  // Absolute cylinder pressure at crank angle alpha (any real value, periodic) [Pa].
+  double absolute_Pa(double alpha_rad) const;
+
+  double max_Pa() const;
+  double min_Pa() const;
+
+ private:
+  std::vector<double> angle_rad_;  // knots in [a0, a0 + 2 pi)
+  std::vector<double> value_Pa_;
+  std::vector<double> slope_;  // dp/dalpha at the knots (cubic only)
+  PressureInterpolation interpolation_ = PressureInterpolation::linear;
+};
+
+}  // namespace pistonopt

@@ -1,0 +1,163 @@
+#include "model/piston_film.h"
+
+#include <cmath>
+#include <limits>
+
+namespace pistonopt {
+
+PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mesh_options)
+    : options_(options),
+      mesh_(std::make_unique<PistonMesh>(options.piston, options.groove, options.model,
+                                         mesh_options)),
+      factors_(options.model.reynolds, options.surface),
+      contact_(AsperityOptions{options.surface.roughness_m, options.surface.sigma_eta_beta,
+                               options.surface.sigma_over_beta,
+                               options.surface.composite_modulus_Pa}) {
+  ReynoldsOptions ro;
+  ro.cavitation = options.model.cavitation;
+  ro.viscosity_Pa_s = options.lubricant.viscosity_Pa_s;
+  ro.film_floor_m = options.numerics.film_floor_fraction * options.piston.clearance_m;
+  reynolds_ = std::make_unique<ReynoldsSolver>(*mesh_, factors_, ro);
+  const int n = mesh_->node_count();
+  direction_.resize(n, 2);
+  const double xi_cm = options.piston.cm_from_skirt_m;
+  for (int k = 0; k < n; ++k) {
+    const double c = mesh_->cos_theta()[static_cast<size_t>(k)];
+    direction_(k, 0) = -c;
+    direction_(k, 1) = -(mesh_->node_xi()[static_cast<size_t>(k)] - xi_cm) * c;
+  }
+  h_.setZero(n);
+  hdot_.setZero(n);
+  pc_.setZero(n);
+  dpc_.setZero(n);
+}
+
+double PistonFilm::film(const Pose& q, double xi, double theta) const {
+  const double x = q.x_cm_m + (xi - options_.piston.cm_from_skirt_m) * q.tilt_rad;
+  return options_.piston.clearance_m - x * std::cos(theta);
+}
+
+const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, double p_head,
+                                     bool jacobian) {
+  const PistonMesh& m = *mesh_;
+  const int n = m.node_count();
+  const double c = options_.piston.clearance_m;
+  const double mu = options_.lubricant.viscosity_Pa_s;
+  const double f = options_.surface.boundary_friction;
+  const double R = m.radius_m();
+  const double depth = m.groove_depth_m();
+  const double sgnU = U > 0.0 ? 1.0 : (U < 0.0 ? -1.0 : 0.0);
+  for (int k = 0; k < n; ++k) {
+    h_[k] = c + direction_(k, 0) * q.x_cm_m + direction_(k, 1) * q.tilt_rad;
+    hdot_[k] = direction_(k, 0) * rate.x_cm_m + direction_(k, 1) * rate.tilt_rad;
+  }
+  FilmLoad& out = load_;
+  out = FilmLoad{};
+  out.ok = reynolds_->solve(h_, hdot_, U, p_head);
+  const Eigen::VectorXd& p = reynolds_->pressure();
+
+  const auto& area = m.land_area();
+  const auto& garea = m.groove_area();
+  const auto& cs = m.cos_theta();
+  double min_h = std::numeric_limits<double>::infinity();
+  int min_k = 0;
+  Eigen::Vector2d g_h = Eigen::Vector2d::Zero(), g_c = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d dgc = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d dmf_dq = Eigen::Vector2d::Zero();
+  double mf = 0.0, fh = 0.0, fb = 0.0, ph = 0.0, pb = 0.0, wc = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const auto ks = static_cast<size_t>(k);
+    const double a = 2.0 * area[ks];  // both halves
+    const double ag = 2.0 * garea[ks];
+    const Eigen::Vector2d d = direction_.row(k).transpose();
+    if (a > 0.0) {
+      if (h_[k] < min_h) {
+        min_h = h_[k];
+        min_k = k;
+      }
+      const auto pcv = contact_.evaluate(h_[k]);
+      pc_[k] = pcv.pressure_Pa;
+      dpc_[k] = pcv.derivative_Pa_per_m;
+      g_h += a * p[k] * d;
+      g_c += a * pc_[k] * d;
+      if (jacobian) dgc += a * dpc_[k] * d * d.transpose();
+      const double he = reynolds_->effective_film(h_[k]);
+      const double hed = reynolds_->effective_film_derivative(h_[k]);
+      const FactorValue phif = factors_.shear_sliding(he);
+      const double tau_h = -mu * U * phif.value / he;
+      const double dtau_h = -mu * U * (phif.derivative * hed / he - phif.value * hed / (he * he));
+      const double tau_b = -f * pc_[k] * sgnU;
+      const double dtau_b = -f * dpc_[k] * sgnU;
+      mf += -R * cs[ks] * (tau_h + tau_b) * a;
+      if (jacobian) dmf_dq += -R * cs[ks] * (dtau_h + dtau_b) * a * d;
+      fh += tau_h * a;
+      fb += tau_b * a;
+      ph += std::abs(tau_h * U) * a;
+      pb += f * pc_[k] * std::abs(U) * a;
+      wc += pc_[k] * std::abs(U) * a;
+    }
+    if (ag > 0.0) {
+      const double he = reynolds_->effective_film(h_[k]) + depth;
+      const double hed = reynolds_->effective_film_derivative(h_[k]);
+      const double tau = -mu * U / he;
+      mf += -R * cs[ks] * tau * ag;
+      if (jacobian) dmf_dq += -R * cs[ks] * (mu * U * hed / (he * he)) * ag * d;
+      fh += tau * ag;
+      ph += std::abs(tau * U) * ag;
+    }
+  }
+  out.film_force_N = g_h[0];
+  out.film_moment_N_m = g_h[1];
+  out.contact_force_N = g_c[0];
+  out.contact_moment_N_m = g_c[1];
+  out.friction_moment_N_m = mf;
+  out.friction_hyd_N = fh;
+  out.friction_bdy_N = fb;
+  out.power_hyd_W = ph;
+  out.power_bdy_W = pb;
+  out.contact_work_rate_N_m_s = wc;
+  out.load = g_h + g_c + Eigen::Vector2d(0.0, mf);
+  out.min_film_m = min_h;
+  out.min_film_xi_m = m.node_xi()[static_cast<size_t>(min_k)];
+  out.min_film_theta_rad = m.theta()[static_cast<size_t>(min_k)];
+
+  // Head-land flow across the section between axial nodes s and s+1.
+  {
+    const int s = m.flow_section_index();
+    const double dxi = m.xi()[static_cast<size_t>(s + 1)] - m.xi()[static_cast<size_t>(s)];
+    double q_xi = 0.0;
+    for (int pi = 0; pi < static_cast<int>(m.patches().size()); ++pi) {
+      const auto& patch = m.patches()[static_cast<size_t>(pi)];
+      for (int j = 0; j < patch.n_theta; ++j) {
+        const int a = m.node(pi, s, j), b = m.node(pi, s + 1, j);
+        const double hf =
+            0.5 * (reynolds_->effective_film(h_[a]) + reynolds_->effective_film(h_[b]));
+        const double phi_xi = factors_.pressure_flow_xi(hf).value;
+        const double hT = factors_.mean_gap(hf).value;
+        q_xi += (-phi_xi * hf * hf * hf / (12.0 * mu) * (p[b] - p[a]) / dxi - 0.5 * U * hT) * R *
+                m.theta_extent(pi, j);
+      }
+    }
+    out.head_land_flow_m3_s = -2.0 * q_xi;
+  }
+
+  if (jacobian) {
+    const Eigen::MatrixXd dpq = reynolds_->gap_derivative(direction_);
+    const Eigen::MatrixXd dpv = reynolds_->squeeze_derivative(direction_);
+    Eigen::Matrix2d gq = Eigen::Matrix2d::Zero(), gv = Eigen::Matrix2d::Zero();
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * area[static_cast<size_t>(k)];
+      if (a <= 0.0) continue;
+      const Eigen::Vector2d d = direction_.row(k).transpose();
+      gq += a * d * dpq.row(k);
+      gv += a * d * dpv.row(k);
+    }
+    gq += dgc;
+    gq.row(1) += dmf_dq.transpose();
+    out.d_pose = gq;
+    out.d_rate = gv;
+  }
+  return out;
+}
+
+}  // namespace pistonopt

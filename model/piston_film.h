@@ -1,0 +1,76 @@
+// Film, contact and friction loads on the piston at one pose (MODEL.md sections
+// 1, 4, 5): rigid-surface film h = c - (x_cm + (xi - xi_cm) phi) cos(theta),
+// analytic squeeze rate dh/dt = -(x_cm' + (xi - xi_cm) phi') cos(theta).
+//
+// Generalised film load G = (F, M) about the centre of mass, both halves:
+//   F = F_h + F_c,  F_h = -int p cos(theta) dA,  F_c = -int p_c cos(theta) dA
+//   M = M_h + M_c + M_f, M_h = -int p cos(theta) (xi - xi_cm) dA (same for M_c),
+//   M_f = -int R cos(theta) tau_z dA  (axial tractions at lateral arm R cos(theta))
+// with the axial traction on the piston tau_z = -mu U phi_f / h_eff on the lands,
+// -mu U / (h_eff + depth) in the groove (standard Reynolds: phi_f = 1, the
+// Poiseuille part is omitted), and -f p_c sign(U) (boundary friction, Greenwood &
+// Tripp contact p_c). The Jacobians dG/d(x_cm, phi) and dG/d(x_cm', phi') come
+// from the linear Reynolds system: dp = A^-1 (df - dA p), four back-substitutions
+// with the pose's single factorisation.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "model/film_factors.h"
+#include "model/greenwood_tripp.h"
+#include "model/piston_mesh.h"
+#include "model/reynolds_solver.h"
+
+namespace pistonopt {
+
+struct Pose {
+  double x_cm_m = 0.0;    // lateral position of the centre of mass [m]
+  double tilt_rad = 0.0;  // phi [rad], positive: head end towards +x (thrust)
+};
+
+struct FilmLoad {
+  Eigen::Vector2d load = Eigen::Vector2d::Zero();    // (F [N], M [N m]) on the piston
+  Eigen::Matrix2d d_pose = Eigen::Matrix2d::Zero();  // dG/d(x_cm, phi)
+  Eigen::Matrix2d d_rate = Eigen::Matrix2d::Zero();  // dG/d(x_cm', phi')
+  double film_force_N = 0.0, film_moment_N_m = 0.0;
+  double contact_force_N = 0.0, contact_moment_N_m = 0.0;
+  double friction_moment_N_m = 0.0;
+  double friction_hyd_N = 0.0;           // axial hydrodynamic friction force on the piston [N]
+  double friction_bdy_N = 0.0;           // axial boundary friction force [N]
+  double power_hyd_W = 0.0;              // int |tau U| dA [W]
+  double power_bdy_W = 0.0;              // int f p_c |U| dA [W]
+  double contact_work_rate_N_m_s = 0.0;  // int p_c |U| dA (Archard integrand) [W]
+  double head_land_flow_m3_s = 0.0;      // towards the groove (skirt) positive [m^3/s]
+  double min_film_m = 0.0;
+  double min_film_xi_m = 0.0;
+  double min_film_theta_rad = 0.0;
+  bool ok = true;  // false: the cavitation iteration failed
+};
+
+class PistonFilm {
+ public:
+  explicit PistonFilm(const PistonModelOptions& options, const MeshOptions& mesh_options);
+
+  // Loads at pose q with rates v, sliding velocity U [m/s] and head gauge
+  // pressure p_head [Pa]. Jacobians only when `jacobian` is true.
+  const FilmLoad& evaluate(const Pose& q, const Pose& rate, double U, double p_head, bool jacobian);
+
+  const FilmLoad& last_load() const { return load_; }
+  const PistonMesh& mesh() const { return *mesh_; }
+  const ReynoldsSolver& reynolds() const { return *reynolds_; }
+  // Film at the pose at axial position xi and angle theta [m].
+  double film(const Pose& q, double xi, double theta) const;
+
+ private:
+  PistonModelOptions options_;
+  std::unique_ptr<PistonMesh> mesh_;
+  FilmFactorModel factors_;
+  AsperityContact contact_;
+  std::unique_ptr<ReynoldsSolver> reynolds_;
+  Eigen::MatrixXd direction_;  // nodes x 2: dh/d(x_cm, phi) = dhdot/d(x_cm', phi')
+  Eigen::VectorXd h_, hdot_, pc_, dpc_;
+  FilmLoad load_;
+};
+
+}  // namespace pistonopt

@@ -1,0 +1,98 @@
+// All inputs of one piston-cycle simulation, SI units, defaults = the base case
+// of MODEL.md section 7 (a hermetic compressor piston, "MTS 170 M") except where
+// noted. The TOML loader (optim/config.h) fills this struct; the model never
+// reads config keys.
+#pragma once
+
+#include <string>
+
+#include "model/cylinder_pressure.h"
+#include "model/greenwood_tripp.h"
+#include "model/kinematics.h"
+
+namespace pistonopt {
+
+struct PistonGeometry {
+  double diameter_m = 25.40e-3;             // piston diameter 2R [m]
+  double length_m = 16.57e-3;               // axial length L [m]
+  double mass_kg = 0.031;                   // piston mass m_p [kg]
+  double inertia_kg_m2 = 2.0e-6;            // I_p about a transverse axis through the CM [kg m^2]
+  double cm_from_skirt_m = 8.965e-3;        // xi_cm [m]
+  double wristpin_from_skirt_m = 6.665e-3;  // xi_pin [m]
+  double clearance_m = 3.0e-6;              // radial clearance c [m]
+};
+
+struct GrooveGeometry {
+  bool enabled = true;
+  double edge_from_skirt_m = 7.04e-3;  // skirt-side edge xi_g [m]
+  double width_m = 2.82e-3;            // w_g [m]
+  double depth_m = 0.3e-3;             // groove depth (only for its shear) [m]
+};
+
+struct LubricantOptions {
+  double viscosity_Pa_s = 0.002;  // dynamic viscosity mu [Pa s]
+};
+
+enum class ReynoldsModel { standard, average };
+enum class CavitationModel { half_sommerfeld, reynolds };
+enum class PatchLayout { double_patch, single_patch };
+// Dirichlet condition on the circumferential edges of the double patches.
+enum class PatchEdgeCondition { linear_head_land, ambient };
+
+struct SurfaceOptions {
+  double roughness_m = 0.36e-6;          // combined rms roughness sigma [m]
+  double pattern_ratio = 6.0;            // Peklenik gamma [-]
+  double composite_modulus_Pa = 2.2e11;  // E' [Pa]
+  double sigma_eta_beta = 0.04;          // [-]
+  double sigma_over_beta = 1e-3;         // [-]
+  double boundary_friction = 0.1;        // boundary friction coefficient f [-]
+  double wear_coefficient = 1e-6;        // Archard k [-]
+  double hardness_Pa = 2.0e9;            // H_r [Pa]
+};
+
+struct ModelOptions {
+  ReynoldsModel reynolds = ReynoldsModel::standard;
+  CavitationModel cavitation = CavitationModel::reynolds;
+  PatchLayout patches = PatchLayout::double_patch;
+  double patch_half_angle_rad = 50.0 * 3.14159265358979323846 / 180.0;  // theta_p [rad]
+  PatchEdgeCondition patch_edge = PatchEdgeCondition::linear_head_land;
+  bool inertia = true;  // false: quasi-static force balance
+};
+
+struct NumericsOptions {
+  int axial_nodes = 33;            // nodes along the whole length, groove edges included
+  int circumferential_nodes = 21;  // nodes per patch (half domain)
+  double step_rad = 0.5 * 3.14159265358979323846 / 180.0;  // crank-angle step [rad]
+  double periodic_tolerance = 1e-5;   // max(|dx|/c, |dphi| L/c) at the periodic state [-]
+  int max_cycles = 60;                // cycles integrated before giving up
+  int max_shooting_iterations = 30;   // Newton iterations on the periodicity map
+  double film_floor_fraction = 0.01;  // smooth floor of the film in Reynolds and shear, x c [-]
+  int skirt_land_intervals = 0;       // axial intervals on the skirt land; 0 = proportional
+};
+
+enum class PressureSource { ideal, table };
+
+struct PressureOptions {
+  double shell_Pa = 0.624e5;  // shell (suction) pressure, absolute [Pa]
+  PressureSource source = PressureSource::ideal;
+  std::string table_path;  // CSV (deg, bar abs), already resolved
+  PressureInterpolation interpolation = PressureInterpolation::monotone_cubic;
+  IdealCycleOptions ideal;  // used when source == ideal
+};
+
+struct PistonModelOptions {
+  PistonGeometry piston;
+  GrooveGeometry groove;
+  SliderCrankOptions crank;
+  LubricantOptions lubricant;
+  SurfaceOptions surface;
+  ModelOptions model;
+  NumericsOptions numerics;
+  PressureOptions pressure;
+
+  // Physical-range checks of every field; throws std::invalid_argument with the
+  // field name, the value and what is allowed.
+  void validate() const;
+};
+
+}  // namespace pistonopt

@@ -1,0 +1,219 @@
+#include "model/piston_simulation.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <sstream>
+
+#include "model/secondary_dynamics.h"
+
+namespace pistonopt {
+
+const char* to_string(SimulationStatus status) {
+  switch (status) {
+    case SimulationStatus::not_run:
+      return "not_run";
+    case SimulationStatus::converged:
+      return "converged";
+    case SimulationStatus::not_converged:
+      return "not_converged";
+    case SimulationStatus::numerical_failure:
+      return "numerical_failure";
+  }
+  return "unknown";
+}
+
+std::string SimulationSummary::brief() const {
+  std::ostringstream s;
+  s << to_string(status) << ": P_hyd " << power_hydrodynamic_W << " W, P_bdy " << power_boundary_W
+    << " W, h_min " << min_film_m * 1e6 << " um at " << min_film_crank_deg << " deg, " << cycles
+    << " cycles, periodic residual " << periodic_residual;
+  if (!message.empty()) s << " (" << message << ")";
+  return s.str();
+}
+
+namespace {
+
+// Scales of the 8 state components: (x, phi) x 2 then (x', phi') x 2.
+DynamicsState state_scale(const PistonModelOptions& o) {
+  const double c = o.piston.clearance_m, L = o.piston.length_m, w = o.crank.speed_rad_s;
+  DynamicsState s;
+  s << c, c / L, c, c / L, c * w, c * w / L, c * w, c * w / L;
+  return s;
+}
+
+double pose_residual(const DynamicsState& r_scaled) {
+  return std::max(std::abs(r_scaled[2]), std::abs(r_scaled[3]));
+}
+
+}  // namespace
+
+SimulationResult simulate(const PistonModelOptions& options, const SimulationRequest& request) {
+  options.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  MeshOptions mesh;
+  mesh.axial_nodes = options.numerics.axial_nodes;
+  mesh.circumferential_nodes = options.numerics.circumferential_nodes;
+  mesh.skirt_land_intervals = options.numerics.skirt_land_intervals;
+  SecondaryDynamics dyn(options, mesh);
+  const int N = dyn.steps_per_cycle();
+  {
+    std::vector<int> snaps;
+    for (double a : request.snapshot_crank_deg) {
+      double w = std::fmod(a, 360.0);
+      if (w <= 0.0) w += 360.0;
+      snaps.push_back(static_cast<int>(std::lround(w / 360.0 * N)));
+    }
+    dyn.set_snapshot_steps(snaps);
+  }
+
+  SimulationResult result;
+  SimulationSummary& sum = result.summary;
+  sum.steps_per_cycle = N;
+  const DynamicsState scale = state_scale(options);
+  const double tol = options.numerics.periodic_tolerance;
+  auto report = [&](const char* phase, double res) {
+    if (request.progress) request.progress({sum.cycles, res, phase});
+  };
+  auto finish = [&](SimulationStatus status, const std::string& message, CycleResult* last,
+                    double residual) -> SimulationResult {
+    sum.status = status;
+    sum.message = message;
+    sum.periodic_residual = residual;
+    if (last) {
+      const CycleTotals& t = last->totals;
+      sum.power_hydrodynamic_W = t.power_hyd_W;
+      sum.power_boundary_W = t.power_bdy_W;
+      sum.power_total_W = t.power_hyd_W + t.power_bdy_W;
+      sum.wear_rate_m3_per_s =
+          options.surface.wear_coefficient / options.surface.hardness_Pa * t.contact_work_rate_W;
+      sum.min_film_m = t.min_film_m;
+      sum.min_film_crank_deg = t.min_film_crank_deg;
+      sum.min_film_xi_m = t.min_film_xi_m;
+      sum.min_film_theta_deg = t.min_film_theta_deg;
+      sum.contact_fraction = t.contact_fraction;
+      sum.head_land_flow_m3_per_s = t.head_land_flow_m3_s;
+      result.steps = std::move(last->steps);
+      result.snapshots = std::move(last->snapshots);
+    }
+    sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::move(result);
+  };
+
+  DynamicsState y = DynamicsState::Zero();
+  y[0] = y[2] = request.initial_x_cm_m;
+  y[1] = y[3] = request.initial_tilt_rad;
+
+  // Start-up cycle from rest (backward Euler first step).
+  CycleResult first = dyn.integrate_cycle(y, true, false, false);
+  ++sum.cycles;
+  sum.newton_iterations += first.newton_iterations;
+  if (!first.ok) return finish(SimulationStatus::numerical_failure, first.message, nullptr, NAN);
+  y = first.end;
+
+  auto evaluate = [&](const DynamicsState& start) {
+    CycleResult c = dyn.integrate_cycle(start, false, true, true);
+    ++sum.cycles;
+    sum.newton_iterations += c.newton_iterations;
+    return c;
+  };
+  auto scaled_residual = [&](const CycleResult& c, const DynamicsState& start) {
+    return DynamicsState(((c.end - start).array() / scale.array()).matrix());
+  };
+
+  CycleResult current = evaluate(y);
+  if (!current.ok)
+    return finish(SimulationStatus::numerical_failure, current.message, nullptr, NAN);
+  DynamicsState r = scaled_residual(current, y);
+  double res = pose_residual(r);
+  report("shooting", res);
+  const Monodromy S = scale.asDiagonal();
+  const Monodromy S_inv = scale.cwiseInverse().asDiagonal();
+  // Globalised shooting. Newton on the periodicity map r(y) = Phi(y) - y with
+  // the monodromy M: (M - I) d = -r, each step limited to a quarter of the
+  // clearance and accepted only if the residual falls. When a Newton step fails
+  // (the map is nearly singular: a slow mode with a multiplier close to 1, as for
+  // the piston without groove), switch to pseudo-transient continuation
+  // (Kelley & Keyes 1998): implicit pseudo-time steps of dy/ds = r(y),
+  //   (I / tau - (M - I)) d = r,
+  // which follow the plain cycle repetition (stable attractor) with large steps
+  // and turn into Newton as tau grows: tau grows after each step that lowers the
+  // residual (switched evolution relaxation, doubled), is kept while it grows
+  // mildly and shrinks otherwise; a step that triples the residual or fails is
+  // rejected and tau cut by 4.
+  bool newton_mode = true;
+  double tau = 10.0;
+  int ptc_steps = 0, plain_steps = 0;
+  while (res > tol) {
+    if (sum.cycles >= options.numerics.max_cycles ||
+        sum.shooting_iterations >= options.numerics.max_shooting_iterations) {
+      std::ostringstream msg;
+      msg << "periodic state not reached: residual " << res << " > tolerance " << tol << " after "
+          << sum.cycles << " cycles";
+      return finish(SimulationStatus::not_converged, msg.str(), &current, res);
+    }
+    ++sum.shooting_iterations;
+    const Monodromy A = S_inv * current.monodromy * S - Monodromy::Identity();
+    DynamicsState d;
+    if (newton_mode) {
+      d = A.partialPivLu().solve(-r);
+    } else {
+      d = (Monodromy::Identity() / tau - A).partialPivLu().solve(r);
+    }
+    if (!d.allFinite()) d = r;  // plain repetition direction
+    const double pose_step =
+        std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2]), std::abs(d[3])});
+    const double max_step = 0.25;  // a quarter of the clearance
+    if (pose_step > max_step) d *= max_step / pose_step;
+    const double merit = r.norm();
+    const DynamicsState trial = y + S * d;
+    CycleResult c = evaluate(trial);
+    const DynamicsState rt = c.ok ? scaled_residual(c, trial) : DynamicsState::Constant(NAN);
+    const double merit_new = c.ok && rt.allFinite() ? rt.norm() : INFINITY;
+    if (std::getenv("PISTONOPT_DEBUG")) {
+      fprintf(stderr, "  %s tau %g step %g merit %g -> %g\n", newton_mode ? "newton" : "ptc", tau,
+              pose_step, merit, merit_new);
+    }
+    const bool accept = newton_mode ? merit_new < merit : merit_new < 3.0 * merit;
+    if (accept) {
+      y = trial;
+      current = std::move(c);
+      r = rt;
+      if (!newton_mode) {
+        ++ptc_steps;
+        // Grow tau while the residual falls; keep it while the residual grows
+        // mildly (the drift along a slow mode); shrink it otherwise.
+        const double ratio = merit / merit_new;
+        const double factor = ratio >= 1.0 ? 2.0 * ratio : (ratio > 1.0 / 1.5 ? 1.0 : ratio);
+        tau = std::clamp(tau * factor, 1.0, 1e8);
+      }
+    } else if (newton_mode) {
+      newton_mode = false;
+    } else if (tau > 1.0) {
+      tau = std::max(1.0, 0.25 * tau);
+    } else {
+      // Smallest pseudo-time step rejected too: one plain repetition, accepted
+      // whatever its residual (it is the physical cycle-to-cycle dynamics).
+      ++plain_steps;
+      y = current.end;
+      current = evaluate(y);
+      if (!current.ok) {
+        return finish(SimulationStatus::numerical_failure, current.message, nullptr, NAN);
+      }
+      r = scaled_residual(current, y);
+    }
+    res = pose_residual(r);
+    report(newton_mode ? "newton" : "continuation", res);
+  }
+  std::string note;
+  if (ptc_steps > 0) note = std::to_string(ptc_steps) + " pseudo-transient continuation step(s)";
+  if (plain_steps > 0) {
+    note += (note.empty() ? "" : ", ") + std::to_string(plain_steps) + " plain repetition(s)";
+  }
+  return finish(SimulationStatus::converged, note, &current, res);
+}
+}  // namespace pistonopt

@@ -1,0 +1,108 @@
+// One converged piston cycle: secondary dynamics (lateral eccentricity and tilt)
+// of the piston in its oil film over one crank revolution, at the periodic
+// steady state found by shooting (MODEL.md sections 5-6).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "model/piston_options.h"
+
+namespace pistonopt {
+
+enum class SimulationStatus {
+  not_run,
+  converged,          // periodic to NumericsOptions::periodic_tolerance
+  not_converged,      // cycle budget spent; results are from the last cycle
+  numerical_failure,  // Newton failed in a crank step or a value became non-finite
+};
+const char* to_string(SimulationStatus status);
+
+// Everything recorded at one crank step.
+struct StepRecord {
+  double crank_deg = 0.0;             // alpha [deg]
+  double cylinder_pressure_Pa = 0.0;  // p_cyl, absolute [Pa]
+  double sliding_velocity_m_s = 0.0;  // U [m/s]
+  double pin_force_N = 0.0;           // lateral rod force at the wristpin [N]
+  double x_cm_m = 0.0;                // lateral position of the centre of mass [m]
+  double tilt_rad = 0.0;              // phi [rad]
+  double x_cm_rate_m_s = 0.0;         // d x_cm / dt [m/s]
+  double tilt_rate_rad_s = 0.0;       // d phi / dt [rad/s]
+  double film_skirt_thrust_m = 0.0;   // film at the four corners [m]
+  double film_skirt_anti_m = 0.0;
+  double film_head_thrust_m = 0.0;
+  double film_head_anti_m = 0.0;
+  double min_film_m = 0.0;            // minimum over the lubricated area [m]
+  double min_film_xi_m = 0.0;         // where: axial position [m]
+  double min_film_theta_deg = 0.0;    //        circumferential angle [deg]
+  double film_force_N = 0.0;          // F_h [N]
+  double film_moment_N_m = 0.0;       // M_h about the CM [N m]
+  double contact_force_N = 0.0;       // F_c [N]
+  double contact_moment_N_m = 0.0;    // M_c [N m]
+  double friction_force_hyd_N = 0.0;  // axial hydrodynamic friction force on the piston [N]
+  double friction_force_bdy_N = 0.0;  // axial boundary friction force on the piston [N]
+  double friction_moment_N_m = 0.0;   // M_f [N m]
+  double power_hyd_W = 0.0;           // P_hyd [W]
+  double power_bdy_W = 0.0;           // P_bdy [W]
+  double head_land_flow_m3_s = 0.0;   // flow through the head land towards the groove [m^3/s]
+  double eom_residual = 0.0;          // scaled equations-of-motion residual at acceptance [-]
+};
+
+struct SimulationSummary {
+  SimulationStatus status = SimulationStatus::not_run;
+  std::string message;                // reason for a non-converged or failed run
+  double power_hydrodynamic_W = 0.0;  // cycle mean
+  double power_boundary_W = 0.0;      // cycle mean
+  double power_total_W = 0.0;
+  double wear_rate_m3_per_s = 0.0;  // Archard, cycle mean
+  double min_film_m = 0.0;          // over the cycle and the lubricated area
+  double min_film_crank_deg = 0.0;
+  double min_film_xi_m = 0.0;
+  double min_film_theta_deg = 0.0;
+  double contact_fraction = 0.0;         // fraction of the cycle with h_min < 3 sigma
+  double head_land_flow_m3_per_s = 0.0;  // cycle mean, towards the groove positive
+  int cycles = 0;                        // cycles integrated (shooting and plain)
+  int shooting_iterations = 0;
+  double periodic_residual = 0.0;  // max(|dx|/c, |dphi| L/c) over one cycle [-]
+  double wall_time_s = 0.0;
+  int steps_per_cycle = 0;
+  int newton_iterations = 0;  // total over all cycles
+
+  bool converged() const { return status == SimulationStatus::converged; }
+  std::string brief() const;  // one-line report
+};
+
+struct PressureSnapshot {
+  double crank_deg = 0.0;
+  std::vector<double> xi_m;                      // axial node positions
+  std::vector<double> theta_deg;                 // circumferential node positions, half domain
+  std::vector<std::vector<double>> pressure_Pa;  // [theta][xi], gauge; NaN-free, 0 off-patch
+};
+
+struct SimulationResult {
+  SimulationSummary summary;
+  std::vector<StepRecord> steps;  // the last integrated cycle, one row per step
+  std::vector<PressureSnapshot> snapshots;
+};
+
+// Progress reports of long runs (the kernel never prints).
+struct SimulationProgress {
+  int cycle = 0;
+  double periodic_residual = 0.0;
+  std::string phase;  // "plain" or "shooting"
+};
+using ProgressCallback = std::function<void(const SimulationProgress&)>;
+
+struct SimulationRequest {
+  std::vector<double> snapshot_crank_deg;  // crank angles for pressure snapshots
+  ProgressCallback progress;               // may be empty
+  // Initial state (x_cm [m], phi [rad], rates); default: centred at rest.
+  double initial_x_cm_m = 0.0;
+  double initial_tilt_rad = 0.0;
+};
+
+// Validates options (throws std::invalid_argument on bad input) and runs.
+SimulationResult simulate(const PistonModelOptions& options, const SimulationRequest& request = {});
+
+}  // namespace pistonopt

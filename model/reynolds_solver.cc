@@ -1,0 +1,330 @@
+#include "model/reynolds_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pistonopt {
+
+ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& factors,
+                               const ReynoldsOptions& options)
+    : mesh_(mesh), factors_(factors), options_(options) {
+  const int n = mesh.node_count();
+  unknown_of_.assign(static_cast<size_t>(n), -1);
+  for (int k = 0; k < n; ++k) {
+    if (!mesh.is_dirichlet()[static_cast<size_t>(k)]) {
+      unknown_of_[static_cast<size_t>(k)] = static_cast<int>(free_nodes_.size());
+      free_nodes_.push_back(k);
+    }
+  }
+  const int nu = unknowns();
+  if (nu == 0) throw std::invalid_argument("ReynoldsSolver: the mesh has no unknowns");
+  wedge_geometry_.assign(static_cast<size_t>(nu), 0.0);
+  faces_of_unknown_.assign(static_cast<size_t>(nu), {});
+
+  const double R = mesh.radius_m();
+  const int nx = mesh.axial_count();
+  for (int p = 0; p < static_cast<int>(mesh.patches().size()); ++p) {
+    const auto& patch = mesh.patches()[static_cast<size_t>(p)];
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < patch.n_theta; ++j) {
+        const int a = mesh.node(p, i, j);
+        const int ua = unknown_of_[static_cast<size_t>(a)];
+        if (ua >= 0) wedge_geometry_[static_cast<size_t>(ua)] = R * mesh.theta_extent(p, j);
+        if (i + 1 < nx) {
+          const int b = mesh.node(p, i + 1, j);
+          Face f;
+          f.a = a;
+          f.b = b;
+          f.ua = ua;
+          f.ub = unknown_of_[static_cast<size_t>(b)];
+          f.axial = true;
+          f.geometry = R * mesh.theta_extent(p, j) / (mesh.xi()[i + 1] - mesh.xi()[i]);
+          if (f.ua >= 0 || f.ub >= 0) faces_.push_back(f);
+        }
+        if (j + 1 < patch.n_theta) {
+          const int b = mesh.node(p, i, j + 1);
+          Face f;
+          f.a = a;
+          f.b = b;
+          f.ua = ua;
+          f.ub = unknown_of_[static_cast<size_t>(b)];
+          f.axial = false;
+          f.geometry = mesh.axial_extent(i) / (R * patch.dtheta_rad);
+          if (f.ua >= 0 || f.ub >= 0) faces_.push_back(f);
+        }
+      }
+    }
+  }
+
+  // Fixed sparsity pattern: analysed once.
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (int u = 0; u < nu; ++u) triplets.emplace_back(u, u, 1.0);
+  for (const Face& f : faces_) {
+    if (f.ua >= 0 && f.ub >= 0) {
+      triplets.emplace_back(f.ua, f.ub, 1.0);
+      triplets.emplace_back(f.ub, f.ua, 1.0);
+    }
+  }
+  matrix_.resize(nu, nu);
+  matrix_.setFromTriplets(triplets.begin(), triplets.end());
+  matrix_.makeCompressed();
+  auto offset = [&](int r, int c) {
+    return static_cast<int>(&matrix_.coeffRef(r, c) - matrix_.valuePtr());
+  };
+  for (size_t k = 0; k < faces_.size(); ++k) {
+    Face& f = faces_[k];
+    if (f.ua >= 0) {
+      f.aa = offset(f.ua, f.ua);
+      faces_of_unknown_[static_cast<size_t>(f.ua)].push_back(static_cast<int>(k));
+    }
+    if (f.ub >= 0) {
+      f.bb = offset(f.ub, f.ub);
+      faces_of_unknown_[static_cast<size_t>(f.ub)].push_back(static_cast<int>(k));
+    }
+    if (f.ua >= 0 && f.ub >= 0) {
+      f.ab = offset(f.ua, f.ub);
+      f.ba = offset(f.ub, f.ua);
+    }
+  }
+  ldlt_.analyzePattern(matrix_);
+  full_values_.assign(static_cast<size_t>(matrix_.nonZeros()), 0.0);
+
+  rhs_.setZero(nu);
+  squeeze_factor_.setOnes(nu);
+  full_rhs_.setZero(nu);
+  x_.setZero(nu);
+  p_.setZero(n);
+  face_h_.setZero(static_cast<Eigen::Index>(faces_.size()));
+  face_k_.setZero(static_cast<Eigen::Index>(faces_.size()));
+  face_dk_.setZero(static_cast<Eigen::Index>(faces_.size()));
+  h_eff_.setZero(n);
+  h_eff_d_.setZero(n);
+  cavitated_.assign(static_cast<size_t>(n), 0);
+  active_.assign(static_cast<size_t>(nu), 0);
+  new_active_.assign(static_cast<size_t>(nu), 0);
+}
+
+double ReynoldsSolver::effective_film(double h) const {
+  const double d = options_.film_floor_m;
+  return 0.5 * (h + std::sqrt(h * h + d * d));
+}
+
+double ReynoldsSolver::effective_film_derivative(double h) const {
+  const double d = options_.film_floor_m;
+  return 0.5 * (1.0 + h / std::sqrt(h * h + d * d));
+}
+
+void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U,
+                              double p_head) {
+  const int n = mesh_.node_count();
+  for (int k = 0; k < n; ++k) {
+    h_eff_[k] = effective_film(h[k]);
+    h_eff_d_[k] = effective_film_derivative(h[k]);
+  }
+  const double mu = options_.viscosity_Pa_s;
+  const auto& frac = mesh_.dirichlet_fraction();
+  std::fill(full_values_.begin(), full_values_.end(), 0.0);
+  full_rhs_.setZero();
+  for (size_t k = 0; k < faces_.size(); ++k) {
+    const Face& f = faces_[k];
+    const double hf = 0.5 * (h_eff_[f.a] + h_eff_[f.b]);
+    const FactorValue phi =
+        f.axial ? factors_.pressure_flow_xi(hf) : factors_.pressure_flow_theta(hf);
+    const double h3 = hf * hf * hf;
+    const double kf = f.geometry * phi.value * h3;
+    face_h_[static_cast<Eigen::Index>(k)] = hf;
+    face_k_[static_cast<Eigen::Index>(k)] = kf;
+    face_dk_[static_cast<Eigen::Index>(k)] =
+        f.geometry * (phi.derivative * h3 + 3.0 * phi.value * hf * hf);
+    if (f.ua >= 0) full_values_[static_cast<size_t>(f.aa)] += kf;
+    if (f.ub >= 0) full_values_[static_cast<size_t>(f.bb)] += kf;
+    if (f.ua >= 0 && f.ub >= 0) {
+      full_values_[static_cast<size_t>(f.ab)] -= kf;
+      full_values_[static_cast<size_t>(f.ba)] -= kf;
+    } else if (f.ua >= 0) {
+      full_rhs_[f.ua] += kf * frac[static_cast<size_t>(f.b)] * p_head;
+    } else {
+      full_rhs_[f.ub] += kf * frac[static_cast<size_t>(f.a)] * p_head;
+    }
+    if (f.axial) {
+      // -d/dxi(...) = 6 mu U d(h_T)/dxi: face films east minus west.
+      const double hT = factors_.mean_gap(hf).value;
+      if (f.ua >= 0) full_rhs_[f.ua] += 6.0 * mu * U * wedge_geometry_[f.ua] * hT;
+      if (f.ub >= 0) full_rhs_[f.ub] -= 6.0 * mu * U * wedge_geometry_[f.ub] * hT;
+    }
+  }
+  const auto& area = mesh_.land_area();
+  for (int u = 0; u < unknowns(); ++u) {
+    const int node = free_nodes_[static_cast<size_t>(u)];
+    squeeze_factor_[u] = factors_.mean_gap(h[node]).derivative;
+    full_rhs_[u] -= 12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u] * hdot[node];
+  }
+  U_ = U;
+}
+
+bool ReynoldsSolver::factorize_with_active_set() {
+  const int nu = unknowns();
+  double* values = matrix_.valuePtr();
+  const bool lcp = options_.cavitation == CavitationModel::reynolds;
+  if (!lcp) std::fill(active_.begin(), active_.end(), 0);
+  double fscale = 0.0;
+  for (int u = 0; u < nu; ++u) fscale = std::max(fscale, std::abs(full_rhs_[u]));
+  const double ftol = 1e-13 * fscale;
+  bool restarted = false;
+  for (int it = 0; it < options_.max_active_set_iterations; ++it) {
+    std::copy(full_values_.begin(), full_values_.end(), values);
+    rhs_ = full_rhs_;
+    for (int u = 0; u < nu; ++u) {
+      if (!active_[static_cast<size_t>(u)]) continue;
+      rhs_[u] = 0.0;
+      for (int fk : faces_of_unknown_[static_cast<size_t>(u)]) {
+        const Face& f = faces_[static_cast<size_t>(fk)];
+        if (f.ab >= 0) {
+          values[f.ab] = 0.0;
+          values[f.ba] = 0.0;
+        }
+      }
+    }
+    ldlt_.factorize(matrix_);
+    if (ldlt_.info() != Eigen::Success) return false;
+    x_ = ldlt_.solve(rhs_);
+    last_iterations_ = it + 1;
+    if (!lcp) return true;
+    double pscale = 0.0;
+    for (int u = 0; u < nu; ++u) pscale = std::max(pscale, std::abs(x_[u]));
+    const double ptol = 1e-13 * pscale;
+    bool changed = false;
+    for (int u = 0; u < nu; ++u) {
+      char next;
+      if (!active_[static_cast<size_t>(u)]) {
+        next = x_[u] < -ptol ? 1 : 0;
+      } else {
+        // Multiplier w_u = (A p - f)_u with p_u = 0.
+        double w = -full_rhs_[u];
+        for (int fk : faces_of_unknown_[static_cast<size_t>(u)]) {
+          const Face& f = faces_[static_cast<size_t>(fk)];
+          const int other = f.ua == u ? f.ub : f.ua;
+          if (other >= 0 && !active_[static_cast<size_t>(other)]) {
+            w -= face_k_[fk] * x_[other];
+          }
+        }
+        next = w > -ftol ? 1 : 0;
+      }
+      new_active_[static_cast<size_t>(u)] = next;
+      changed = changed || next != active_[static_cast<size_t>(u)];
+    }
+    if (!changed) return true;
+    active_.swap(new_active_);
+    if (!restarted && it + 1 == options_.max_active_set_iterations / 2) {
+      // Warm start failed to settle: restart from the unconstrained solution.
+      std::fill(active_.begin(), active_.end(), 0);
+      restarted = true;
+    }
+  }
+  return false;
+}
+
+void ReynoldsSolver::expand_solution(double p_head) {
+  const auto& frac = mesh_.dirichlet_fraction();
+  std::fill(cavitated_.begin(), cavitated_.end(), 0);
+  for (int k = 0; k < mesh_.node_count(); ++k) {
+    const int u = unknown_of_[static_cast<size_t>(k)];
+    if (u < 0) {
+      p_[k] = frac[static_cast<size_t>(k)] * p_head;
+    } else if (active_[static_cast<size_t>(u)] || x_[u] < 0.0) {
+      p_[k] = 0.0;
+      cavitated_[static_cast<size_t>(k)] = 1;
+    } else {
+      p_[k] = x_[u];
+    }
+  }
+}
+
+bool ReynoldsSolver::solve(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U,
+                           double p_head) {
+  assemble(h, hdot, U, p_head);
+  const bool ok = factorize_with_active_set();
+  expand_solution(p_head);
+  return ok;
+}
+
+Eigen::MatrixXd ReynoldsSolver::gap_derivative(const Eigen::MatrixXd& dh) const {
+  const int nu = unknowns();
+  const double mu = options_.viscosity_Pa_s;
+  // The linear system's own solution (unclipped for half-Sommerfeld).
+  auto system_p = [&](int node) {
+    const int u = unknown_of_[static_cast<size_t>(node)];
+    if (u < 0) return p_[node];
+    return active_[static_cast<size_t>(u)] ? 0.0 : x_[u];
+  };
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, dh.cols());
+  for (size_t k = 0; k < faces_.size(); ++k) {
+    const Face& f = faces_[k];
+    const auto ki = static_cast<Eigen::Index>(k);
+    const double dpa = system_p(f.a) - system_p(f.b);
+    const double dT = f.axial ? factors_.mean_gap(face_h_[ki]).derivative : 0.0;
+    for (Eigen::Index c = 0; c < dh.cols(); ++c) {
+      const double dhf = 0.5 * (h_eff_d_[f.a] * dh(f.a, c) + h_eff_d_[f.b] * dh(f.b, c));
+      const double dk = face_dk_[ki] * dhf;
+      if (f.ua >= 0) rhs(f.ua, c) -= dk * dpa;
+      if (f.ub >= 0) rhs(f.ub, c) += dk * dpa;
+      if (f.axial) {
+        const double dw = 6.0 * mu * U_ * dT * dhf;
+        if (f.ua >= 0) rhs(f.ua, c) += wedge_geometry_[static_cast<size_t>(f.ua)] * dw;
+        if (f.ub >= 0) rhs(f.ub, c) -= wedge_geometry_[static_cast<size_t>(f.ub)] * dw;
+      }
+    }
+  }
+  for (int u = 0; u < nu; ++u) {
+    if (active_[static_cast<size_t>(u)]) rhs.row(u).setZero();
+  }
+  const Eigen::MatrixXd dx = ldlt_.solve(rhs);
+  Eigen::MatrixXd dp = Eigen::MatrixXd::Zero(mesh_.node_count(), dh.cols());
+  for (int u = 0; u < nu; ++u) {
+    const int node = free_nodes_[static_cast<size_t>(u)];
+    if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = dx.row(u);
+  }
+  return dp;
+}
+
+Eigen::VectorXd ReynoldsSolver::discrete_residual(const Eigen::VectorXd& p_nodes) const {
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(mesh_.node_count());
+  for (size_t k = 0; k < faces_.size(); ++k) {
+    const Face& f = faces_[k];
+    const double flux = face_k_[static_cast<Eigen::Index>(k)] * (p_nodes[f.a] - p_nodes[f.b]);
+    if (f.ua >= 0) w[f.a] += flux;
+    if (f.ub >= 0) w[f.b] -= flux;
+  }
+  // full_rhs_ holds the Dirichlet couplings too; remove them, they are in the flux.
+  for (size_t k = 0; k < faces_.size(); ++k) {
+    const Face& f = faces_[k];
+    const double kf = face_k_[static_cast<Eigen::Index>(k)];
+    if (f.ua >= 0 && f.ub < 0) w[f.a] += kf * p_nodes[f.b];
+    if (f.ub >= 0 && f.ua < 0) w[f.b] += kf * p_nodes[f.a];
+  }
+  for (int u = 0; u < unknowns(); ++u) w[free_nodes_[static_cast<size_t>(u)]] -= full_rhs_[u];
+  return w;
+}
+
+Eigen::MatrixXd ReynoldsSolver::squeeze_derivative(const Eigen::MatrixXd& dhdot) const {
+  const int nu = unknowns();
+  const double mu = options_.viscosity_Pa_s;
+  const auto& area = mesh_.land_area();
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, dhdot.cols());
+  for (int u = 0; u < nu; ++u) {
+    if (active_[static_cast<size_t>(u)]) continue;
+    const int node = free_nodes_[static_cast<size_t>(u)];
+    rhs.row(u) =
+        -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u] * dhdot.row(node);
+  }
+  const Eigen::MatrixXd dx = ldlt_.solve(rhs);
+  Eigen::MatrixXd dp = Eigen::MatrixXd::Zero(mesh_.node_count(), dhdot.cols());
+  for (int u = 0; u < nu; ++u) {
+    const int node = free_nodes_[static_cast<size_t>(u)];
+    if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = dx.row(u);
+  }
+  return dp;
+}
+
+}  // namespace pistonopt

@@ -1,0 +1,118 @@
+// Finite-volume solver of the Reynolds equation on the piston's lubricated
+// patches, in the piston frame (the bore slides at -U), gauge pressure:
+//
+//   d/dxi(phi_xi h^3 dp/dxi) + (1/R^2) d/dtheta(phi_theta h^3 dp/dtheta)
+//       = -6 mu U d(h_T)/dxi + 12 mu d(h_T)/dt                       (Reynolds 1886)
+//
+// discretised conservatively on the non-uniform grid of PistonMesh: face
+// conductances from the face-averaged film ((h_a + h_b)/2)^3, wedge term as the
+// difference of face films, analytic squeeze rate at the node. After eliminating
+// the Dirichlet nodes the matrix is symmetric positive definite and depends only
+// on h: its sparsity pattern is analysed once, each pose is factorised
+// numerically once (simplicial LDL^T, AMD ordering) and the factorisation serves
+// the pressure and every derivative right-hand side.
+//
+// The film entering conductance and wedge is floored smoothly,
+// h_eff = (h + sqrt(h^2 + delta^2)) / 2, so contact (h <= 0) keeps the matrix SPD.
+//
+// Cavitation:
+//  - half_sommerfeld: solve, then set negative pressures to zero;
+//  - reynolds (Swift-Stieber): the linear complementarity problem
+//      p >= 0,  w = A p - f >= 0,  p w = 0
+//    solved by a primal-dual active-set method (Hintermueller, Ito & Kunisch 2003),
+//    warm-started from the previous active set. Cavitated nodes are eliminated
+//    symmetrically inside the fixed pattern (explicit zeros), so no re-analysis.
+//
+// Derivatives: for a perturbation of the node films dh or of the squeeze rates
+// dhdot the pressure perturbation at a fixed active set is
+//   dp = A^-1 (df - dA p),
+// one back-substitution per direction with the current factorisation.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <vector>
+
+#include "model/film_factors.h"
+#include "model/piston_mesh.h"
+
+namespace pistonopt {
+
+struct ReynoldsOptions {
+  CavitationModel cavitation = CavitationModel::reynolds;
+  double viscosity_Pa_s = 0.002;  // mu [Pa s]
+  double film_floor_m = 3e-8;     // delta of the smooth film floor [m]
+  int max_active_set_iterations = 60;
+};
+
+class ReynoldsSolver {
+ public:
+  ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& factors,
+                 const ReynoldsOptions& options);
+
+  // Solves for the pressure at all nodes [Pa, gauge]. h: film at every node [m]
+  // (raw, may be <= 0); hdot: dh/dt at every node [m/s]; U: piston sliding
+  // velocity [m/s]; p_head: gauge pressure at the head end [Pa].
+  // Returns false if the active-set iteration did not converge.
+  bool solve(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U, double p_head);
+
+  const Eigen::VectorXd& pressure() const { return p_; }
+  // Nodes held at p = 0 by cavitation (all nodes; false at Dirichlet nodes).
+  const std::vector<char>& cavitated() const { return cavitated_; }
+  int active_set_iterations() const { return last_iterations_; }
+
+  // Pressure derivatives at the last solution. Each column of dh (node films) is
+  // one direction; returns dp/d(direction) at all nodes (0 at Dirichlet and
+  // cavitated nodes).
+  Eigen::MatrixXd gap_derivative(const Eigen::MatrixXd& dh) const;
+  Eigen::MatrixXd squeeze_derivative(const Eigen::MatrixXd& dhdot) const;
+
+  // Smooth film floor used by the solver and the shear integration.
+  double effective_film(double h) const;
+  double effective_film_derivative(double h) const;
+
+  // Residual w = A p - f of the discrete equation (before cavitation elimination)
+  // at every node for the last assembled system and a nodal pressure field; 0 at
+  // Dirichlet nodes. For the complementarity solution w = 0 where p > 0 and
+  // w >= 0 where p = 0.
+  Eigen::VectorXd discrete_residual(const Eigen::VectorXd& p_nodes) const;
+
+  int unknowns() const { return static_cast<int>(free_nodes_.size()); }
+
+ private:
+  struct Face {
+    int a = 0, b = 0;                        // node indices
+    int ua = -1, ub = -1;                    // unknown indices (-1: Dirichlet)
+    double geometry = 0.0;                   // conductance = geometry * phi * h_f^3
+    bool axial = true;                       // xi face (b is the east neighbour of a) or theta face
+    int aa = -1, bb = -1, ab = -1, ba = -1;  // offsets into the matrix values
+  };
+
+  void assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U, double p_head);
+  bool factorize_with_active_set();
+  void expand_solution(double p_head);
+
+  const PistonMesh& mesh_;
+  const FilmFactorModel& factors_;
+  ReynoldsOptions options_;
+
+  std::vector<int> free_nodes_;  // unknown -> node
+  std::vector<int> unknown_of_;  // node -> unknown (-1: Dirichlet)
+  std::vector<Face> faces_;
+  std::vector<std::vector<int>> faces_of_unknown_;
+  std::vector<double> wedge_geometry_;  // R dtheta_cv per unknown [m]
+
+  Eigen::SparseMatrix<double> matrix_;
+  std::vector<double> full_values_;  // matrix values before cavitation elimination
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
+
+  // Work arrays, sized once.
+  Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, x_, p_, face_h_, face_k_, face_dk_, h_eff_,
+      h_eff_d_;
+  std::vector<char> cavitated_, active_, new_active_;
+  double U_ = 0.0;
+  int last_iterations_ = 0;
+};
+
+}  // namespace pistonopt

@@ -1,0 +1,119 @@
+// Secondary motion of the piston over one crank revolution (MODEL.md section 5):
+//
+//   m_p x_cm''  = F_pin + F_h + F_c
+//   I_p phi''   = (xi_pin - xi_cm) F_pin + M_h + M_c + M_f
+//
+// (with `inertia = false` the left-hand sides are dropped: quasi-static force
+// balance, Prata et al. 2000). The film loads are stiff and strongly damped, so
+// the equations are integrated in time t = alpha / omega by BDF2 (L-stable;
+// backward Euler for the very first step from rest) with Newton iterations on
+// the two unknowns x_cm, phi of each step:
+//   v_{n+1} = (c0 q_{n+1} + c1 q_n + c2 q_{n-1}) / dt,  a_{n+1} likewise from v,
+//   R(q_{n+1}) = M a_{n+1} - F_pin - G(q_{n+1}, v_{n+1}) = 0,
+//   J = M c0^2/dt^2 - G_q - G_v c0/dt   (G_q, G_v from PistonFilm).
+// Newton is globalised by a step limit (a quarter of the clearance) and
+// backtracking on the scaled residual.
+//
+// The multistep state y = (q_{n-1}, q_n, v_{n-1}, v_n) (8 numbers) is carried
+// across cycles, so a periodic orbit is an exact BDF2 orbit. The sensitivity
+// dy_N/dy_0 (monodromy matrix) is propagated along the cycle from the converged
+// step Jacobians at no extra Reynolds solves.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "model/cylinder_pressure.h"
+#include "model/kinematics.h"
+#include "model/piston_film.h"
+#include "model/piston_simulation.h"
+
+namespace pistonopt {
+
+using DynamicsState = Eigen::Matrix<double, 8, 1>;  // (q_prev, q, v_prev, v), SI
+using Monodromy = Eigen::Matrix<double, 8, 8>;
+
+struct CycleTotals {
+  double power_hyd_W = 0.0;  // cycle means
+  double power_bdy_W = 0.0;
+  double contact_work_rate_W = 0.0;
+  double head_land_flow_m3_s = 0.0;
+  double min_film_m = 0.0;
+  double min_film_crank_deg = 0.0;
+  double min_film_xi_m = 0.0;
+  double min_film_theta_deg = 0.0;
+  double contact_fraction = 0.0;
+  double max_eom_residual = 0.0;
+};
+
+struct CycleResult {
+  bool ok = false;
+  std::string message;  // reason when !ok
+  DynamicsState end = DynamicsState::Zero();
+  Monodromy monodromy = Monodromy::Zero();
+  CycleTotals totals;
+  std::vector<StepRecord> steps;            // when recording
+  std::vector<PressureSnapshot> snapshots;  // at the steps set by set_snapshot_steps
+  int newton_iterations = 0;
+};
+
+struct StepNewtonOptions {
+  double residual_tolerance = 1e-9;  // scaled EOM residual [-]
+  int max_iterations = 40;
+  double max_step = 0.25;  // in clearances (x) and clearances over L (phi)
+};
+
+class SecondaryDynamics {
+ public:
+  SecondaryDynamics(const PistonModelOptions& options, const MeshOptions& mesh);
+
+  int steps_per_cycle() const { return steps_; }
+  double step_s() const { return dt_; }
+
+  // Integrates one revolution from `start` (crank angle 0). first_from_rest: the
+  // first step is backward Euler (start-up); otherwise BDF2 throughout.
+  CycleResult integrate_cycle(const DynamicsState& start, bool first_from_rest, bool record,
+                              bool sensitivity);
+
+  // Scaled residual of the equations of motion at a given step, pose and history
+  // (for tests). Also returns the Newton Jacobian.
+  Eigen::Vector2d residual(int step, const Eigen::Vector2d& q, const DynamicsState& history,
+                           bool backward_euler, Eigen::Matrix2d* jacobian);
+
+  PistonFilm& film() { return film_; }
+
+  // Steps (1..N) at which recording cycles keep the pressure field.
+  void set_snapshot_steps(std::vector<int> steps) { snapshot_steps_ = std::move(steps); }
+
+ private:
+  struct StepInput {
+    CrankState crank;
+    double p_cyl_Pa = 0.0;
+    double p_head_Pa = 0.0;
+    double pin_force_N = 0.0;
+  };
+  Eigen::Vector2d raw_residual(const StepInput& in, const Eigen::Vector2d& q,
+                               const Eigen::Vector2d& v, const Eigen::Vector2d& a,
+                               const FilmLoad& load) const;
+  PressureSnapshot snapshot(double crank_deg) const;
+  double scaled_norm(const StepInput& in, const Eigen::Vector2d& r, const FilmLoad& load) const;
+
+  PistonModelOptions options_;
+  SliderCrank crank_;
+  CylinderPressure pressure_;
+  PistonFilm film_;
+  std::vector<StepInput> inputs_;  // steps 1..N (index k-1)
+  int steps_ = 0;
+  double dt_ = 0.0;
+  Eigen::Matrix2d mass_ = Eigen::Matrix2d::Zero();
+  StepNewtonOptions newton_;
+  std::vector<int> snapshot_steps_;
+  double force_floor_N_ = 0.0;
+};
+
+// Cylinder pressure of the options (table or ideal cycle).
+CylinderPressure make_cylinder_pressure(const PistonModelOptions& options,
+                                        const SliderCrank& crank);
+
+}  // namespace pistonopt

@@ -1,0 +1,449 @@
+#include "optim/output.h"
+
+#include <unistd.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace pistonopt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string format_number(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string json_number(double value) {
+  return std::isfinite(value) ? format_number(value) : "null";
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
+          out += buffer;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string fixed(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+struct Column {
+  const char* name;  // with its unit
+  double StepRecord::*field;
+  int exponent;  // value in the column's unit = SI value x 10^exponent
+};
+
+const std::array<Column, 26> kColumns = {{
+    {"crank_deg", &StepRecord::crank_deg, 0},
+    {"p_cyl_bar", &StepRecord::cylinder_pressure_Pa, -5},
+    {"U_m_s", &StepRecord::sliding_velocity_m_s, 0},
+    {"F_pin_N", &StepRecord::pin_force_N, 0},
+    {"x_cm_um", &StepRecord::x_cm_m, 6},
+    {"tilt_mrad", &StepRecord::tilt_rad, 3},
+    {"x_cm_rate_mm_s", &StepRecord::x_cm_rate_m_s, 3},
+    {"tilt_rate_rad_s", &StepRecord::tilt_rate_rad_s, 0},
+    {"h_skirt_thrust_um", &StepRecord::film_skirt_thrust_m, 6},
+    {"h_skirt_anti_um", &StepRecord::film_skirt_anti_m, 6},
+    {"h_head_thrust_um", &StepRecord::film_head_thrust_m, 6},
+    {"h_head_anti_um", &StepRecord::film_head_anti_m, 6},
+    {"h_min_um", &StepRecord::min_film_m, 6},
+    {"h_min_xi_mm", &StepRecord::min_film_xi_m, 3},
+    {"h_min_theta_deg", &StepRecord::min_film_theta_deg, 0},
+    {"F_h_N", &StepRecord::film_force_N, 0},
+    {"M_h_N_m", &StepRecord::film_moment_N_m, 0},
+    {"F_c_N", &StepRecord::contact_force_N, 0},
+    {"M_c_N_m", &StepRecord::contact_moment_N_m, 0},
+    {"F_fric_hyd_N", &StepRecord::friction_force_hyd_N, 0},
+    {"F_fric_bdy_N", &StepRecord::friction_force_bdy_N, 0},
+    {"M_f_N_m", &StepRecord::friction_moment_N_m, 0},
+    {"P_hyd_W", &StepRecord::power_hyd_W, 0},
+    {"P_bdy_W", &StepRecord::power_bdy_W, 0},
+    {"q_head_land_mm3_s", &StepRecord::head_land_flow_m3_s, 9},
+    {"eom_residual", &StepRecord::eom_residual, 0},
+}};
+
+// x 10^exponent with one correctly rounded operation by an exact power of ten, so
+// that e.g. 7.6e5 Pa prints as 7.6 bar (not 7.6000000000000005).
+double to_unit(double si, int exponent) {
+  double power = 1.0;
+  for (int i = 0; i < (exponent < 0 ? -exponent : exponent); ++i) power *= 10.0;
+  return exponent < 0 ? si / power : si * power;
+}
+
+// 1-based gnuplot column of a cycle.csv column.
+int column_index(const std::string& name) {
+  for (std::size_t i = 0; i < kColumns.size(); ++i) {
+    if (name == kColumns[i].name) return static_cast<int>(i) + 1;
+  }
+  throw std::logic_error("no cycle.csv column " + name);
+}
+
+std::string gnuplot_quote(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+std::string shell_quote(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+// Temporary name of a PNG while gnuplot draws it.
+std::string part_name(const std::string& name) {
+  std::string part = ".";
+  part += name;
+  part += ".part";
+  return part;
+}
+
+double cycle_mean(const std::vector<StepRecord>& steps, double StepRecord::*field) {
+  if (steps.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& step : steps) sum += step.*field;
+  return sum / static_cast<double>(steps.size());
+}
+
+// Escapes the characters that gnuplot's enhanced text mode interprets.
+std::string enhanced_escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out;
+}
+
+std::string plot_script(const SimulationResult& result, const PistonModelOptions& options,
+                        const std::string& title, std::vector<std::string>& outputs) {
+  const auto col = [](const char* name) { return std::to_string(column_index(name)); };
+  const std::string data = "'cycle.csv' skip 1 using " + col("crank_deg") + ":";
+  const double contact_um = 3.0 * options.surface.roughness_m * 1e6;
+  const double clearance_um = options.piston.clearance_m * 1e6;
+  const SimulationSummary& s = result.summary;
+  const std::string heading = enhanced_escape(title + " — " + to_string(s.status)) +
+                              ", P_{total} = " + fixed("%.4g", s.power_total_W) +
+                              " W, h_{min} = " + fixed("%.3g", s.min_film_m * 1e6) + " µm";
+  const std::string contact_line =
+      "contact with lines dt 2 lw 1.5 lc 'red' title 'contact onset 3σ'";
+  const std::string clearance_line =
+      "clearance with lines dt 3 lw 1.5 lc 'gray40' title 'clearance c (centred piston)'";
+
+  std::ostringstream gp;
+  gp << "# Drawn by pistonopt from cycle.csv; redraw with: gnuplot plots.gp\n"
+     << "set encoding utf8\n"
+     << "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+     << "  set terminal pngcairo size 1200,900 enhanced font 'Sans,11'\n"
+     << "} else {\n"
+     << "  set terminal png size 1200,900\n"
+     << "}\n"
+     << "set datafile separator ','\n"
+     << "set grid\n"
+     << "set key outside right top\n"
+     << "# Fixed margins keep the panels of one figure aligned whatever the key widths.\n"
+     << "set lmargin at screen 0.08\n"
+     << "set rmargin at screen 0.75\n"
+     << "set xrange [0:360]\n"
+     << "set xtics 0,45,360\n"
+     << "set xlabel 'crank angle α [deg] (0 = top dead centre)'\n"
+     << "contact = " << format_number(contact_um) << "  # 3 sigma [µm]\n"
+     << "clearance = " << format_number(clearance_um) << "  # c [µm]\n"
+     << "heading = " << gnuplot_quote(heading) << "\n\n";
+
+  const auto output = [&gp, &outputs](const std::string& name) {
+    outputs.push_back(name);
+    gp << "set output " << gnuplot_quote(part_name(name)) << "\n";
+  };
+
+  // Film thickness at the four corners.
+  output("film_corners.png");
+  gp << "set multiplot layout 2,1 title heading\n"
+     << "set ylabel 'film thickness [µm]'\n"
+     << "set yrange [0:*]\n"
+     << "set title 'thrust side (θ = 0)'\n"
+     << "plot " << data << col("h_skirt_thrust_um") << " with lines lw 2 title 'skirt end', \\\n"
+     << "     " << data << col("h_head_thrust_um") << " with lines lw 2 title 'head end', \\\n"
+     << "     " << clearance_line << ", \\\n"
+     << "     " << contact_line << "\n"
+     << "set title 'anti-thrust side (θ = 180°)'\n"
+     << "plot " << data << col("h_skirt_anti_um") << " with lines lw 2 title 'skirt end', \\\n"
+     << "     " << data << col("h_head_anti_um") << " with lines lw 2 title 'head end', \\\n"
+     << "     " << clearance_line << ", \\\n"
+     << "     " << contact_line << "\n"
+     << "unset multiplot\n"
+     << "set yrange [*:*]\n\n";
+
+  // Secondary motion.
+  output("motion.png");
+  gp << "set multiplot layout 2,1 title heading\n"
+     << "set title 'lateral position of the centre of mass (+ = thrust side)'\n"
+     << "set ylabel 'x_{cm} [µm]'\n"
+     << "plot " << data << col("x_cm_um") << " with lines lw 2 title 'x_{cm}', \\\n"
+     << "     clearance with lines dt 3 lw 1.5 lc 'gray40' title '±c', \\\n"
+     << "     -clearance with lines dt 3 lw 1.5 lc 'gray40' notitle\n"
+     << "set title 'tilt (+ = head end towards the thrust side)'\n"
+     << "set ylabel 'φ [mrad]'\n"
+     << "plot " << data << col("tilt_mrad") << " with lines lw 2 title 'φ'\n"
+     << "unset multiplot\n\n";
+
+  // Minimum film thickness, with the cylinder pressure for orientation.
+  output("min_film.png");
+  gp << "set title heading\n"
+     << "set key outside below center horizontal\n"
+     << "set bmargin 6\n"
+     << "set rmargin at screen 0.9\n"
+     << "set ylabel 'minimum film thickness [µm]'\n"
+     << "set y2label 'cylinder pressure [bar abs]'\n"
+     << "set y2tics\n"
+     << "set yrange [0:*]\n"
+     << "set y2range [0:*]\n"
+     << "plot " << data << col("h_min_um") << " with lines lw 2 title 'h_{min}', \\\n"
+     << "     " << contact_line << ", \\\n"
+     << "     " << data << col("p_cyl_bar")
+     << " axes x1y2 with lines lw 1 lc 'gray50' title 'p_{cyl} (right axis)'\n"
+     << "unset y2tics\n"
+     << "unset y2label\n"
+     << "set yrange [*:*]\n"
+     << "set key outside right top vertical\n"
+     << "set bmargin\n"
+     << "set rmargin at screen 0.75\n\n";
+
+  // Power losses: the boundary part can be orders of magnitude below the
+  // hydrodynamic one, so each gets its own panel.
+  const double mean_hyd = cycle_mean(result.steps, &StepRecord::power_hyd_W);
+  const double mean_bdy = cycle_mean(result.steps, &StepRecord::power_bdy_W);
+  output("power.png");
+  gp << "set multiplot layout 2,1 title heading\n"
+     << "set ylabel 'power loss [W]'\n"
+     << "set title 'hydrodynamic (viscous shear)'\n"
+     << "plot " << data << col("P_hyd_W") << " with lines lw 2 title "
+     << gnuplot_quote("P_{hyd}, mean " + fixed("%.4g", mean_hyd) + " W") << "\n"
+     << "set title 'boundary (asperity contact)'\n"
+     << "plot " << data << col("P_bdy_W") << " with lines lw 2 lc 'dark-orange' title "
+     << gnuplot_quote("P_{bdy}, mean " + fixed("%.4g", mean_bdy) + " W") << "\n"
+     << "unset multiplot\n"
+     << "set output\n";
+  return gp.str();
+}
+
+}  // namespace
+
+std::string summary_json(const SimulationSummary& s) {
+  std::ostringstream out;
+  const auto number = [&out](const char* key, double value, bool last = false) {
+    out << "  \"" << key << "\": " << json_number(value) << (last ? "\n" : ",\n");
+  };
+  const auto integer = [&out](const char* key, int value) {
+    out << "  \"" << key << "\": " << value << ",\n";
+  };
+  out << "{\n";
+  out << "  \"status\": " << json_string(to_string(s.status)) << ",\n";
+  out << "  \"converged\": " << (s.converged() ? "true" : "false") << ",\n";
+  out << "  \"message\": " << json_string(s.message) << ",\n";
+  number("power_hydrodynamic_W", s.power_hydrodynamic_W);
+  number("power_boundary_W", s.power_boundary_W);
+  number("power_total_W", s.power_total_W);
+  number("wear_rate_m3_per_s", s.wear_rate_m3_per_s);
+  number("min_film_um", s.min_film_m * 1e6);
+  number("min_film_crank_deg", s.min_film_crank_deg);
+  number("min_film_xi_mm", s.min_film_xi_m * 1e3);
+  number("min_film_theta_deg", s.min_film_theta_deg);
+  number("contact_fraction", s.contact_fraction);
+  number("head_land_flow_mm3_per_s", s.head_land_flow_m3_per_s * 1e9);
+  integer("cycles", s.cycles);
+  integer("shooting_iterations", s.shooting_iterations);
+  integer("newton_iterations", s.newton_iterations);
+  integer("steps_per_cycle", s.steps_per_cycle);
+  number("periodic_residual", s.periodic_residual);
+  number("wall_time_s", s.wall_time_s, true);
+  out << "}\n";
+  return out.str();
+}
+
+std::string summary_text(const SimulationSummary& s) {
+  std::ostringstream out;
+  out << "status               " << to_string(s.status);
+  if (!s.message.empty()) out << " (" << s.message << ")";
+  out << "\n";
+  if (!s.converged()) {
+    out << "                     NOT at the periodic steady state: the figures below are "
+           "from the last cycle integrated\n";
+  }
+  out << "hydrodynamic power   " << fixed("%.4g", s.power_hydrodynamic_W) << " W\n"
+      << "boundary power       " << fixed("%.4g", s.power_boundary_W) << " W\n"
+      << "total power          " << fixed("%.4g", s.power_total_W) << " W\n"
+      << "wear rate            " << fixed("%.4g", s.wear_rate_m3_per_s) << " m^3/s\n"
+      << "minimum film         " << fixed("%.4g", s.min_film_m * 1e6) << " um at crank "
+      << fixed("%.1f", s.min_film_crank_deg)
+      << " deg, xi = " << fixed("%.3f", s.min_film_xi_m * 1e3)
+      << " mm from the skirt, theta = " << fixed("%.1f", s.min_film_theta_deg) << " deg\n"
+      << "contact fraction     " << fixed("%.4g", 100.0 * s.contact_fraction)
+      << " % of the cycle with h_min < 3 sigma\n"
+      << "head-land flow       " << fixed("%.4g", s.head_land_flow_m3_per_s * 1e9)
+      << " mm^3/s (towards the groove)\n"
+      << "cycles               " << s.cycles << " (" << s.shooting_iterations
+      << " shooting iterations, " << s.steps_per_cycle << " steps per cycle, "
+      << s.newton_iterations << " Newton iterations)\n"
+      << "periodic residual    " << fixed("%.3g", s.periodic_residual) << "\n"
+      << "wall time            " << fixed("%.3f", s.wall_time_s) << " s\n";
+  return out.str();
+}
+
+std::vector<std::string> cycle_csv_columns() {
+  std::vector<std::string> names;
+  for (const auto& column : kColumns) names.emplace_back(column.name);
+  return names;
+}
+
+std::string cycle_csv(const std::vector<StepRecord>& steps) {
+  std::string out;
+  for (std::size_t i = 0; i < kColumns.size(); ++i) {
+    if (i > 0) out += ',';
+    out += kColumns[i].name;
+  }
+  out += '\n';
+  for (const auto& step : steps) {
+    for (std::size_t i = 0; i < kColumns.size(); ++i) {
+      if (i > 0) out += ',';
+      const double value = to_unit(step.*kColumns[i].field, kColumns[i].exponent);
+      out += std::isfinite(value) ? format_number(value) : "nan";
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_file_atomic(const fs::path& path, const std::string& content) {
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::string temp_name = ".";
+  temp_name += path.filename().string();
+  temp_name += ".tmp-";
+  temp_name += std::to_string(::getpid());
+  const fs::path temp = dir / temp_name;
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot create " + temp.string());
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(temp, ignored);
+      throw std::runtime_error("cannot write " + temp.string());
+    }
+  }
+  std::error_code ec;
+  fs::rename(temp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw std::runtime_error("cannot rename " + temp.string() + " to " + path.string() + ": " +
+                             ec.message());
+  }
+}
+
+std::vector<fs::path> write_results(const fs::path& dir, const SimulationResult& result) {
+  fs::create_directories(dir);
+  const fs::path summary = dir / "summary.json";
+  const fs::path cycle = dir / "cycle.csv";
+  write_file_atomic(summary, summary_json(result.summary));
+  write_file_atomic(cycle, cycle_csv(result.steps));
+  return {summary, cycle};
+}
+
+PlotReport write_plots(const fs::path& dir, const SimulationResult& result,
+                       const PistonModelOptions& options, const std::string& title) {
+  PlotReport report;
+  // Plots of an earlier run in the same directory would not match its new
+  // summary: they go first, whatever happens next.
+  std::error_code ignored;
+  for (const char* name : {"film_corners.png", "motion.png", "min_film.png", "power.png"}) {
+    fs::remove(dir / name, ignored);
+  }
+  if (result.steps.empty()) {
+    report.message = "no crank steps were recorded; plots skipped";
+    return report;
+  }
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+    report.message = "gnuplot not found (install gnuplot-nox); plots skipped";
+    return report;
+  }
+  fs::create_directories(dir);
+  if (!fs::exists(dir / "cycle.csv")) write_file_atomic(dir / "cycle.csv", cycle_csv(result.steps));
+  std::vector<std::string> outputs;
+  write_file_atomic(dir / "plots.gp", plot_script(result, options, title, outputs));
+
+  // gnuplot's own messages go to stderr so that stdout stays clean (--json).
+  const std::string command = "cd " + shell_quote(dir.string()) + " && gnuplot plots.gp 1>&2";
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    for (const auto& name : outputs) fs::remove(dir / part_name(name), ignored);
+    report.message = "gnuplot failed (exit status " + std::to_string(status) + ") on " +
+                     (dir / "plots.gp").string();
+    return report;
+  }
+  for (const auto& name : outputs) {
+    const fs::path part = dir / part_name(name);
+    std::error_code ec;
+    fs::rename(part, dir / name, ec);
+    if (ec) {
+      fs::remove(part, ignored);
+      report.message = "gnuplot did not write " + name;
+      return report;
+    }
+    report.files.push_back(dir / name);
+  }
+  report.ok = true;
+  return report;
+}
+
+}  // namespace pistonopt

@@ -1,0 +1,55 @@
+// Results of one simulation for people and for other programs:
+//  - the cycle summary as one JSON object and as a short text with units,
+//  - cycle.csv: one row per crank step (StepRecord), units in the column names,
+//  - PNG plots drawn by gnuplot from cycle.csv (film at the four corners, motion,
+//    minimum film, power).
+// Every file is written to a temporary name in its final directory and renamed
+// into place, so a reader never sees a half-written file.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "model/piston_options.h"
+#include "model/piston_simulation.h"
+
+namespace pistonopt {
+
+// The summary as one JSON object. Keys carry their unit: power_hydrodynamic_W,
+// power_boundary_W, power_total_W, wear_rate_m3_per_s, min_film_um,
+// min_film_crank_deg, min_film_xi_mm, min_film_theta_deg, contact_fraction,
+// head_land_flow_mm3_per_s, cycles, shooting_iterations, newton_iterations,
+// steps_per_cycle, converged, status, message, periodic_residual, wall_time_s.
+// Numbers round-trip exactly; non-finite values are written as null.
+std::string summary_json(const SimulationSummary& summary);
+
+// A few lines of text with units, for the terminal.
+std::string summary_text(const SimulationSummary& summary);
+
+// Header line (column names with units) of cycle.csv, and the whole file.
+std::vector<std::string> cycle_csv_columns();
+std::string cycle_csv(const std::vector<StepRecord>& steps);
+
+// Writes content to path through a temporary file in the same directory and a
+// rename. Throws std::runtime_error on failure (the temporary is removed).
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+// Writes summary.json and cycle.csv into dir (created if missing). Returns the
+// paths written.
+std::vector<std::filesystem::path> write_results(const std::filesystem::path& dir,
+                                                 const SimulationResult& result);
+
+struct PlotReport {
+  bool ok = false;                           // all PNGs were drawn
+  std::string message;                       // why not, when !ok
+  std::vector<std::filesystem::path> files;  // PNGs written
+};
+
+// Writes plots.gp (and cycle.csv if missing) into dir and runs gnuplot there:
+// film_corners.png, motion.png, min_film.png, power.png. A missing gnuplot or a
+// failed plot is reported in the result, never thrown. title labels the plots.
+PlotReport write_plots(const std::filesystem::path& dir, const SimulationResult& result,
+                       const PistonModelOptions& options, const std::string& title);
+
+}  // namespace pistonopt

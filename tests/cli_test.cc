@@ -1,0 +1,133 @@
+// Runs the pistonopt executable: exit codes and the "nothing written" promise.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSourceDir = PISTONOPT_SOURCE_DIR;
+
+std::string quote(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pistonopt_cli_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+
+  // Runs "pistonopt ARGS" with stdout/stderr captured; returns the exit code.
+  int run(const std::string& args) {
+    const std::string command = quote(PISTONOPT_BINARY) + " " + args + " > " +
+                                quote((dir_ / "stdout").string()) + " 2> " +
+                                quote((dir_ / "stderr").string());
+    const int status = std::system(command.c_str());
+    stdout_ = read(dir_ / "stdout");
+    stderr_ = read(dir_ / "stderr");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  fs::path write_config(const std::string& name, const std::string& replace_from,
+                        const std::string& replace_to) {
+    std::string text = read(kSourceDir / "configs/base.toml");
+    const auto at = text.find(replace_from);
+    EXPECT_NE(at, std::string::npos) << replace_from;
+    if (at != std::string::npos) text.replace(at, replace_from.size(), replace_to);
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  fs::path dir_;
+  std::string stdout_;
+  std::string stderr_;
+};
+
+TEST_F(CliTest, BadConfigExitsWithCode2AndWritesNothing) {
+  const fs::path config = write_config("bad.toml", "clearance_um = 3.0", "clearance_um = 0.0");
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(run("simulate " + quote(config.string()) + " --out " + quote(out.string()) + " --plot"),
+            2);
+  EXPECT_FALSE(fs::exists(out)) << "the --out directory was created for a bad config";
+  EXPECT_EQ(stderr_.rfind("error: ", 0), 0u) << stderr_;
+  EXPECT_NE(stderr_.find("piston.clearance_um = 0"), std::string::npos) << stderr_;
+  EXPECT_EQ(stdout_, "");
+}
+
+TEST_F(CliTest, BadOverrideExitsWithCode2AndWritesNothing) {
+  const fs::path out = dir_ / "out";
+  const std::string base = quote((kSourceDir / "configs/base.toml").string());
+  EXPECT_EQ(run("simulate " + base + " --set piston.clearence_um=3 --out " + quote(out.string())),
+            2);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NE(stderr_.find("piston.clearence_um"), std::string::npos) << stderr_;
+
+  EXPECT_EQ(run("simulate " + base + " --set numerics.step_deg=0.7 --out " + quote(out.string())),
+            2);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NE(stderr_.find("numerics.step_deg = 0.7"), std::string::npos) << stderr_;
+}
+
+TEST_F(CliTest, MissingConfigAndUsageErrorsExitWithCode2) {
+  EXPECT_EQ(run("simulate " + quote((dir_ / "none.toml").string())), 2);
+  EXPECT_NE(stderr_.find("none.toml"), std::string::npos) << stderr_;
+  EXPECT_EQ(run("simulate " + quote((kSourceDir / "configs/base.toml").string()) + " --plot"), 2);
+  EXPECT_NE(stderr_.find("--out"), std::string::npos) << stderr_;
+  EXPECT_EQ(run("simulate"), 2);
+  EXPECT_EQ(run(""), 2);
+}
+
+// A coarse, fast run end to end: whatever the model's status, the outputs are
+// complete, consistent with the exit code, and no temporary file is left behind.
+TEST_F(CliTest, CoarseRunWritesSummaryAndCycle) {
+  const fs::path out = dir_ / "out";
+  const int code = run("simulate " + quote((kSourceDir / "configs/base.toml").string()) +
+                       " --set numerics.axial_nodes=9 --set numerics.circumferential_nodes=5"
+                       " --set numerics.step_deg=2 --set numerics.max_cycles=8 --json --out " +
+                       quote(out.string()));
+  ASSERT_TRUE(code == 0 || code == 3) << "exit code " << code << "\n" << stderr_;
+  EXPECT_EQ(stdout_.rfind("{", 0), 0u) << stdout_;
+  EXPECT_NE(stdout_.find(code == 0 ? "\"converged\": true" : "\"converged\": false"),
+            std::string::npos)
+      << stdout_;
+  EXPECT_EQ(read(out / "summary.json"), stdout_);
+  const std::string csv = read(out / "cycle.csv");
+  EXPECT_EQ(csv.rfind("crank_deg,p_cyl_bar,U_m_s,", 0), 0u);
+  for (const auto& entry : fs::directory_iterator(out)) {
+    EXPECT_NE(entry.path().filename().string().front(), '.')
+        << "temporary file left behind: " << entry.path();
+  }
+}
+
+}  // namespace
