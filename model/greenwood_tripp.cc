@@ -234,7 +234,11 @@ AsperityContact::AsperityContact(const AsperityOptions& options) {
 }
 
 AsperityContact::Value AsperityContact::evaluate(double gap_m) const {
-  const GtValue f = greenwood_tripp_f52(gap_m / sigma_);
+  const double x = gap_m / sigma_;
+  // Beyond h = 8 sigma, F_5/2 < 3e-16 and p_c < 2e-8 Pa for any realistic K E':
+  // treated as no contact (saves the table lookup on every well-lubricated node).
+  if (x > kNoContactGap) return {};
+  const GtValue f = greenwood_tripp_f52(x);
   return {k_e_ * f.value, k_e_ * f.derivative / sigma_};
 }
 

@@ -32,6 +32,9 @@ struct AsperityOptions {
 
 class AsperityContact {
  public:
+  // Gap beyond which the contact pressure is taken as zero [sigma]: F_5/2(8) < 3e-16.
+  static constexpr double kNoContactGap = 8.0;
+
   explicit AsperityContact(const AsperityOptions& options);
 
   // Contact pressure p_c [Pa] at gap h [m] (any sign) and dp_c/dh [Pa/m].

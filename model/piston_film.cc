@@ -142,16 +142,18 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   }
 
   if (jacobian) {
-    const Eigen::MatrixXd dpq = reynolds_->gap_derivative(direction_);
-    const Eigen::MatrixXd dpv = reynolds_->squeeze_derivative(direction_);
-    Eigen::Matrix2d gq = Eigen::Matrix2d::Zero(), gv = Eigen::Matrix2d::Zero();
+    reynolds_->derivatives(direction_, direction_, dp_);
+    Eigen::Matrix<double, 2, 4> g = Eigen::Matrix<double, 2, 4>::Zero();
     for (int k = 0; k < n; ++k) {
       const double a = 2.0 * area[static_cast<size_t>(k)];
       if (a <= 0.0) continue;
-      const Eigen::Vector2d d = direction_.row(k).transpose();
-      gq += a * d * dpq.row(k);
-      gv += a * d * dpv.row(k);
+      const double d0 = a * direction_(k, 0), d1 = a * direction_(k, 1);
+      for (int col = 0; col < 4; ++col) {
+        g(0, col) += d0 * dp_(k, col);
+        g(1, col) += d1 * dp_(k, col);
+      }
     }
+    Eigen::Matrix2d gq = g.leftCols<2>(), gv = g.rightCols<2>();
     gq += dgc;
     gq.row(1) += dmf_dq.transpose();
     out.d_pose = gq;

@@ -70,6 +70,7 @@ class PistonFilm {
   std::unique_ptr<ReynoldsSolver> reynolds_;
   Eigen::MatrixXd direction_;  // nodes x 2: dh/d(x_cm, phi) = dhdot/d(x_cm', phi')
   Eigen::VectorXd h_, hdot_, pc_, dpc_;
+  Eigen::MatrixXd dp_;  // pressure derivatives, nodes x 4
   FilmLoad load_;
 };
 

@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <numbers>
 #include <sstream>
 
@@ -174,10 +172,6 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
     CycleResult c = evaluate(trial);
     const DynamicsState rt = c.ok ? scaled_residual(c, trial) : DynamicsState::Constant(NAN);
     const double merit_new = c.ok && rt.allFinite() ? rt.norm() : INFINITY;
-    if (std::getenv("PISTONOPT_DEBUG")) {
-      fprintf(stderr, "  %s tau %g step %g merit %g -> %g\n", newton_mode ? "newton" : "ptc", tau,
-              pose_step, merit, merit_new);
-    }
     const bool accept = newton_mode ? merit_new < merit : merit_new < 3.0 * merit;
     if (accept) {
       y = trial;

@@ -19,6 +19,7 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   }
   const int nu = unknowns();
   if (nu == 0) throw std::invalid_argument("ReynoldsSolver: the mesh has no unknowns");
+  renumber_fill_reducing();
   wedge_geometry_.assign(static_cast<size_t>(nu), 0.0);
   faces_of_unknown_.assign(static_cast<size_t>(nu), {});
 
@@ -103,6 +104,44 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   cavitated_.assign(static_cast<size_t>(n), 0);
   active_.assign(static_cast<size_t>(nu), 0);
   new_active_.assign(static_cast<size_t>(nu), 0);
+}
+
+void ReynoldsSolver::renumber_fill_reducing() {
+  // Number the unknowns in approximate-minimum-degree order once, so the
+  // factorisation runs in natural order (no permutation of the matrix and of
+  // every right-hand side at each solve).
+  const int nu = unknowns();
+  const int nx = mesh_.axial_count();
+  std::vector<Eigen::Triplet<double>> t;
+  auto link = [&](int a, int b) {
+    const int ua = unknown_of_[static_cast<size_t>(a)], ub = unknown_of_[static_cast<size_t>(b)];
+    if (ua >= 0 && ub >= 0) {
+      t.emplace_back(ua, ub, 1.0);
+      t.emplace_back(ub, ua, 1.0);
+    }
+  };
+  for (int p = 0; p < static_cast<int>(mesh_.patches().size()); ++p) {
+    const int nt = mesh_.patches()[static_cast<size_t>(p)].n_theta;
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < nt; ++j) {
+        if (i + 1 < nx) link(mesh_.node(p, i, j), mesh_.node(p, i + 1, j));
+        if (j + 1 < nt) link(mesh_.node(p, i, j), mesh_.node(p, i, j + 1));
+      }
+    }
+  }
+  for (int u = 0; u < nu; ++u) t.emplace_back(u, u, 1.0);
+  Eigen::SparseMatrix<double> pattern(nu, nu);
+  pattern.setFromTriplets(t.begin(), t.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
+  Eigen::AMDOrdering<int> amd;
+  amd(pattern.selfadjointView<Eigen::Lower>(), perm);
+  // perm maps new index -> old index (Eigen's convention: P^-1 applied to A).
+  std::vector<int> renumbered(static_cast<size_t>(nu));
+  for (int k = 0; k < nu; ++k)
+    renumbered[static_cast<size_t>(k)] = free_nodes_[static_cast<size_t>(perm.indices()[k])];
+  free_nodes_ = renumbered;
+  for (int k = 0; k < nu; ++k)
+    unknown_of_[static_cast<size_t>(free_nodes_[static_cast<size_t>(k)])] = k;
 }
 
 double ReynoldsSolver::effective_film(double h) const {
@@ -250,42 +289,65 @@ bool ReynoldsSolver::solve(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot
 }
 
 Eigen::MatrixXd ReynoldsSolver::gap_derivative(const Eigen::MatrixXd& dh) const {
+  Eigen::MatrixXd dp;
+  derivatives(dh, Eigen::MatrixXd(dh.rows(), 0), dp);
+  return dp;
+}
+
+Eigen::MatrixXd ReynoldsSolver::squeeze_derivative(const Eigen::MatrixXd& dhdot) const {
+  Eigen::MatrixXd dp;
+  derivatives(Eigen::MatrixXd(dhdot.rows(), 0), dhdot, dp);
+  return dp;
+}
+
+void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot,
+                                 Eigen::MatrixXd& dp) const {
   const int nu = unknowns();
+  const Eigen::Index ng = dh.cols(), ns = dhdot.cols(), nc = ng + ns;
   const double mu = options_.viscosity_Pa_s;
+  work_rhs_.resize(nu, nc);
+  work_rhs_.setZero();
   // The linear system's own solution (unclipped for half-Sommerfeld).
   auto system_p = [&](int node) {
     const int u = unknown_of_[static_cast<size_t>(node)];
     if (u < 0) return p_[node];
     return active_[static_cast<size_t>(u)] ? 0.0 : x_[u];
   };
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, dh.cols());
+  // Film directions: df - dA p, with dA from the face conductances and df from
+  // the wedge term, both through the face film.
   for (size_t k = 0; k < faces_.size(); ++k) {
     const Face& f = faces_[k];
     const auto ki = static_cast<Eigen::Index>(k);
     const double dpa = system_p(f.a) - system_p(f.b);
     const double dT = f.axial ? factors_.mean_gap(face_h_[ki]).derivative : 0.0;
-    for (Eigen::Index c = 0; c < dh.cols(); ++c) {
+    const double wa = f.ua >= 0 ? wedge_geometry_[static_cast<size_t>(f.ua)] : 0.0;
+    const double wb = f.ub >= 0 ? wedge_geometry_[static_cast<size_t>(f.ub)] : 0.0;
+    for (Eigen::Index c = 0; c < ng; ++c) {
       const double dhf = 0.5 * (h_eff_d_[f.a] * dh(f.a, c) + h_eff_d_[f.b] * dh(f.b, c));
       const double dk = face_dk_[ki] * dhf;
-      if (f.ua >= 0) rhs(f.ua, c) -= dk * dpa;
-      if (f.ub >= 0) rhs(f.ub, c) += dk * dpa;
-      if (f.axial) {
-        const double dw = 6.0 * mu * U_ * dT * dhf;
-        if (f.ua >= 0) rhs(f.ua, c) += wedge_geometry_[static_cast<size_t>(f.ua)] * dw;
-        if (f.ub >= 0) rhs(f.ub, c) -= wedge_geometry_[static_cast<size_t>(f.ub)] * dw;
-      }
+      const double dw = f.axial ? 6.0 * mu * U_ * dT * dhf : 0.0;
+      if (f.ua >= 0) work_rhs_(f.ua, c) += -dk * dpa + wa * dw;
+      if (f.ub >= 0) work_rhs_(f.ub, c) += dk * dpa - wb * dw;
     }
   }
-  for (int u = 0; u < nu; ++u) {
-    if (active_[static_cast<size_t>(u)]) rhs.row(u).setZero();
-  }
-  const Eigen::MatrixXd dx = ldlt_.solve(rhs);
-  Eigen::MatrixXd dp = Eigen::MatrixXd::Zero(mesh_.node_count(), dh.cols());
+  // Squeeze directions.
+  const auto& area = mesh_.land_area();
   for (int u = 0; u < nu; ++u) {
     const int node = free_nodes_[static_cast<size_t>(u)];
-    if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = dx.row(u);
+    const double g = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u];
+    for (Eigen::Index c = 0; c < ns; ++c) work_rhs_(u, ng + c) = g * dhdot(node, c);
   }
-  return dp;
+  for (int u = 0; u < nu; ++u) {
+    if (active_[static_cast<size_t>(u)]) work_rhs_.row(u).setZero();
+  }
+  work_x_.resize(nu, nc);
+  work_x_ = ldlt_.solve(work_rhs_);
+  dp.resize(mesh_.node_count(), nc);
+  dp.setZero();
+  for (int u = 0; u < nu; ++u) {
+    const int node = free_nodes_[static_cast<size_t>(u)];
+    if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = work_x_.row(u);
+  }
 }
 
 Eigen::VectorXd ReynoldsSolver::discrete_residual(const Eigen::VectorXd& p_nodes) const {
@@ -305,26 +367,6 @@ Eigen::VectorXd ReynoldsSolver::discrete_residual(const Eigen::VectorXd& p_nodes
   }
   for (int u = 0; u < unknowns(); ++u) w[free_nodes_[static_cast<size_t>(u)]] -= full_rhs_[u];
   return w;
-}
-
-Eigen::MatrixXd ReynoldsSolver::squeeze_derivative(const Eigen::MatrixXd& dhdot) const {
-  const int nu = unknowns();
-  const double mu = options_.viscosity_Pa_s;
-  const auto& area = mesh_.land_area();
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, dhdot.cols());
-  for (int u = 0; u < nu; ++u) {
-    if (active_[static_cast<size_t>(u)]) continue;
-    const int node = free_nodes_[static_cast<size_t>(u)];
-    rhs.row(u) =
-        -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u] * dhdot.row(node);
-  }
-  const Eigen::MatrixXd dx = ldlt_.solve(rhs);
-  Eigen::MatrixXd dp = Eigen::MatrixXd::Zero(mesh_.node_count(), dhdot.cols());
-  for (int u = 0; u < nu; ++u) {
-    const int node = free_nodes_[static_cast<size_t>(u)];
-    if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = dx.row(u);
-  }
-  return dp;
 }
 
 }  // namespace pistonopt

@@ -30,6 +30,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <vector>
@@ -67,6 +68,11 @@ class ReynoldsSolver {
   // cavitated nodes).
   Eigen::MatrixXd gap_derivative(const Eigen::MatrixXd& dh) const;
   Eigen::MatrixXd squeeze_derivative(const Eigen::MatrixXd& dhdot) const;
+  // Both at once with one multi-column back-substitution: columns of `dp` are
+  // dp/d(dh columns) followed by dp/d(dhdot columns). Reuses work arrays: no
+  // heap allocation once the sizes are stable.
+  void derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot,
+                   Eigen::MatrixXd& dp) const;
 
   // Smooth film floor used by the solver and the shear integration.
   double effective_film(double h) const;
@@ -89,6 +95,7 @@ class ReynoldsSolver {
     int aa = -1, bb = -1, ab = -1, ba = -1;  // offsets into the matrix values
   };
 
+  void renumber_fill_reducing();
   void assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U, double p_head);
   bool factorize_with_active_set();
   void expand_solution(double p_head);
@@ -105,12 +112,14 @@ class ReynoldsSolver {
 
   Eigen::SparseMatrix<double> matrix_;
   std::vector<double> full_values_;  // matrix values before cavitation elimination
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+      ldlt_;
 
   // Work arrays, sized once.
   Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, x_, p_, face_h_, face_k_, face_dk_, h_eff_,
       h_eff_d_;
   std::vector<char> cavitated_, active_, new_active_;
+  mutable Eigen::MatrixXd work_rhs_, work_x_;
   double U_ = 0.0;
   int last_iterations_ = 0;
 };

@@ -3,8 +3,6 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <numbers>
 #include <sstream>
 
@@ -127,6 +125,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   t.min_film_m = std::numeric_limits<double>::infinity();
   int contact_steps = 0;
 
+  Eigen::Vector2d qpp = seg(y, 0);  // q_{n-2} for the predictor
   for (int k = 1; k <= steps_; ++k) {
     const StepInput& in = inputs_[static_cast<size_t>(k - 1)];
     const bool euler = first_from_rest && k == 1;
@@ -152,7 +151,13 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
     const FilmLoad* load = nullptr;
     bool converged = false;
     for (int attempt = 0; attempt < 2 && !converged; ++attempt) {
-      q = (attempt == 0 && !euler) ? Eigen::Vector2d(2.0 * qn - qp) : qn;
+      if (attempt == 1 || euler) {
+        q = qn;
+      } else if (k >= 3) {
+        q = 3.0 * qn - 3.0 * qp + qpp;  // quadratic extrapolation
+      } else {
+        q = 2.0 * qn - qp;
+      }
       load = &eval(q, r, J, norm);
       converged = norm < newton_.residual_tolerance;
       int it = 0;
@@ -210,6 +215,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       s_vp = s_v;
       s_v = s_vnew;
     }
+    qpp = qp;
     y.segment<2>(0) = qn;
     y.segment<2>(2) = q;
     y.segment<2>(4) = vn;

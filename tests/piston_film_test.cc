@@ -1,0 +1,105 @@
+// The film-load Jacobians dG/d(pose) and dG/d(rates), which Newton and the
+// monodromy propagation rely on, against central finite differences of the
+// loads themselves (Ceres GradientChecker style), with and without asperity
+// contact and for both cavitation models.
+#include "model/piston_film.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace pistonopt {
+namespace {
+
+struct JacobianCase {
+  CavitationModel cavitation;
+  double x_cm_m;    // eccentricity
+  double tilt_rad;  // tilt
+  bool expect_contact;
+};
+
+class PistonFilmJacobian : public ::testing::TestWithParam<JacobianCase> {};
+
+TEST_P(PistonFilmJacobian, MatchesFiniteDifferences) {
+  const JacobianCase jc = GetParam();
+  PistonModelOptions o;
+  o.model.cavitation = jc.cavitation;
+  PistonFilm film(o, MeshOptions{17, 11, 0});
+  const Pose q{jc.x_cm_m, jc.tilt_rad};
+  const Pose v{2e-4, -0.03};
+  const double U = 2.5, p_head = 4e5;
+  const FilmLoad ref = film.evaluate(q, v, U, p_head, true);
+  ASSERT_TRUE(ref.ok);
+  const Eigen::Matrix2d dq = ref.d_pose, dv = ref.d_rate;
+  if (jc.expect_contact) {
+    EXPECT_GT(std::abs(ref.contact_force_N), 1.0);
+  } else {
+    EXPECT_LT(std::abs(ref.contact_force_N), 1e-3);
+  }
+  const double c = o.piston.clearance_m, L = o.piston.length_m;
+  // Steps: 1e-5 of the clearance in pose, 1e-5 of the rates' scale; central
+  // differences then carry ~1e-10 truncation, while the half-Sommerfeld clipping
+  // and the active set are piecewise smooth: a node switching inside the step
+  // shows up as a ~1e-4 relative deviation at most. Tolerance: 2e-4 of the
+  // column's norm.
+  const double hq[2] = {1e-5 * c, 1e-5 * c / L};
+  const double hv[2] = {1e-5 * 0.01, 1e-5 * 0.01 / L};
+  for (int j = 0; j < 2; ++j) {
+    Pose qp = q, qm = q, vp = v, vm = v;
+    (j == 0 ? qp.x_cm_m : qp.tilt_rad) += hq[j];
+    (j == 0 ? qm.x_cm_m : qm.tilt_rad) -= hq[j];
+    (j == 0 ? vp.x_cm_m : vp.tilt_rad) += hv[j];
+    (j == 0 ? vm.x_cm_m : vm.tilt_rad) -= hv[j];
+    const Eigen::Vector2d Gqp = film.evaluate(qp, v, U, p_head, false).load;
+    const Eigen::Vector2d Gqm = film.evaluate(qm, v, U, p_head, false).load;
+    const Eigen::Vector2d Gvp = film.evaluate(q, vp, U, p_head, false).load;
+    const Eigen::Vector2d Gvm = film.evaluate(q, vm, U, p_head, false).load;
+    const Eigen::Vector2d fdq = (Gqp - Gqm) / (2 * hq[j]);
+    const Eigen::Vector2d fdv = (Gvp - Gvm) / (2 * hv[j]);
+    EXPECT_LT((fdq - dq.col(j)).norm(), 2e-4 * dq.col(j).norm()) << "pose column " << j;
+    EXPECT_LT((fdv - dv.col(j)).norm(), 2e-4 * dv.col(j).norm()) << "rate column " << j;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PistonFilmJacobian,
+    ::testing::Values(JacobianCase{CavitationModel::half_sommerfeld, 0.8e-6, 5e-5, false},
+                      JacobianCase{CavitationModel::reynolds, 0.8e-6, 5e-5, false},
+                      JacobianCase{CavitationModel::half_sommerfeld, 1.9e-6, 1.2e-4, true},
+                      JacobianCase{CavitationModel::reynolds, 1.9e-6, 1.2e-4, true}));
+
+// A centred piston carries no lateral load and its hydrodynamic loss is the
+// Couette value mu U^2 A / c over the lubricated land plus the groove's.
+TEST(PistonFilm, CentredPistonIsSymmetricAndCouette) {
+  PistonModelOptions o;
+  PistonFilm film(o, MeshOptions{17, 11, 0});
+  const double U = 3.0;
+  const FilmLoad f = film.evaluate(Pose{}, Pose{}, U, 5e5, false);
+  EXPECT_LT(std::abs(f.film_force_N), 1e-9 * 5e5 * 1e-4);
+  const double pi = 3.14159265358979323846;
+  const double R = 0.5 * o.piston.diameter_m, c = o.piston.clearance_m;
+  const double arc = 2.0 * 2.0 * o.model.patch_half_angle_rad * R;  // both patches
+  const double land = (o.piston.length_m - o.groove.width_m) * arc;
+  const double groove = o.groove.width_m * arc;
+  const double mu = o.lubricant.viscosity_Pa_s;
+  const double h_eff = 0.5 * (c + std::sqrt(c * c + std::pow(0.01 * c, 2)));
+  const double expected = mu * U * U * (land / h_eff + groove / (h_eff + o.groove.depth_m));
+  EXPECT_NEAR(f.power_hyd_W / expected, 1.0, 1e-12);
+  EXPECT_NEAR(f.friction_hyd_N, -f.power_hyd_W / U, 1e-12);
+  (void)pi;
+}
+
+// Moment of a pure tilt: film pressure resists tilting (restoring moment).
+TEST(PistonFilm, SqueezeResistsLateralMotion) {
+  PistonModelOptions o;
+  PistonFilm film(o, MeshOptions{17, 11, 0});
+  const FilmLoad f = film.evaluate(Pose{}, Pose{1e-4, 0.0}, 0.0, 0.0, true);
+  EXPECT_LT(f.film_force_N, 0.0) << "moving towards +x squeezes the thrust-side film";
+  const FilmLoad g = film.evaluate(Pose{}, Pose{0.0, 0.05}, 0.0, 0.0, true);
+  EXPECT_LT(g.film_moment_N_m, 0.0) << "tilting the head towards +x is resisted";
+  EXPECT_LT(f.d_rate(0, 0), 0.0);
+  EXPECT_LT(g.d_rate(1, 1), 0.0);
+}
+
+}  // namespace
+}  // namespace pistonopt
