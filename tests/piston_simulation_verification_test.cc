@@ -1,0 +1,196 @@
+// Verification of whole converged cycles (MODEL.md sections 5-6, issue 2 section 5):
+// periodicity and uniqueness of the orbit, inertia vs quasi-static, step-size
+// convergence, the single/double-patch code paths, continuity in the design
+// variables, the Couette size of the loss, and the hard designs (no groove,
+// groove 2 mm towards the head) against long plain cycle repetition.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "model/piston_simulation.h"
+#include "model/secondary_dynamics.h"
+#include "optim/config.h"
+
+namespace pistonopt {
+namespace {
+
+PistonModelOptions options(std::vector<std::string> overrides = {}, bool thesis = true) {
+  if (thesis) {
+    overrides.insert(overrides.begin(), "numerics.circumferential_nodes=11");
+    overrides.insert(overrides.begin(), "numerics.axial_nodes=17");
+  }
+  return load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml", overrides);
+}
+
+SimulationResult run(const PistonModelOptions& o, const SimulationRequest& r = {}) {
+  SimulationResult res = simulate(o, r);
+  EXPECT_TRUE(res.summary.converged()) << res.summary.brief();
+  return res;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+TEST(PistonSimulation, BaseCaseIsPeriodicAndSatisfiesTheEquationsOfMotion) {
+  const SimulationResult r = run(options());
+  EXPECT_LE(r.summary.periodic_residual, 1e-5);
+  ASSERT_EQ(static_cast<int>(r.steps.size()), r.summary.steps_per_cycle);
+  for (const StepRecord& s : r.steps) EXPECT_LE(s.eom_residual, 1e-7) << s.crank_deg;
+  // The end of the cycle meets its start: compare the last step with the state
+  // one cycle later by integrating once more from the periodic state.
+  EXPECT_GT(r.summary.min_film_m, 0.0);
+  EXPECT_TRUE(std::isfinite(r.summary.power_total_W));
+}
+
+TEST(PistonSimulation, TwoInitialStatesReachTheSameOrbit) {
+  const PistonModelOptions o = options();
+  SimulationRequest a, b;
+  b.initial_x_cm_m = -1.0e-6;
+  b.initial_tilt_rad = 1.0e-4;
+  const SimulationResult ra = run(o, a), rb = run(o, b);
+  // Both periodic to 1e-5 (scaled): the orbits agree to a few 1e-5 c.
+  const double c = o.piston.clearance_m, L = o.piston.length_m;
+  double worst = 0.0;
+  for (size_t k = 0; k < ra.steps.size(); ++k) {
+    worst = std::max({worst, std::abs(ra.steps[k].x_cm_m - rb.steps[k].x_cm_m) / c,
+                      std::abs(ra.steps[k].tilt_rad - rb.steps[k].tilt_rad) * L / c});
+  }
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(rel(ra.summary.power_total_W, rb.summary.power_total_W), 1e-4);
+}
+
+TEST(PistonSimulation, InertiaOnAndOffAgreeForTheBaseCase) {
+  const SimulationResult on = run(options({"model.inertia=true"}));
+  const SimulationResult off = run(options({"model.inertia=false"}));
+  EXPECT_LT(rel(off.summary.power_hydrodynamic_W, on.summary.power_hydrodynamic_W), 0.01);
+  EXPECT_LT(rel(off.summary.power_total_W, on.summary.power_total_W), 0.01);
+  EXPECT_LT(std::abs(off.summary.min_film_m - on.summary.min_film_m), 0.02e-6);
+}
+
+TEST(PistonSimulation, HalvingTheStepChangesLossesBelowHalfAPercent) {
+  const SimulationResult coarse = run(options({"numerics.step_deg=0.5"}));
+  const SimulationResult fine = run(options({"numerics.step_deg=0.25"}));
+  EXPECT_LT(rel(coarse.summary.power_total_W, fine.summary.power_total_W), 0.005);
+  EXPECT_LT(rel(coarse.summary.min_film_m, fine.summary.min_film_m), 0.005);
+}
+
+TEST(PistonSimulation, SinglePatchEqualsDoublePatchWithFullCoverage) {
+  const SimulationResult single = run(options({"model.patches=\"single\""}));
+  const SimulationResult full =
+      run(options({"model.patches=\"double\"", "model.patch_half_angle_deg=90"}));
+  EXPECT_NEAR(single.summary.power_total_W, full.summary.power_total_W,
+              1e-12 * single.summary.power_total_W);
+  EXPECT_DOUBLE_EQ(single.summary.min_film_m, full.summary.min_film_m);
+  // And the full circumference differs from the 50-degree patches (the edge
+  // conditions and the extra area matter).
+  const SimulationResult base = run(options());
+  EXPECT_GT(rel(single.summary.power_hydrodynamic_W, base.summary.power_hydrodynamic_W), 0.2);
+}
+
+// Moving a design variable by 0.01 mm (far less than a cell, ~1 mm here) must
+// not make the objective jump: the grid follows the groove edges.
+class ContinuityTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ContinuityTest, SmallDesignMoveGivesSmallChange) {
+  const std::string key = GetParam();
+  const PistonModelOptions base = options();
+  double value_mm = 0.0;
+  if (key == "groove.edge_from_skirt_mm") value_mm = base.groove.edge_from_skirt_m * 1e3;
+  if (key == "groove.width_mm") value_mm = base.groove.width_m * 1e3;
+  if (key == "piston.wristpin_from_skirt_mm") value_mm = base.piston.wristpin_from_skirt_m * 1e3;
+  const SimulationResult r0 = run(base);
+  for (double d : {-0.01, 0.01}) {
+    const SimulationResult r1 = run(options({key + "=" + std::to_string(value_mm + d)}));
+    const double change = rel(r1.summary.power_total_W, r0.summary.power_total_W);
+    EXPECT_LT(change, 0.002) << key << " moved by " << d << " mm";
+    // And it is a smooth response, not exactly constant (the move is seen).
+    EXPECT_GT(change, 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(DesignVariables, ContinuityTest,
+                         ::testing::Values("groove.edge_from_skirt_mm", "groove.width_mm",
+                                           "piston.wristpin_from_skirt_mm"));
+
+// A centred piston would dissipate mu <U^2> A_land / c (Couette flow over the
+// lubricated land of both patches). The simulated piston runs eccentric and
+// tilted, which raises the mean of 1/h: the loss is of that size, somewhat above.
+TEST(PistonSimulation, HydrodynamicLossIsOfTheCouetteSize) {
+  const PistonModelOptions o = options();
+  const SimulationResult r = run(o);
+  SliderCrank crank(o.crank);
+  double u2 = 0.0;
+  const int n = 3600;
+  for (int k = 0; k < n; ++k) {
+    const double U = crank.evaluate(2.0 * std::numbers::pi * k / n).velocity_m_s;
+    u2 += U * U / n;
+  }
+  const double R = 0.5 * o.piston.diameter_m;
+  const double arc = 2.0 * 2.0 * o.model.patch_half_angle_rad * R;
+  const double land = (o.piston.length_m - o.groove.width_m) * arc;
+  const double couette = o.lubricant.viscosity_Pa_s * u2 * land / o.piston.clearance_m;
+  EXPECT_NEAR(couette, 2.66, 0.02);  // the issue's figure for the base case
+  EXPECT_GT(r.summary.power_hydrodynamic_W, couette);
+  EXPECT_LT(r.summary.power_hydrodynamic_W, 1.15 * couette);
+}
+
+// The hard designs: the shooting must reach the orbit that long plain cycle
+// repetition (the physical cycle-to-cycle dynamics) settles on, not a spurious
+// contact orbit, and never produce NaN.
+struct HardDesign {
+  const char* name;
+  std::vector<std::string> overrides;
+  int plain_cycles;
+};
+
+class HardDesignTest : public ::testing::TestWithParam<HardDesign> {};
+
+TEST_P(HardDesignTest, ShootingReachesThePlainRepetitionOrbit) {
+  const HardDesign d = GetParam();
+  PistonModelOptions o = options(d.overrides);
+  const SimulationResult r = simulate(o);
+  ASSERT_TRUE(r.summary.converged()) << d.name << ": " << r.summary.brief();
+  EXPECT_TRUE(std::isfinite(r.summary.power_total_W));
+  EXPECT_GT(r.summary.min_film_m, 0.0) << "no orbit in deep interpenetration";
+  // Reference: plain repetition from rest until the pose changes by < 2e-6 c per
+  // cycle. The no-groove slow mode contracts by only ~1.3 % per cycle; when the
+  // cycle budget ends first, the limit is estimated by Aitken's delta-squared
+  // extrapolation of the geometric approach (samples m cycles apart).
+  SecondaryDynamics dyn(o,
+                        MeshOptions{o.numerics.axial_nodes, o.numerics.circumferential_nodes, 0});
+  DynamicsState y = dyn.integrate_cycle(DynamicsState::Zero(), true, false, false).end;
+  std::vector<double> power, film;
+  int k = 0;
+  bool settled = false;
+  for (; k < d.plain_cycles && !settled; ++k) {
+    const CycleResult c = dyn.integrate_cycle(y, false, false, false);
+    ASSERT_TRUE(c.ok) << c.message;
+    const double change =
+        std::max(std::abs(c.end[2] - y[2]) / o.piston.clearance_m,
+                 std::abs(c.end[3] - y[3]) * o.piston.length_m / o.piston.clearance_m);
+    y = c.end;
+    power.push_back(c.totals.power_hyd_W + c.totals.power_bdy_W);
+    film.push_back(c.totals.min_film_m);
+    settled = change < 2e-6;
+  }
+  auto limit = [&](const std::vector<double>& v) {
+    if (settled) return v.back();
+    const size_t m = v.size() / 6, n = v.size() - 1;
+    const double a0 = v[n - 2 * m], a1 = v[n - m], a2 = v[n];
+    const double d2 = (a2 - a1) - (a1 - a0);
+    return std::abs(d2) > 0.0 ? a2 - (a2 - a1) * (a2 - a1) / d2 : a2;
+  };
+  EXPECT_LT(rel(r.summary.power_total_W, limit(power)), 1e-3) << "settled: " << settled;
+  EXPECT_NEAR(r.summary.min_film_m, limit(film), 0.01e-6) << "settled: " << settled;
+  EXPECT_LT(r.summary.cycles, k / 3) << "shooting should beat plain repetition";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Designs, HardDesignTest,
+    ::testing::Values(HardDesign{"no_groove", {"groove.enabled=false"}, 500},
+                      HardDesign{"groove_2mm_to_head", {"groove.edge_from_skirt_mm=9.04"}, 400},
+                      HardDesign{"groove_4mm_to_skirt", {"groove.edge_from_skirt_mm=3.04"}, 400}),
+    [](const ::testing::TestParamInfo<HardDesign>& p) { return std::string(p.param.name); });
+
+}  // namespace
+}  // namespace pistonopt

@@ -1,0 +1,98 @@
+// The crank-step integrator: the monodromy matrix propagated from the step
+// Jacobians against finite differences of the cycle map, and the equations of
+// motion satisfied at every accepted step.
+#include "model/secondary_dynamics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "optim/config.h"
+
+namespace pistonopt {
+namespace {
+
+PistonModelOptions thesis_options(std::vector<std::string> overrides = {}) {
+  overrides.push_back("numerics.axial_nodes=17");
+  overrides.push_back("numerics.circumferential_nodes=11");
+  return load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml", overrides);
+}
+
+DynamicsState scale_of(const PistonModelOptions& o) {
+  const double c = o.piston.clearance_m, L = o.piston.length_m, w = o.crank.speed_rad_s;
+  DynamicsState s;
+  s << c, c / L, c, c / L, c * w, c * w / L, c * w, c * w / L;
+  return s;
+}
+
+class MonodromyTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(MonodromyTest, MatchesFiniteDifferencesOfTheCycleMap) {
+  const bool inertia = GetParam();
+  PistonModelOptions o =
+      thesis_options({std::string("model.inertia=") + (inertia ? "true" : "false")});
+  SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
+  DynamicsState y = dyn.integrate_cycle(DynamicsState::Zero(), true, false, false).end;
+  y = dyn.integrate_cycle(y, false, false, false).end;
+  const CycleResult base = dyn.integrate_cycle(y, false, false, true);
+  ASSERT_TRUE(base.ok) << base.message;
+  const DynamicsState s = scale_of(o);
+  const Monodromy S = s.asDiagonal(), Si = s.cwiseInverse().asDiagonal();
+  const Monodromy analytic = Si * base.monodromy * S;
+  Monodromy fd;
+  for (int j = 0; j < 8; ++j) {
+    // Central differences with 1e-5 of each state's scale: truncation ~1e-10,
+    // Newton tolerance noise ~1e-9 / 1e-5 = 1e-4 of a unit column at most.
+    const double h = 1e-5 * s[j];
+    DynamicsState yp = y, ym = y;
+    yp[j] += h;
+    ym[j] -= h;
+    const CycleResult a = dyn.integrate_cycle(yp, false, false, false);
+    const CycleResult b = dyn.integrate_cycle(ym, false, false, false);
+    ASSERT_TRUE(a.ok && b.ok);
+    fd.col(j) = Si * (a.end - b.end) / (2 * h) * s[j];
+  }
+  // Pose columns carry the dynamics (entries of order 1); the velocity inputs
+  // act only through the inertia terms (entries ~1e-5).
+  EXPECT_LT((analytic - fd).cwiseAbs().maxCoeff(), 1e-4 * fd.cwiseAbs().maxCoeff());
+  EXPECT_GT(fd.cwiseAbs().maxCoeff(), 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Inertia, MonodromyTest, ::testing::Bool());
+
+TEST(SecondaryDynamics, EquationsOfMotionHoldAtEveryStep) {
+  PistonModelOptions o = thesis_options();
+  SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
+  DynamicsState y = dyn.integrate_cycle(DynamicsState::Zero(), true, false, false).end;
+  const CycleResult c = dyn.integrate_cycle(y, false, true, false);
+  ASSERT_TRUE(c.ok);
+  ASSERT_EQ(static_cast<int>(c.steps.size()), dyn.steps_per_cycle());
+  // Re-evaluate the residual independently at each recorded pose with the
+  // recorded history (BDF2): scaled by the side force as in the integrator.
+  DynamicsState hist = y;
+  double worst = 0.0, floor = 0.0;
+  for (const StepRecord& s : c.steps) floor = std::max(floor, 0.01 * std::abs(s.pin_force_N));
+  for (int k = 1; k <= dyn.steps_per_cycle(); ++k) {
+    const StepRecord& s = c.steps[static_cast<size_t>(k - 1)];
+    const Eigen::Vector2d q(s.x_cm_m, s.tilt_rad);
+    const Eigen::Vector2d r = dyn.residual(k, q, hist, false, nullptr);
+    const double scale = std::max({std::abs(s.pin_force_N), std::abs(s.film_force_N), floor});
+    worst = std::max({worst, std::abs(r[0]) / scale, std::abs(r[1]) / (scale * o.piston.length_m)});
+    EXPECT_LE(s.eom_residual, 1e-7) << "step " << k;
+    hist.segment<2>(0) = hist.segment<2>(2);
+    hist.segment<2>(2) = q;
+    hist.segment<2>(4) = hist.segment<2>(6);
+    hist.segment<2>(6) = Eigen::Vector2d(s.x_cm_rate_m_s, s.tilt_rate_rad_s);
+  }
+  EXPECT_LT(worst, 1e-7);
+  // Force balance: the film carries the side force (inertia is small here).
+  double max_pin = 0.0, max_gap = 0.0;
+  for (const StepRecord& s : c.steps) {
+    max_pin = std::max(max_pin, std::abs(s.pin_force_N));
+    max_gap = std::max(max_gap, std::abs(s.pin_force_N + s.film_force_N + s.contact_force_N));
+  }
+  EXPECT_LT(max_gap, 0.05 * max_pin);
+}
+
+}  // namespace
+}  // namespace pistonopt
