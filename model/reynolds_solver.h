@@ -112,7 +112,10 @@ class ReynoldsSolver {
 
   Eigen::SparseMatrix<double> matrix_;
   std::vector<double> full_values_;  // matrix values before cavitation elimination
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+  // Upper + natural ordering: Eigen factorises the stored matrix in place (no
+  // permuted copy per factorisation); the fill-reducing order is in the unknown
+  // numbering (renumber_fill_reducing).
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
       ldlt_;
 
   // Work arrays, sized once.

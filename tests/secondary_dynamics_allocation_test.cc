@@ -1,0 +1,42 @@
+// No heap allocation inside the per-step loop: once the integrator is set up, a
+// whole cycle (with the monodromy propagation, without recording) allocates
+// nothing. Counts calls of the global operator new in this executable only.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <new>
+
+#include "model/secondary_dynamics.h"
+
+namespace {
+long g_allocations = 0;
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pistonopt {
+namespace {
+
+TEST(SecondaryDynamicsAllocation, CycleLoopDoesNotAllocate) {
+  for (CavitationModel cav : {CavitationModel::half_sommerfeld, CavitationModel::reynolds}) {
+    PistonModelOptions o;
+    o.model.cavitation = cav;
+    SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
+    const CycleResult warm = dyn.integrate_cycle(DynamicsState::Zero(), true, false, true);
+    ASSERT_TRUE(warm.ok);
+    const long before = g_allocations;
+    const CycleResult c = dyn.integrate_cycle(warm.end, false, false, true);
+    const long during = g_allocations - before;
+    ASSERT_TRUE(c.ok);
+    EXPECT_EQ(during, 0) << "allocations in one cycle of " << dyn.steps_per_cycle() << " steps";
+  }
+}
+
+}  // namespace
+}  // namespace pistonopt
