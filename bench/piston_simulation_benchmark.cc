@@ -15,6 +15,7 @@
 //       --benchmark_report_aggregates_only=true   (one command line)
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <numbers>

@@ -16,6 +16,8 @@ set -u -o pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-build}
+# A relative BUILD_DIR is taken from the current directory, else from the repository root.
+[[ "$build" != /* && ! -d "$build" && -d "$here/$build" ]] && build="$here/$build"
 bin="$build/pistonopt"
 config="$here/configs/base.toml"
 finest_timeout=${STUDY_FINEST_TIMEOUT:-120}

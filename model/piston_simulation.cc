@@ -64,7 +64,8 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
     for (double a : request.snapshot_crank_deg) {
       double w = std::fmod(a, 360.0);
       if (w <= 0.0) w += 360.0;
-      snaps.push_back(static_cast<int>(std::lround(w / 360.0 * N)));
+      const int step = static_cast<int>(std::lround(w / 360.0 * N));
+      snaps.push_back(step == 0 ? N : step);
     }
     dyn.set_snapshot_steps(snaps);
   }

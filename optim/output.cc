@@ -446,4 +446,29 @@ PlotReport write_plots(const fs::path& dir, const SimulationResult& result,
   return report;
 }
 
+std::string pressure_field_csv(const PressureSnapshot& snapshot) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "# film pressure [bar, gauge] at crank angle " << snapshot.crank_deg
+    << " deg; rows: theta [deg] on the half domain, columns: xi from the skirt [mm]\n";
+  s << "theta_deg";
+  for (double xi : snapshot.xi_m) s << ",xi_" << xi * 1e3 << "_mm";
+  s << "\n";
+  for (size_t j = 0; j < snapshot.theta_deg.size(); ++j) {
+    s << snapshot.theta_deg[j];
+    for (double p : snapshot.pressure_Pa[j]) s << "," << p * 1e-5;
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::filesystem::path write_pressure_field(const std::filesystem::path& dir,
+                                           const PressureSnapshot& snapshot) {
+  std::ostringstream name;
+  name << "pressure_" << snapshot.crank_deg << "deg.csv";
+  const std::filesystem::path path = dir / name.str();
+  write_file_atomic(path, pressure_field_csv(snapshot));
+  return path;
+}
+
 }  // namespace pistonopt

@@ -37,6 +37,13 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 
 // Writes summary.json and cycle.csv into dir (created if missing). Returns the
 // paths written.
+// The film pressure field of one snapshot as CSV: one row per circumferential
+// node (theta_deg first), one column per axial node (header: xi in mm), gauge
+// pressure in bar; written atomically as DIR/pressure_<deg>deg.csv.
+std::string pressure_field_csv(const PressureSnapshot& snapshot);
+std::filesystem::path write_pressure_field(const std::filesystem::path& dir,
+                                           const PressureSnapshot& snapshot);
+
 std::vector<std::filesystem::path> write_results(const std::filesystem::path& dir,
                                                  const SimulationResult& result);
 

@@ -33,11 +33,16 @@ struct SimulateArgs {
   std::string out;
   bool plot = false;
   bool json = false;
+  std::vector<double> pressure_at_deg;
 };
 
 int run_simulate(const SimulateArgs& args) {
   if (args.plot && args.out.empty()) {
     std::cerr << "error: --plot needs --out DIR (the PNGs are written there)\n";
+    return kExitBadInput;
+  }
+  if (!args.pressure_at_deg.empty() && args.out.empty()) {
+    std::cerr << "error: --pressure-at needs --out DIR (the fields are written there)\n";
     return kExitBadInput;
   }
   if (!args.out.empty()) {
@@ -57,6 +62,7 @@ int run_simulate(const SimulateArgs& args) {
   }
 
   pistonopt::SimulationRequest request;
+  request.snapshot_crank_deg = args.pressure_at_deg;
   if (!args.json) {
     request.progress = [](const pistonopt::SimulationProgress& p) {
       std::fprintf(stderr, "cycle %3d  %-8s  periodic residual %.3e\n", p.cycle, p.phase.c_str(),
@@ -75,6 +81,10 @@ int run_simulate(const SimulateArgs& args) {
   if (!args.out.empty()) {
     const fs::path dir(args.out);
     for (const auto& file : pistonopt::write_results(dir, result)) {
+      if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+    }
+    for (const auto& snap : result.snapshots) {
+      const fs::path file = pistonopt::write_pressure_field(dir, snap);
       if (!args.json) std::cerr << "wrote " << file.string() << "\n";
     }
     if (args.plot) {
@@ -115,6 +125,13 @@ int main(int argc, char** argv) {
                        "write summary.json and cycle.csv (and the plots) into DIR");
   simulate->add_flag("--plot", args.plot, "draw PNG plots with gnuplot into the --out DIR");
   simulate->add_flag("--json", args.json, "print the summary as one JSON object on stdout");
+  simulate
+      ->add_option("--pressure-at", args.pressure_at_deg,
+                   "write the film pressure field at this crank angle [deg] into the --out DIR "
+                   "as pressure_<deg>deg.csv (repeatable; the nearest crank step is used)")
+      ->check(CLI::Range(-3600.0, 3600.0))
+      ->allow_extra_args(false)
+      ->type_name("DEG");
 
   try {
     app.parse(argc, argv);

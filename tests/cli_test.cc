@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -128,6 +129,46 @@ TEST_F(CliTest, CoarseRunWritesSummaryAndCycle) {
     EXPECT_NE(entry.path().filename().string().front(), '.')
         << "temporary file left behind: " << entry.path();
   }
+}
+
+TEST_F(CliTest, UnconvergedRunExitsWithCode3AndStillWritesItsSummary) {
+  // One cycle is not enough for the periodic state (the start-up cycle alone).
+  const fs::path out = dir_ / "out";
+  const int code = run("simulate " + quote((kSourceDir / "configs/base.toml").string()) +
+                       " --set numerics.axial_nodes=9 --set numerics.circumferential_nodes=5"
+                       " --set numerics.max_cycles=2 --json --out " +
+                       quote(out.string()));
+  EXPECT_EQ(code, 3) << stderr_;
+  EXPECT_NE(stdout_.find("\"converged\": false"), std::string::npos) << stdout_;
+  EXPECT_NE(stdout_.find("periodic state not reached"), std::string::npos) << stdout_;
+  EXPECT_EQ(read(out / "summary.json"), stdout_);
+  EXPECT_TRUE(fs::exists(out / "cycle.csv"));
+}
+
+TEST_F(CliTest, PressureFieldsAreWrittenOnRequest) {
+  const fs::path out = dir_ / "out";
+  const int code = run("simulate " + quote((kSourceDir / "configs/base.toml").string()) +
+                       " --set numerics.axial_nodes=9 --set numerics.circumferential_nodes=5"
+                       " --pressure-at 90 --pressure-at 270 --out " +
+                       quote(out.string()));
+  ASSERT_EQ(code, 0) << stderr_;
+  const std::string field = read(out / "pressure_270deg.csv");
+  // Header line, column header, then one row per circumferential node of both
+  // patches on the half domain (2 x 5), each with 9 axial values.
+  std::istringstream lines(field);
+  std::string line;
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("theta_deg", 0) == 0) continue;
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 9) << line;
+  }
+  EXPECT_EQ(rows, 10);
+  EXPECT_TRUE(fs::exists(out / "pressure_90deg.csv"));
+  EXPECT_EQ(
+      run("simulate " + quote((kSourceDir / "configs/base.toml").string()) + " --pressure-at 90"),
+      2)
+      << "--pressure-at needs --out";
 }
 
 }  // namespace
