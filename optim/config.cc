@@ -84,6 +84,9 @@ const std::vector<ConfigKeyInfo> kKeys = {
      "pressure on the double-patch edges: \"linear\" | \"ambient\""},
     {"model.inertia", ConfigValueType::boolean, "",
      "piston inertia in the equations of motion (false: quasi-static)"},
+    {"numerics.grid", ConfigValueType::string, "",
+     "grid preset: \"custom\" (default: axial_nodes x circumferential_nodes) | \"thesis\" "
+     "(17 x 11, the published mesh; do not combine with the node keys)"},
     {"numerics.axial_nodes", ConfigValueType::integer, "",
      "nodes along the whole piston length, groove edges included, in [3, 2001]"},
     {"numerics.circumferential_nodes", ConfigValueType::integer, "",
@@ -646,7 +649,28 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
   if (const auto v = r.boolean("model.inertia")) o.model.inertia = *v;
 
   // Numerics.
-  if (const auto v = r.integer("numerics.axial_nodes")) {
+  enum class GridPreset { custom, thesis };
+  const auto preset = r.choice<GridPreset>(
+      "numerics.grid", {{"custom", GridPreset::custom}, {"thesis", GridPreset::thesis}});
+  // The thesis preset fixes 17 x 11 nodes. Like any value, a --set wins over the
+  // file: --set numerics.grid=thesis replaces node counts from the file, node
+  // counts given by --set replace a preset from the file; both in the same layer
+  // contradict each other and are an error.
+  bool use_preset = preset && *preset == GridPreset::thesis;
+  for (const char* key : {"numerics.axial_nodes", "numerics.circumferential_nodes"}) {
+    if (!use_preset || !r.integer(key)) continue;
+    if (r.from_override(key) == r.from_override("numerics.grid")) {
+      r.fail("numerics.grid", std::string("fixes the grid at 17 x 11 nodes and contradicts ") + key +
+                                  " given alongside it; use numerics.grid = \"custom\"");
+    }
+    if (r.from_override(key)) use_preset = false;
+  }
+  const bool nodes_from_keys = !use_preset;
+  if (use_preset) {
+    o.numerics.axial_nodes = 17;
+    o.numerics.circumferential_nodes = 11;
+  }
+  if (const auto v = nodes_from_keys ? r.integer("numerics.axial_nodes") : std::nullopt) {
     if (o.groove.enabled && *v == 3) {
       r.fail("numerics.axial_nodes",
              "is out of range: must be in [4, 2001] with a groove (both piston ends and both "
@@ -659,7 +683,8 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
     const std::int64_t upper = o.groove.enabled ? o.numerics.axial_nodes - 3 : 2001;
     o.numerics.skirt_land_intervals = checked_int(r, "numerics.skirt_land_intervals", *v, 0, upper);
   }
-  if (const auto v = r.integer("numerics.circumferential_nodes")) {
+  if (const auto v =
+          nodes_from_keys ? r.integer("numerics.circumferential_nodes") : std::nullopt) {
     o.numerics.circumferential_nodes =
         checked_int(r, "numerics.circumferential_nodes", *v, 3, 2001);
   }

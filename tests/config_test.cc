@@ -530,3 +530,29 @@ TEST(PistonModelOptionsTest, ValidateNamesTheField) {
 
 }  // namespace
 }  // namespace pistonopt
+
+namespace pistonopt {
+namespace {
+
+TEST(GridPresetTest, ThesisPresetFromSetReplacesTheFileGrid) {
+  const std::string base = std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml";
+  const PistonModelOptions o = load_config(base, {"numerics.grid=thesis"});
+  EXPECT_EQ(o.numerics.axial_nodes, 17);
+  EXPECT_EQ(o.numerics.circumferential_nodes, 11);
+  // Node counts given by --set alongside the preset contradict it.
+  try {
+    (void)load_config(base, {"numerics.grid=thesis", "numerics.axial_nodes=9"});
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "numerics.grid");
+    EXPECT_NE(std::string(e.what()).find("numerics.axial_nodes"), std::string::npos) << e.what();
+  }
+  // A preset in the file, node counts by --set: the --set wins.
+  const std::string text = "[numerics]\ngrid = \"thesis\"\n";
+  EXPECT_THROW((void)load_config_string(text + "axial_nodes = 9\n"), ConfigError);
+  const PistonModelOptions custom = load_config(base, {"numerics.grid=custom"});
+  EXPECT_EQ(custom.numerics.axial_nodes, load_config(base).numerics.axial_nodes);
+}
+
+}  // namespace
+}  // namespace pistonopt
