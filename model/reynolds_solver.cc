@@ -25,6 +25,19 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
 
   const double R = mesh.radius_m();
   const int nx = mesh.axial_count();
+  // A face between nodes a and b (b east of a for axial faces) with the
+  // geometric factor of its conductance; faces between two Dirichlet nodes are
+  // not needed.
+  auto add_face = [&](int a, int b, bool axial, double geometry) {
+    Face f;
+    f.a = a;
+    f.b = b;
+    f.ua = unknown_of_[static_cast<size_t>(a)];
+    f.ub = unknown_of_[static_cast<size_t>(b)];
+    f.axial = axial;
+    f.geometry = geometry;
+    if (f.ua >= 0 || f.ub >= 0) faces_.push_back(f);
+  };
   for (int p = 0; p < static_cast<int>(mesh.patches().size()); ++p) {
     const auto& patch = mesh.patches()[static_cast<size_t>(p)];
     for (int i = 0; i < nx; ++i) {
@@ -33,26 +46,11 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
         const int ua = unknown_of_[static_cast<size_t>(a)];
         if (ua >= 0) wedge_geometry_[static_cast<size_t>(ua)] = R * mesh.theta_extent(p, j);
         if (i + 1 < nx) {
-          const int b = mesh.node(p, i + 1, j);
-          Face f;
-          f.a = a;
-          f.b = b;
-          f.ua = ua;
-          f.ub = unknown_of_[static_cast<size_t>(b)];
-          f.axial = true;
-          f.geometry = R * mesh.theta_extent(p, j) / (mesh.xi()[i + 1] - mesh.xi()[i]);
-          if (f.ua >= 0 || f.ub >= 0) faces_.push_back(f);
+          add_face(a, mesh.node(p, i + 1, j), true,
+                   R * mesh.theta_extent(p, j) / (mesh.xi()[i + 1] - mesh.xi()[i]));
         }
         if (j + 1 < patch.n_theta) {
-          const int b = mesh.node(p, i, j + 1);
-          Face f;
-          f.a = a;
-          f.b = b;
-          f.ua = ua;
-          f.ub = unknown_of_[static_cast<size_t>(b)];
-          f.axial = false;
-          f.geometry = mesh.axial_extent(i) / (R * patch.dtheta_rad);
-          if (f.ua >= 0 || f.ub >= 0) faces_.push_back(f);
+          add_face(a, mesh.node(p, i, j + 1), false, mesh.axial_extent(i) / (R * patch.dtheta_rad));
         }
       }
     }

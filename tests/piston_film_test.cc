@@ -76,7 +76,6 @@ TEST(PistonFilm, CentredPistonIsSymmetricAndCouette) {
   const double U = 3.0;
   const FilmLoad f = film.evaluate(Pose{}, Pose{}, U, 5e5, false);
   EXPECT_LT(std::abs(f.film_force_N), 1e-9 * 5e5 * 1e-4);
-  const double pi = 3.14159265358979323846;
   const double R = 0.5 * o.piston.diameter_m, c = o.piston.clearance_m;
   const double arc = 2.0 * 2.0 * o.model.patch_half_angle_rad * R;  // both patches
   const double land = (o.piston.length_m - o.groove.width_m) * arc;
@@ -86,7 +85,6 @@ TEST(PistonFilm, CentredPistonIsSymmetricAndCouette) {
   const double expected = mu * U * U * (land / h_eff + groove / (h_eff + o.groove.depth_m));
   EXPECT_NEAR(f.power_hyd_W / expected, 1.0, 1e-12);
   EXPECT_NEAR(f.friction_hyd_N, -f.power_hyd_W / U, 1e-12);
-  (void)pi;
 }
 
 // Moment of a pure tilt: film pressure resists tilting (restoring moment).
