@@ -1,13 +1,29 @@
-// Film factors of the (average) Reynolds equation and of the shear stress.
+// Film factors of the average Reynolds equation and of the shear stress
+// (Patir & Cheng 1978, 1979), evaluated at the gap h through H = h / sigma.
 //
-// The average flow model of Patir & Cheng (1978, 1979) multiplies the Poiseuille
-// terms by pressure flow factors phi_xi(H), phi_theta(H), replaces h by the
-// expected gap h_T(H) in the wedge and squeeze terms and adds a shear flow term;
-// H = h / sigma. For the standard Reynolds equation every factor is the smooth
-// surface value: phi = 1, h_T = h, phi_s = 0, phi_f = 1, phi_fp = 1.
+//   average Reynolds:  d/dxi(phi_xi h^3 dp/dxi) + (1/R^2) d/dtheta(phi_theta h^3 dp/dtheta)
+//                        = -6 mu U d(h_T)/dxi + 6 mu U sigma d(phi_s)/dxi + 12 mu d(h_T)/dt
+//   shear on the piston: tau = -(mu U / h)(phi_f + phi_fs) - phi_fp (h/2) dp/dxi
 //
-// This is the seam for the average model: the Reynolds solver and the shear
-// integration ask this class, never a hard-coded 1.
+// - pressure flow factors: phi_xi = 1 - C exp(-r H) (gamma <= 1) or 1 + C H^-r
+//   (gamma > 1); phi_theta(H, gamma) = phi_xi(H, 1/gamma);
+// - expected gap of a Gaussian surface: h_T = sigma [H Phi(H) + phi(H)];
+// - shear flow factor: phi_s = (V_r,piston - V_r,bore) Phi_s(H), V_r,i = sigma_i^2 / sigma^2,
+//   Phi_s = A1 H^a1 exp(-a2 H + a3 H^2) (H <= 5), A2 exp(-0.25 H) (H > 5);
+// - shear stress factors: phi_f of a Gaussian surface (closed form in z = H/3),
+//   phi_fs = (V_r,piston - V_r,bore) Phi_fs(H), Phi_fs = A3 H^a4 exp(-a5 H + a6 H^2)
+//   (H < 7, 0 beyond), phi_fp = 1 - D exp(-s H).
+// Conventions (ours, documented in the README):
+// - the piston is "surface 1" of Patir & Cheng: the sign of phi_s and phi_fs is
+//   that of (V_r,piston - V_r,bore); swapping the roughnesses flips it;
+// - outside a fit's range of validity H is clamped to the range's lower edge
+//   (phi_xi, phi_theta, phi_fp as tabulated; Phi_s and Phi_fs below H = 0.5);
+// - a pattern ratio gamma between tabulated values: the factor is evaluated with
+//   the coefficients of the two neighbouring tabulated gammas and interpolated
+//   linearly in ln(gamma) (the fit's form changes at gamma = 1, so coefficients
+//   themselves are not interpolated);
+// - the standard Reynolds model has every factor at its smooth-surface value:
+//   phi = 1, h_T = h, phi_s = phi_fs = 0, phi_f = phi_fp = 1.
 #pragma once
 
 #include "model/piston_options.h"
@@ -16,28 +32,50 @@ namespace pistonopt {
 
 struct FactorValue {
   double value = 1.0;       // factor at the given gap
-  double derivative = 0.0;  // d(factor)/dh [1/m]
+  double derivative = 0.0;  // d(factor)/dh [1/m] (for h_T: dh_T/dh [-])
 };
+
+// The Patir-Cheng fits as functions of H and gamma, with dF/dH (tests and
+// FilmFactorModel). gamma must lie in [1/9, 9].
+namespace patir_cheng {
+struct Value {
+  double value = 0.0;
+  double d_dH = 0.0;
+};
+Value pressure_flow(double H, double gamma);            // phi_x along the pattern ratio gamma
+Value shear_flow(double H, double gamma);               // Phi_s
+Value shear_stress_sliding(double H);                   // phi_f (Gaussian)
+Value shear_stress_shear_flow(double H, double gamma);  // Phi_fs
+Value shear_stress_pressure(double H, double gamma);    // phi_fp
+Value expected_gap(double H);  // h_T / sigma = H Phi(H) + phi(H); d/dH = Phi(H)
+}  // namespace patir_cheng
 
 class FilmFactorModel {
  public:
-  FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surface)
-      : model_(model), sigma_m_(surface.roughness_m) {}
+  FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surface);
 
   ReynoldsModel model() const { return model_; }
-  double sigma_m() const { return sigma_m_; }
+  double sigma_m() const { return sigma_; }
+  // V_r,piston - V_r,bore [-] (0 for equal roughness).
+  double roughness_asymmetry() const { return asymmetry_; }
 
   // Pressure flow factors phi_xi, phi_theta at gap h [m].
-  FactorValue pressure_flow_xi(double /*h_m*/) const { return {}; }
-  FactorValue pressure_flow_theta(double /*h_m*/) const { return {}; }
-  // Expected gap h_T [m] and dh_T/dh [-].
-  FactorValue mean_gap(double h_m) const { return {h_m, 1.0}; }
-  // Sliding shear-stress factor phi_f (tau = mu U / h * phi_f).
-  FactorValue shear_sliding(double /*h_m*/) const { return {}; }
+  FactorValue pressure_flow_xi(double h_m) const;
+  FactorValue pressure_flow_theta(double h_m) const;
+  // Expected gap h_T [m] and dh_T/dh [-]; second derivative d2h_T/dh2 [1/m].
+  FactorValue mean_gap(double h_m) const;
+  double mean_gap_curvature(double h_m) const;
+  // sigma phi_s [m] and its derivative [-].
+  FactorValue shear_flow(double h_m) const;
+  // Couette shear factor on the piston phi_f + phi_fs (tau = -mu U / h * it).
+  FactorValue shear_sliding(double h_m) const;
+  // Poiseuille shear factor phi_fp.
+  FactorValue shear_pressure(double h_m) const;
 
  private:
   ReynoldsModel model_;
-  double sigma_m_;
+  double sigma_ = 0.0, gamma_ = 1.0, asymmetry_ = 0.0;
+  bool average_ = false;
 };
 
 }  // namespace pistonopt

@@ -26,6 +26,40 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
     direction_(k, 0) = -c;
     direction_(k, 1) = -(mesh_->node_xi()[static_cast<size_t>(k)] - xi_cm) * c;
   }
+  // Axial pressure gradient at each node from the land faces next to it:
+  // second-order central on the non-uniform grid where both faces are on the
+  // land, one-sided at the ends and at the groove edges.
+  gradient_.assign(static_cast<size_t>(n), {});
+  const int nx = mesh_->axial_count();
+  const auto& xi = mesh_->xi();
+  auto land_face = [&](int i) {  // face (i, i+1) lies on a land
+    return !(mesh_->has_groove() && i == mesh_->groove_low_index());
+  };
+  for (int p = 0; p < static_cast<int>(mesh_->patches().size()); ++p) {
+    for (int i = 0; i < nx; ++i) {
+      const bool lo = i > 0 && land_face(i - 1), hi = i + 1 < nx && land_face(i);
+      const double dm = lo ? xi[static_cast<size_t>(i)] - xi[static_cast<size_t>(i - 1)] : 0.0;
+      const double dp = hi ? xi[static_cast<size_t>(i + 1)] - xi[static_cast<size_t>(i)] : 0.0;
+      for (int j = 0; j < mesh_->patches()[static_cast<size_t>(p)].n_theta; ++j) {
+        Gradient& g = gradient_[static_cast<size_t>(mesh_->node(p, i, j))];
+        g.lo = lo ? mesh_->node(p, i - 1, j) : -1;
+        g.hi = hi ? mesh_->node(p, i + 1, j) : -1;
+        if (lo && hi) {
+          // (dm g+ + dp g-) / (dm + dp), g+ = (p_hi - p) / dp, g- = (p - p_lo) / dm.
+          g.w_hi = dm / (dp * (dm + dp));
+          g.w_lo = -dp / (dm * (dm + dp));
+          g.w_self = -(g.w_hi + g.w_lo);
+        } else if (hi) {
+          g.w_hi = 1.0 / dp;
+          g.w_self = -1.0 / dp;
+        } else if (lo) {
+          g.w_lo = -1.0 / dm;
+          g.w_self = 1.0 / dm;
+        }
+      }
+    }
+  }
+  poiseuille_coef_.setZero(n);
   h_.setZero(n);
   hdot_.setZero(n);
   pc_.setZero(n);
@@ -65,6 +99,7 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   Eigen::Matrix2d dgc = Eigen::Matrix2d::Zero();
   Eigen::Vector2d dmf_dq = Eigen::Vector2d::Zero();
   double mf = 0.0, fh = 0.0, fb = 0.0, ph = 0.0, pb = 0.0, wc = 0.0;
+  const bool poiseuille = options_.model.poiseuille_shear;
   for (int k = 0; k < n; ++k) {
     const auto ks = static_cast<size_t>(k);
     const double a = 2.0 * area[ks];  // both halves
@@ -90,9 +125,25 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
       const double dtau_b = -f * dpc_[k] * sgnU;
       mf += -R * cs[ks] * (tau_h + tau_b) * a;
       if (jacobian) dmf_dq += -R * cs[ks] * (dtau_h + dtau_b) * a * d;
-      fh += tau_h * a;
+      double tau_p = 0.0;
+      if (poiseuille) {
+        // Poiseuille part -phi_fp (h/2) dp/dxi of the shear on the piston.
+        const Gradient& gr = gradient_[ks];
+        double grad = gr.w_self * p[k];
+        if (gr.lo >= 0) grad += gr.w_lo * p[gr.lo];
+        if (gr.hi >= 0) grad += gr.w_hi * p[gr.hi];
+        const FactorValue fp = factors_.shear_pressure(he);
+        tau_p = -fp.value * 0.5 * he * grad;
+        mf += -R * cs[ks] * tau_p * a;
+        if (jacobian) {
+          const double dtau = -(fp.derivative * 0.5 * he + 0.5 * fp.value) * hed * grad;
+          dmf_dq += -R * cs[ks] * dtau * a * d;
+          poiseuille_coef_[k] = -R * cs[ks] * a * (-fp.value * 0.5 * he);
+        }
+      }
+      fh += (tau_h + tau_p) * a;
       fb += tau_b * a;
-      ph += std::abs(tau_h * U) * a;
+      ph += std::abs((tau_h + tau_p) * U) * a;
       pb += f * pc_[k] * std::abs(U) * a;
       wc += pc_[k] * std::abs(U) * a;
     }
@@ -134,8 +185,10 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
             0.5 * (reynolds_->effective_film(h_[a]) + reynolds_->effective_film(h_[b]));
         const double phi_xi = factors_.pressure_flow_xi(hf).value;
         const double hT = factors_.mean_gap(hf).value;
-        q_xi += (-phi_xi * hf * hf * hf / (12.0 * mu) * (p[b] - p[a]) / dxi - 0.5 * U * hT) * R *
-                m.theta_extent(pi, j);
+        const double shear = factors_.shear_flow(hf).value;  // sigma phi_s
+        q_xi += (-phi_xi * hf * hf * hf / (12.0 * mu) * (p[b] - p[a]) / dxi - 0.5 * U * hT +
+                 0.5 * U * shear) *
+                R * m.theta_extent(pi, j);
       }
     }
     out.head_land_flow_m3_s = -2.0 * q_xi;
@@ -151,6 +204,19 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
       for (int col = 0; col < 4; ++col) {
         g(0, col) += d0 * dp_(k, col);
         g(1, col) += d1 * dp_(k, col);
+      }
+    }
+    if (poiseuille) {  // friction moment through dp/dxi
+      for (int k = 0; k < n; ++k) {
+        const double weight = poiseuille_coef_[k];
+        if (weight == 0.0) continue;
+        const Gradient& gr = gradient_[static_cast<size_t>(k)];
+        for (int col = 0; col < 4; ++col) {
+          double dgrad = gr.w_self * dp_(k, col);
+          if (gr.lo >= 0) dgrad += gr.w_lo * dp_(gr.lo, col);
+          if (gr.hi >= 0) dgrad += gr.w_hi * dp_(gr.hi, col);
+          g(1, col) += weight * dgrad;
+        }
       }
     }
     Eigen::Matrix2d gq = g.leftCols<2>(), gv = g.rightCols<2>();

@@ -6,16 +6,18 @@
 //   F = F_h + F_c,  F_h = -int p cos(theta) dA,  F_c = -int p_c cos(theta) dA
 //   M = M_h + M_c + M_f, M_h = -int p cos(theta) (xi - xi_cm) dA (same for M_c),
 //   M_f = -int R cos(theta) tau_z dA  (axial tractions at lateral arm R cos(theta))
-// with the axial traction on the piston tau_z = -mu U phi_f / h_eff on the lands,
-// -mu U / (h_eff + depth) in the groove (standard Reynolds: phi_f = 1, the
-// Poiseuille part is omitted), and -f p_c sign(U) (boundary friction, Greenwood &
-// Tripp contact p_c). The Jacobians dG/d(x_cm, phi) and dG/d(x_cm', phi') come
-// from the linear Reynolds system: dp = A^-1 (df - dA p), four back-substitutions
-// with the pose's single factorisation.
+// with the axial traction on the piston tau_z = -mu U (phi_f + phi_fs) / h_eff
+// - phi_fp (h_eff/2) dp/dxi on the lands (the Poiseuille part only with
+// ModelOptions::poiseuille_shear; standard Reynolds: phi_f = phi_fp = 1,
+// phi_fs = 0; Patir & Cheng 1979), -mu U / (h_eff + depth) in the groove, and
+// -f p_c sign(U) (boundary friction, Greenwood & Tripp contact p_c). The Jacobians dG/d(x_cm, phi)
+// and dG/d(x_cm', phi') come from the linear Reynolds system: dp = A^-1 (df - dA p), four
+// back-substitutions with the pose's single factorisation.
 #pragma once
 
 #include <Eigen/Core>
 #include <memory>
+#include <vector>
 
 #include "model/film_factors.h"
 #include "model/greenwood_tripp.h"
@@ -71,6 +73,12 @@ class PistonFilm {
   Eigen::MatrixXd direction_;  // nodes x 2: dh/d(x_cm, phi) = dhdot/d(x_cm', phi')
   Eigen::VectorXd h_, hdot_, pc_, dpc_;
   Eigen::MatrixXd dp_;  // pressure derivatives, nodes x 4
+  struct Gradient {     // dp/dxi at a node = w_lo p_lo + w_self p + w_hi p_hi [1/m]
+    int lo = -1, hi = -1;
+    double w_lo = 0.0, w_self = 0.0, w_hi = 0.0;
+  };
+  std::vector<Gradient> gradient_;
+  Eigen::VectorXd poiseuille_coef_;  // moment weight of dp/dxi per node (Jacobian)
   FilmLoad load_;
 };
 

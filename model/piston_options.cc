@@ -86,6 +86,16 @@ void PistonModelOptions::validate() const {
 
   // Surface.
   require_positive("surface.roughness_m", surface.roughness_m);
+  require_non_negative("surface.piston_roughness_m", surface.piston_roughness_m);
+  require_non_negative("surface.bore_roughness_m", surface.bore_roughness_m);
+  if (surface.piston_roughness_m > 0.0 || surface.bore_roughness_m > 0.0) {
+    const double combined = std::hypot(surface.piston_roughness_m, surface.bore_roughness_m);
+    if (std::abs(combined - surface.roughness_m) > 1e-3 * combined) {
+      throw_field("surface.roughness_m", surface.roughness_m,
+                  "sqrt(piston_roughness_m^2 + bore_roughness_m^2) = " + std::to_string(combined) +
+                      " when those are given");
+    }
+  }
   if (!std::isfinite(surface.pattern_ratio) || !(surface.pattern_ratio >= 1.0 / 9.0) ||
       !(surface.pattern_ratio <= 9.0)) {
     throw_field("surface.pattern_ratio", surface.pattern_ratio,
@@ -99,11 +109,6 @@ void PistonModelOptions::validate() const {
   require_positive("surface.hardness_Pa", surface.hardness_Pa);
 
   // Model.
-  if (model.reynolds == ReynoldsModel::average) {
-    throw std::invalid_argument(
-        "PistonModelOptions.model.reynolds = average is invalid: average (Patir–Cheng) Reynolds "
-        "model is not implemented yet");
-  }
   const double half_angle = model.patch_half_angle_rad;
   if (!std::isfinite(half_angle) || !(half_angle > 0.0) ||
       !(half_angle <= 90.0 * deg * (1 + 1e-12))) {

@@ -40,7 +40,11 @@ enum class PatchLayout { double_patch, single_patch };
 enum class PatchEdgeCondition { linear_head_land, ambient };
 
 struct SurfaceOptions {
-  double roughness_m = 0.36e-6;          // combined rms roughness sigma [m]
+  double roughness_m = 0.36e-6;  // combined rms roughness sigma [m]
+  // rms roughness of piston and bore [m]; 0 = not given: sigma split equally
+  // (sigma_i = sigma / sqrt 2). When given, sigma = sqrt(piston^2 + bore^2).
+  double piston_roughness_m = 0.0;
+  double bore_roughness_m = 0.0;
   double pattern_ratio = 6.0;            // Peklenik gamma [-]
   double composite_modulus_Pa = 2.2e11;  // E' [Pa]
   double sigma_eta_beta = 0.04;          // [-]
@@ -57,6 +61,9 @@ struct ModelOptions {
   double patch_half_angle_rad = 50.0 * 3.14159265358979323846 / 180.0;  // theta_p [rad]
   PatchEdgeCondition patch_edge = PatchEdgeCondition::linear_head_land;
   bool inertia = true;  // false: quasi-static force balance
+  // Include the Poiseuille part -phi_fp (h/2) dp/dxi of the shear stress on the
+  // piston (friction force, moment and power); off: Couette shear only.
+  bool poiseuille_shear = false;
 };
 
 struct NumericsOptions {

@@ -91,6 +91,7 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
 
   rhs_.setZero(nu);
   squeeze_factor_.setOnes(nu);
+  squeeze_rate_.setZero(nu);
   full_rhs_.setZero(nu);
   x_.setZero(nu);
   p_.setZero(n);
@@ -185,16 +186,18 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
       full_rhs_[f.ub] += kf * frac[static_cast<size_t>(f.a)] * p_head;
     }
     if (f.axial) {
-      // -d/dxi(...) = 6 mu U d(h_T)/dxi: face films east minus west.
-      const double hT = factors_.mean_gap(hf).value;
-      if (f.ua >= 0) full_rhs_[f.ua] += 6.0 * mu * U * wedge_geometry_[f.ua] * hT;
-      if (f.ub >= 0) full_rhs_[f.ub] -= 6.0 * mu * U * wedge_geometry_[f.ub] * hT;
+      // -d/dxi(...) = 6 mu U d(h_T - sigma phi_s)/dxi: face values east minus west.
+      const double g = factors_.mean_gap(hf).value - factors_.shear_flow(hf).value;
+      if (f.ua >= 0) full_rhs_[f.ua] += 6.0 * mu * U * wedge_geometry_[f.ua] * g;
+      if (f.ub >= 0) full_rhs_[f.ub] -= 6.0 * mu * U * wedge_geometry_[f.ub] * g;
     }
   }
   const auto& area = mesh_.land_area();
   for (int u = 0; u < unknowns(); ++u) {
     const int node = free_nodes_[static_cast<size_t>(u)];
-    squeeze_factor_[u] = factors_.mean_gap(h[node]).derivative;
+    // d(h_T)/dt = (dh_T/dh) dh/dt, the factor taken at the floored film.
+    squeeze_factor_[u] = factors_.mean_gap(h_eff_[node]).derivative;
+    squeeze_rate_[u] = hdot[node];
     full_rhs_[u] -= 12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u] * hdot[node];
   }
   U_ = U;
@@ -317,7 +320,9 @@ void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixX
     const Face& f = faces_[k];
     const auto ki = static_cast<Eigen::Index>(k);
     const double dpa = system_p(f.a) - system_p(f.b);
-    const double dT = f.axial ? factors_.mean_gap(face_h_[ki]).derivative : 0.0;
+    const double dT = f.axial ? factors_.mean_gap(face_h_[ki]).derivative -
+                                    factors_.shear_flow(face_h_[ki]).derivative
+                              : 0.0;
     const double wa = f.ua >= 0 ? wedge_geometry_[static_cast<size_t>(f.ua)] : 0.0;
     const double wb = f.ub >= 0 ? wedge_geometry_[static_cast<size_t>(f.ub)] : 0.0;
     for (Eigen::Index c = 0; c < ng; ++c) {
@@ -328,8 +333,17 @@ void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixX
       if (f.ub >= 0) work_rhs_(f.ub, c) += dk * dpa - wb * dw;
     }
   }
-  // Squeeze directions.
+  // The squeeze term through dh_T/dh (average model only).
   const auto& area = mesh_.land_area();
+  if (factors_.model() == ReynoldsModel::average) {
+    for (int u = 0; u < nu; ++u) {
+      const int node = free_nodes_[static_cast<size_t>(u)];
+      const double g = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_rate_[u] *
+                       factors_.mean_gap_curvature(h_eff_[node]) * h_eff_d_[node];
+      for (Eigen::Index c = 0; c < ng; ++c) work_rhs_(u, c) += g * dh(node, c);
+    }
+  }
+  // Squeeze directions.
   for (int u = 0; u < nu; ++u) {
     const int node = free_nodes_[static_cast<size_t>(u)];
     const double g = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u];

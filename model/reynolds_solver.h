@@ -2,7 +2,9 @@
 // patches, in the piston frame (the bore slides at -U), gauge pressure:
 //
 //   d/dxi(phi_xi h^3 dp/dxi) + (1/R^2) d/dtheta(phi_theta h^3 dp/dtheta)
-//       = -6 mu U d(h_T)/dxi + 12 mu d(h_T)/dt                       (Reynolds 1886)
+//       = -6 mu U d(h_T)/dxi + 6 mu U sigma d(phi_s)/dxi + 12 mu d(h_T)/dt
+// (Reynolds 1886; average flow model of Patir & Cheng 1978 — the factors come
+// from FilmFactorModel and are the smooth-surface values for the standard model)
 //
 // discretised conservatively on the non-uniform grid of PistonMesh: face
 // conductances from the face-averaged film ((h_a + h_b)/2)^3, wedge term as the
@@ -12,7 +14,7 @@
 // numerically once (simplicial LDL^T, AMD ordering) and the factorisation serves
 // the pressure and every derivative right-hand side.
 //
-// The film entering conductance and wedge is floored smoothly,
+// The film entering conductance, wedge and the film factors is floored smoothly,
 // h_eff = (h + sqrt(h^2 + delta^2)) / 2, so contact (h <= 0) keeps the matrix SPD.
 //
 // Cavitation:
@@ -119,8 +121,8 @@ class ReynoldsSolver {
       ldlt_;
 
   // Work arrays, sized once.
-  Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, x_, p_, face_h_, face_k_, face_dk_, h_eff_,
-      h_eff_d_;
+  Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, squeeze_rate_, x_, p_, face_h_, face_k_,
+      face_dk_, h_eff_, h_eff_d_;
   std::vector<char> cavitated_, active_, new_active_;
   mutable Eigen::MatrixXd work_rhs_, work_x_;
   double U_ = 0.0;

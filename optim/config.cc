@@ -63,6 +63,12 @@ const std::vector<ConfigKeyInfo> kKeys = {
      "rod centre of mass from the big end [mm], in [0, l]; default l / 3"},
     {"lubricant.viscosity_Pa_s", ConfigValueType::real, kAlways, "dynamic viscosity [Pa s], > 0"},
     {"surface.roughness_um", ConfigValueType::real, "", "combined rms roughness sigma [um], > 0"},
+    {"surface.piston_roughness_um", ConfigValueType::real, "",
+     "rms roughness of the piston [um], >= 0; give it with surface.bore_roughness_um: then "
+     "sigma = sqrt(piston^2 + bore^2) (surface.roughness_um, if also given, must agree); "
+     "without both, sigma is split equally"},
+    {"surface.bore_roughness_um", ConfigValueType::real, "",
+     "rms roughness of the bore [um], >= 0 (see surface.piston_roughness_um)"},
     {"surface.pattern_ratio", ConfigValueType::real, "",
      "Peklenik surface-pattern ratio gamma [-], in [1/9, 9]"},
     {"surface.composite_modulus_Pa", ConfigValueType::real, "",
@@ -75,13 +81,17 @@ const std::vector<ConfigKeyInfo> kKeys = {
      "boundary friction coefficient f [-], >= 0"},
     {"surface.wear_coefficient", ConfigValueType::real, "", "Archard wear coefficient k [-], >= 0"},
     {"surface.hardness_Pa", ConfigValueType::real, "", "hardness of the softer surface [Pa], > 0"},
-    {"model.reynolds", ConfigValueType::string, "", "\"standard\" | \"average\" (not yet)"},
+    {"model.reynolds", ConfigValueType::string, "",
+     "\"standard\" | \"average\" (Patir-Cheng average flow model)"},
     {"model.cavitation", ConfigValueType::string, "", "\"reynolds\" | \"half_sommerfeld\""},
     {"model.patches", ConfigValueType::string, "", "\"double\" | \"single\""},
     {"model.patch_half_angle_deg", ConfigValueType::real, "",
      "half angle theta_p of each double patch [deg], in (0, 90]"},
     {"model.patch_edge", ConfigValueType::string, "",
      "pressure on the double-patch edges: \"linear\" | \"ambient\""},
+    {"model.poiseuille_shear", ConfigValueType::boolean, "",
+     "include the Poiseuille part -phi_fp (h/2) dp/dxi of the shear on the piston (default "
+     "false: Couette shear only)"},
     {"model.inertia", ConfigValueType::boolean, "",
      "piston inertia in the equations of motion (false: quasi-static)"},
     {"numerics.grid", ConfigValueType::string, "",
@@ -592,6 +602,32 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
     r.check("surface.roughness_um", *v > 0, "> 0");
     o.surface.roughness_m = *v * kUm;
   }
+  {
+    const auto sp = r.real("surface.piston_roughness_um");
+    const auto sb = r.real("surface.bore_roughness_um");
+    if (sp.has_value() != sb.has_value()) {
+      r.fail(sp ? "surface.piston_roughness_um" : "surface.bore_roughness_um",
+             "needs its partner: give both surface.piston_roughness_um and "
+             "surface.bore_roughness_um (or neither: sigma split equally)");
+    }
+    if (sp) {
+      r.check("surface.piston_roughness_um", *sp >= 0, ">= 0");
+      r.check("surface.bore_roughness_um", *sb >= 0, ">= 0");
+      const double combined = std::sqrt(*sp * *sp + *sb * *sb);
+      r.check("surface.bore_roughness_um", combined > 0,
+              "> 0 when surface.piston_roughness_um = 0 (the combined roughness must be > 0)");
+      if (const auto s_given = r.real("surface.roughness_um")) {
+        r.check("surface.roughness_um", std::abs(*s_given - combined) <= 1e-3 * combined,
+                "sqrt(piston_roughness_um^2 + bore_roughness_um^2) = " + format_number(combined) +
+                    " within 0.1 % (or leave it out)");
+      }
+      o.surface.piston_roughness_m = *sp * kUm;
+      o.surface.bore_roughness_m = *sb * kUm;
+      // The combined value: surface.roughness_um when given (it agrees), else from the two.
+      o.surface.roughness_m =
+          (r.real("surface.roughness_um") ? *r.real("surface.roughness_um") : combined) * kUm;
+    }
+  }
   if (const auto v = r.real("surface.pattern_ratio")) {
     r.check("surface.pattern_ratio", *v >= 1.0 / 9.0 && *v <= 9.0,
             "in [1/9, 9] (the range of the Patir-Cheng flow-factor tables)");
@@ -620,11 +656,6 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
   if (const auto v = r.choice<ReynoldsModel>(
           "model.reynolds",
           {{"standard", ReynoldsModel::standard}, {"average", ReynoldsModel::average}})) {
-    if (*v == ReynoldsModel::average) {
-      r.fail("model.reynolds",
-             "is not available: average (Patir–Cheng) Reynolds model is not implemented yet; "
-             "use \"standard\"");
-    }
     o.model.reynolds = *v;
   }
   if (const auto v = r.choice<CavitationModel>(
@@ -647,6 +678,7 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
     o.model.patch_edge = *v;
   }
   if (const auto v = r.boolean("model.inertia")) o.model.inertia = *v;
+  if (const auto v = r.boolean("model.poiseuille_shear")) o.model.poiseuille_shear = *v;
 
   // Numerics.
   enum class GridPreset { custom, thesis };
@@ -660,8 +692,8 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
   for (const char* key : {"numerics.axial_nodes", "numerics.circumferential_nodes"}) {
     if (!use_preset || !r.integer(key)) continue;
     if (r.from_override(key) == r.from_override("numerics.grid")) {
-      r.fail("numerics.grid", std::string("fixes the grid at 17 x 11 nodes and contradicts ") + key +
-                                  " given alongside it; use numerics.grid = \"custom\"");
+      r.fail("numerics.grid", std::string("fixes the grid at 17 x 11 nodes and contradicts ") +
+                                  key + " given alongside it; use numerics.grid = \"custom\"");
     }
     if (r.from_override(key)) use_preset = false;
   }
@@ -683,8 +715,7 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
     const std::int64_t upper = o.groove.enabled ? o.numerics.axial_nodes - 3 : 2001;
     o.numerics.skirt_land_intervals = checked_int(r, "numerics.skirt_land_intervals", *v, 0, upper);
   }
-  if (const auto v =
-          nodes_from_keys ? r.integer("numerics.circumferential_nodes") : std::nullopt) {
+  if (const auto v = nodes_from_keys ? r.integer("numerics.circumferential_nodes") : std::nullopt) {
     o.numerics.circumferential_nodes =
         checked_int(r, "numerics.circumferential_nodes", *v, 3, 2001);
   }

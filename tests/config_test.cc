@@ -258,10 +258,24 @@ const std::vector<BadCase> kBadCases = {
      {{"pressure.source", "\"file\""}},
      {},
      {"pressure.source = \"file\"", "\"ideal\", \"table\""}},
-    {"average Reynolds not implemented",
-     {{"model.reynolds", "\"average\""}},
+    {"bad Reynolds model",
+     {{"model.reynolds", "\"rough\""}},
      {},
-     {"model.reynolds = \"average\"", "not implemented yet"}},
+     {"model.reynolds = \"rough\"", "\"standard\", \"average\""}},
+    {"piston roughness without bore roughness",
+     {{"surface.piston_roughness_um", "0.3"}},
+     {},
+     {"surface.piston_roughness_um", "surface.bore_roughness_um"}},
+    {"negative bore roughness",
+     {{"surface.piston_roughness_um", "0.3"}, {"surface.bore_roughness_um", "-0.1"}},
+     {},
+     {"surface.bore_roughness_um = -0.1", ">= 0"}},
+    {"combined roughness contradicts the two surfaces",
+     {{"surface.roughness_um", "0.36"},
+      {"surface.piston_roughness_um", "0.3"},
+      {"surface.bore_roughness_um", "0.4"}},
+     {},
+     {"surface.roughness_um = 0.36", "0.5"}},
     {"--set unknown key",
      {},
      {"piston.clearence_um=3"},
@@ -516,9 +530,9 @@ TEST(PistonModelOptionsTest, ValidateNamesTheField) {
   o.numerics.circumferential_nodes = 2;
   EXPECT_NE(message_of(o).find("numerics.circumferential_nodes = 2"), std::string::npos);
   o = {};
-  o.model.reynolds = ReynoldsModel::average;
-  EXPECT_NE(message_of(o).find("average (Patir–Cheng) Reynolds model is not implemented yet"),
-            std::string::npos);
+  o.surface.piston_roughness_m = 0.3e-6;
+  o.surface.bore_roughness_m = 0.4e-6;
+  EXPECT_NE(message_of(o).find("surface.roughness_m"), std::string::npos);
   o = {};
   o.pressure.source = PressureSource::table;
   EXPECT_NE(message_of(o).find("table_path"), std::string::npos);

@@ -16,6 +16,10 @@ struct JacobianCase {
   double x_cm_m;    // eccentricity
   double tilt_rad;  // tilt
   bool expect_contact;
+  ReynoldsModel reynolds = ReynoldsModel::standard;
+  bool poiseuille = false;
+  bool unequal_roughness = false;  // piston 0.3 um, bore 0.2 um
+  double U = 2.5;                  // sliding velocity [m/s]; 0: pure squeeze
 };
 
 class PistonFilmJacobian : public ::testing::TestWithParam<JacobianCase> {};
@@ -24,10 +28,17 @@ TEST_P(PistonFilmJacobian, MatchesFiniteDifferences) {
   const JacobianCase jc = GetParam();
   PistonModelOptions o;
   o.model.cavitation = jc.cavitation;
+  o.model.reynolds = jc.reynolds;
+  o.model.poiseuille_shear = jc.poiseuille;
+  if (jc.unequal_roughness) {
+    o.surface.piston_roughness_m = 0.3e-6;
+    o.surface.bore_roughness_m = 0.2e-6;
+    o.surface.roughness_m = std::hypot(0.3e-6, 0.2e-6);
+  }
   PistonFilm film(o, MeshOptions{17, 11, 0});
   const Pose q{jc.x_cm_m, jc.tilt_rad};
   const Pose v{2e-4, -0.03};
-  const double U = 2.5, p_head = 4e5;
+  const double U = jc.U, p_head = 4e5;
   const FilmLoad ref = film.evaluate(q, v, U, p_head, true);
   ASSERT_TRUE(ref.ok);
   const Eigen::Matrix2d dq = ref.d_pose, dv = ref.d_rate;
@@ -44,6 +55,11 @@ TEST_P(PistonFilmJacobian, MatchesFiniteDifferences) {
   // column's norm.
   const double hq[2] = {1e-5 * c, 1e-5 * c / L};
   const double hv[2] = {1e-5 * 0.01, 1e-5 * 0.01 / L};
+  // Force and moment rows are compared separately (their units differ; a
+  // force-dominated norm would hide moment errors), each entry against 2e-4 of
+  // the largest entry of its row and matrix.
+  const double row_q[2] = {dq.row(0).cwiseAbs().maxCoeff(), dq.row(1).cwiseAbs().maxCoeff()};
+  const double row_v[2] = {dv.row(0).cwiseAbs().maxCoeff(), dv.row(1).cwiseAbs().maxCoeff()};
   for (int j = 0; j < 2; ++j) {
     Pose qp = q, qm = q, vp = v, vm = v;
     (j == 0 ? qp.x_cm_m : qp.tilt_rad) += hq[j];
@@ -56,17 +72,29 @@ TEST_P(PistonFilmJacobian, MatchesFiniteDifferences) {
     const Eigen::Vector2d Gvm = film.evaluate(q, vm, U, p_head, false).load;
     const Eigen::Vector2d fdq = (Gqp - Gqm) / (2 * hq[j]);
     const Eigen::Vector2d fdv = (Gvp - Gvm) / (2 * hv[j]);
-    EXPECT_LT((fdq - dq.col(j)).norm(), 2e-4 * dq.col(j).norm()) << "pose column " << j;
-    EXPECT_LT((fdv - dv.col(j)).norm(), 2e-4 * dv.col(j).norm()) << "rate column " << j;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_LT(std::abs(fdq[i] - dq(i, j)), 2e-4 * row_q[i]) << "pose entry " << i << j;
+      EXPECT_LT(std::abs(fdv[i] - dv(i, j)), 2e-4 * row_v[i]) << "rate entry " << i << j;
+    }
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, PistonFilmJacobian,
-    ::testing::Values(JacobianCase{CavitationModel::half_sommerfeld, 0.8e-6, 5e-5, false},
-                      JacobianCase{CavitationModel::reynolds, 0.8e-6, 5e-5, false},
-                      JacobianCase{CavitationModel::half_sommerfeld, 1.9e-6, 1.2e-4, true},
-                      JacobianCase{CavitationModel::reynolds, 1.9e-6, 1.2e-4, true}));
+    ::testing::Values(
+        JacobianCase{CavitationModel::half_sommerfeld, 0.8e-6, 5e-5, false},
+        JacobianCase{CavitationModel::reynolds, 0.8e-6, 5e-5, false},
+        JacobianCase{CavitationModel::half_sommerfeld, 1.9e-6, 1.2e-4, true},
+        JacobianCase{CavitationModel::reynolds, 1.9e-6, 1.2e-4, true},
+        JacobianCase{CavitationModel::reynolds, 0.8e-6, 5e-5, false, ReynoldsModel::standard, true},
+        JacobianCase{CavitationModel::reynolds, 0.8e-6, 5e-5, false, ReynoldsModel::average},
+        JacobianCase{CavitationModel::half_sommerfeld, 1.9e-6, 1.2e-4, true, ReynoldsModel::average,
+                     true},
+        JacobianCase{CavitationModel::reynolds, 1.9e-6, 1.2e-4, true, ReynoldsModel::average, true,
+                     true},
+        // Pure squeeze near contact: d(h_T)/dt = Phi(H) dh/dt depends on the pose.
+        JacobianCase{CavitationModel::reynolds, 1.9e-6, 1.2e-4, true, ReynoldsModel::average, false,
+                     false, 0.0}));
 
 // A centred piston carries no lateral load and its hydrodynamic loss is the
 // Couette value mu U^2 A / c over the lubricated land plus the groove's.

@@ -1,0 +1,219 @@
+#include "model/film_factors.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace pistonopt {
+namespace patir_cheng {
+namespace {
+
+// Tabulated pattern ratios and coefficients (Patir & Cheng 1978, 1979; MODEL.md).
+constexpr std::array<double, 7> kGamma = {1.0 / 9.0, 1.0 / 6.0, 1.0 / 3.0, 1.0, 3.0, 6.0, 9.0};
+// Pressure flow: C, r, lower edge of validity in H.
+constexpr std::array<std::array<double, 3>, 7> kFlow = {{{1.48, 0.42, 1.0},
+                                                         {1.38, 0.42, 1.0},
+                                                         {1.18, 0.42, 0.75},
+                                                         {0.90, 0.56, 0.5},
+                                                         {0.225, 1.5, 0.5},
+                                                         {0.520, 1.5, 0.5},
+                                                         {0.870, 1.5, 0.5}}};
+// Shear flow: A1, a1, a2, a3, A2.
+constexpr std::array<std::array<double, 5>, 7> kShearFlow = {{{2.046, 1.12, 0.78, 0.03, 1.856},
+                                                              {1.962, 1.08, 0.77, 0.03, 1.754},
+                                                              {1.858, 1.01, 0.76, 0.03, 1.561},
+                                                              {1.899, 0.98, 0.92, 0.05, 1.126},
+                                                              {1.560, 0.85, 1.13, 0.08, 0.556},
+                                                              {1.290, 0.62, 1.09, 0.08, 0.388},
+                                                              {1.011, 0.54, 1.07, 0.08, 0.295}}};
+// Poiseuille shear stress factor: D, s, lower edge of validity.
+constexpr std::array<std::array<double, 3>, 7> kPressureShear = {{{1.51, 0.52, 1.0},
+                                                                  {1.51, 0.54, 1.0},
+                                                                  {1.47, 0.58, 1.0},
+                                                                  {1.40, 0.66, 0.75},
+                                                                  {0.98, 0.79, 0.5},
+                                                                  {0.97, 0.91, 0.5},
+                                                                  {0.73, 0.91, 0.5}}};
+// Shear-flow shear stress factor: A3, a4, a5, a6.
+constexpr std::array<std::array<double, 4>, 7> kShearStress = {{{14.1, 2.45, 2.30, 0.10},
+                                                                {13.4, 2.42, 2.30, 0.10},
+                                                                {12.3, 2.32, 2.30, 0.10},
+                                                                {11.1, 2.31, 2.38, 0.11},
+                                                                {9.8, 2.25, 2.80, 0.18},
+                                                                {10.1, 2.25, 2.90, 0.18},
+                                                                {8.7, 2.15, 2.97, 0.18}}};
+// Lower edge of H for Phi_s and Phi_fs (no range published; the flow factors'
+// lowest edge).
+constexpr double kShearFitMinH = 0.5;
+
+// Evaluates f(H, table index) at the tabulated gammas bracketing gamma and
+// interpolates linearly in ln(gamma).
+template <typename F>
+Value interpolate(double gamma, F&& f) {
+  if (!(gamma >= kGamma.front() * (1 - 1e-12) && gamma <= kGamma.back() * (1 + 1e-12))) {
+    throw std::invalid_argument("Patir-Cheng factors: pattern ratio gamma = " +
+                                std::to_string(gamma) + " outside the tabulated [1/9, 9]");
+  }
+  size_t k = 0;
+  while (k + 2 < kGamma.size() && gamma > kGamma[k + 1]) ++k;
+  const double t = std::clamp(
+      (std::log(gamma) - std::log(kGamma[k])) / (std::log(kGamma[k + 1]) - std::log(kGamma[k])),
+      0.0, 1.0);
+  const Value a = f(k), b = f(k + 1);
+  return {(1 - t) * a.value + t * b.value, (1 - t) * a.d_dH + t * b.d_dH};
+}
+
+}  // namespace
+
+Value pressure_flow(double H, double gamma) {
+  return interpolate(gamma, [&](size_t k) {
+    const auto& c = kFlow[k];
+    const bool clamped = H < c[2];
+    const double x = clamped ? c[2] : H;
+    Value v;
+    if (kGamma[k] <= 1.0) {
+      const double e = std::exp(-c[1] * x);
+      v = {1.0 - c[0] * e, c[0] * c[1] * e};
+    } else {
+      const double p = std::pow(x, -c[1]);
+      v = {1.0 + c[0] * p, -c[0] * c[1] * p / x};
+    }
+    if (clamped) v.d_dH = 0.0;
+    return v;
+  });
+}
+
+Value shear_flow(double H, double gamma) {
+  return interpolate(gamma, [&](size_t k) {
+    const auto& c = kShearFlow[k];
+    const bool clamped = H < kShearFitMinH;
+    const double x = clamped ? kShearFitMinH : H;
+    Value v;
+    if (x <= 5.0) {
+      const double f = c[0] * std::pow(x, c[1]) * std::exp(-c[2] * x + c[3] * x * x);
+      v = {f, f * (c[1] / x - c[2] + 2.0 * c[3] * x)};
+    } else {
+      const double f = c[4] * std::exp(-0.25 * x);
+      v = {f, -0.25 * f};
+    }
+    if (clamped) v.d_dH = 0.0;
+    return v;
+  });
+}
+
+Value shear_stress_shear_flow(double H, double gamma) {
+  return interpolate(gamma, [&](size_t k) {
+    const auto& c = kShearStress[k];
+    const bool clamped = H < kShearFitMinH;
+    const double x = clamped ? kShearFitMinH : H;
+    if (x >= 7.0) return Value{0.0, 0.0};
+    const double f = c[0] * std::pow(x, c[1]) * std::exp(-c[2] * x + c[3] * x * x);
+    return Value{f, clamped ? 0.0 : f * (c[1] / x - c[2] + 2.0 * c[3] * x)};
+  });
+}
+
+Value shear_stress_pressure(double H, double gamma) {
+  return interpolate(gamma, [&](size_t k) {
+    const auto& c = kPressureShear[k];
+    const bool clamped = H < c[2];
+    const double x = clamped ? c[2] : H;
+    const double e = std::exp(-c[1] * x);
+    return Value{1.0 - c[0] * e, clamped ? 0.0 : c[0] * c[1] * e};
+  });
+}
+
+namespace {
+double sliding_factor(double H) {
+  const double z = H / 3.0;
+  if (z >= 10.0) return 1.0;
+  if (z <= 1.0) {
+    const double poly =
+        -55.0 + z * (132.0 + z * (345.0 + z * (-160.0 + z * (-405.0 + z * (60.0 + 147.0 * z)))));
+    return 35.0 / 32.0 * z * (std::pow(1.0 - z * z, 3) * std::log(300.0 * (1.0 + z)) + poly / 60.0);
+  }
+  return 35.0 / 32.0 * z *
+         (std::pow(1.0 - z * z, 3) * std::log((z + 1.0) / (z - 1.0)) +
+          z / 15.0 * (66.0 + z * z * (30.0 * z * z - 80.0)));
+}
+}  // namespace
+
+Value shear_stress_sliding(double H) {
+  // The closed form has no simple derivative across its branches: central
+  // difference with a step of 1e-6 (truncation ~1e-12, roundoff ~1e-10).
+  const double step = 1e-6 * std::max(1.0, std::abs(H));
+  return {sliding_factor(H), (sliding_factor(H + step) - sliding_factor(H - step)) / (2 * step)};
+}
+
+Value expected_gap(double H) {
+  const double cdf = 0.5 * std::erfc(-H / std::numbers::sqrt2);
+  const double pdf = std::exp(-0.5 * H * H) / std::sqrt(2.0 * std::numbers::pi);
+  return {H * cdf + pdf, cdf};
+}
+
+}  // namespace patir_cheng
+
+FilmFactorModel::FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surface)
+    : model_(model),
+      sigma_(surface.roughness_m),
+      gamma_(surface.pattern_ratio),
+      average_(model == ReynoldsModel::average) {
+  const double sp = surface.piston_roughness_m, sb = surface.bore_roughness_m;
+  if (sp > 0.0 || sb > 0.0) {
+    const double s2 = sp * sp + sb * sb;
+    asymmetry_ = (sp * sp - sb * sb) / s2;
+  }
+}
+
+FactorValue FilmFactorModel::pressure_flow_xi(double h_m) const {
+  if (!average_) return {};
+  const auto v = patir_cheng::pressure_flow(h_m / sigma_, gamma_);
+  return {v.value, v.d_dH / sigma_};
+}
+
+FactorValue FilmFactorModel::pressure_flow_theta(double h_m) const {
+  if (!average_) return {};
+  const auto v = patir_cheng::pressure_flow(h_m / sigma_, 1.0 / gamma_);
+  return {v.value, v.d_dH / sigma_};
+}
+
+FactorValue FilmFactorModel::mean_gap(double h_m) const {
+  if (!average_) return {h_m, 1.0};
+  const auto v = patir_cheng::expected_gap(h_m / sigma_);
+  return {sigma_ * v.value, v.d_dH};
+}
+
+double FilmFactorModel::mean_gap_curvature(double h_m) const {
+  if (!average_) return 0.0;
+  const double H = h_m / sigma_;
+  return std::exp(-0.5 * H * H) / std::sqrt(2.0 * std::numbers::pi) / sigma_;
+}
+
+FactorValue FilmFactorModel::shear_flow(double h_m) const {
+  if (!average_ || asymmetry_ == 0.0) return {0.0, 0.0};
+  const auto v = patir_cheng::shear_flow(h_m / sigma_, gamma_);
+  return {sigma_ * asymmetry_ * v.value, asymmetry_ * v.d_dH};
+}
+
+FactorValue FilmFactorModel::shear_sliding(double h_m) const {
+  if (!average_) return {};
+  const double H = h_m / sigma_;
+  const auto f = patir_cheng::shear_stress_sliding(H);
+  FactorValue out{f.value, f.d_dH / sigma_};
+  if (asymmetry_ != 0.0) {
+    const auto fs = patir_cheng::shear_stress_shear_flow(H, gamma_);
+    out.value += asymmetry_ * fs.value;
+    out.derivative += asymmetry_ * fs.d_dH / sigma_;
+  }
+  return out;
+}
+
+FactorValue FilmFactorModel::shear_pressure(double h_m) const {
+  if (!average_) return {};
+  const auto v = patir_cheng::shear_stress_pressure(h_m / sigma_, gamma_);
+  return {v.value, v.d_dH / sigma_};
+}
+
+}  // namespace pistonopt
