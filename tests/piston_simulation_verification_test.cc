@@ -134,6 +134,27 @@ TEST(PistonSimulation, HydrodynamicLossIsOfTheCouetteSize) {
   EXPECT_LT(r.summary.power_hydrodynamic_W, 1.15 * couette);
 }
 
+// The average flow model tends to the standard Reynolds equation as the
+// roughness vanishes (every factor -> its smooth-surface value).
+TEST(PistonSimulation, AverageModelTendsToStandardAsRoughnessVanishes) {
+  std::vector<double> differences;
+  for (double sigma_um : {0.36, 0.1, 0.01}) {
+    const std::string s = std::to_string(sigma_um),
+                      half = std::to_string(sigma_um / std::sqrt(2.0));
+    const std::vector<std::string> rough = {"surface.roughness_um=" + s,
+                                            "surface.piston_roughness_um=" + half,
+                                            "surface.bore_roughness_um=" + half};
+    std::vector<std::string> standard = rough, average = rough;
+    average.push_back("model.reynolds=\"average\"");
+    const SimulationResult rs = run(options(standard)), ra = run(options(average));
+    differences.push_back(rel(ra.summary.power_total_W, rs.summary.power_total_W));
+  }
+  EXPECT_GT(differences[0], 0.005) << "at sigma = 0.36 um the models must differ";
+  EXPECT_LT(differences[1], differences[0]);
+  EXPECT_LT(differences[2], differences[1]);
+  EXPECT_LT(differences[2], 0.005);
+}
+
 // The hard designs: the shooting must reach the orbit that long plain cycle
 // repetition (the physical cycle-to-cycle dynamics) settles on, not a spurious
 // contact orbit, and never produce NaN.
