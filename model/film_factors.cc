@@ -62,6 +62,8 @@ Value interpolate(double gamma, F&& f) {
   const double t = std::clamp(
       (std::log(gamma) - std::log(kGamma[k])) / (std::log(kGamma[k + 1]) - std::log(kGamma[k])),
       0.0, 1.0);
+  if (t == 0.0) return f(k);  // a tabulated gamma
+  if (t == 1.0) return f(k + 1);
   const Value a = f(k), b = f(k + 1);
   return {(1 - t) * a.value + t * b.value, (1 - t) * a.d_dH + t * b.d_dH};
 }

@@ -98,6 +98,7 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   face_h_.setZero(static_cast<Eigen::Index>(faces_.size()));
   face_k_.setZero(static_cast<Eigen::Index>(faces_.size()));
   face_dk_.setZero(static_cast<Eigen::Index>(faces_.size()));
+  face_wedge_d_.setZero(static_cast<Eigen::Index>(faces_.size()));
   h_eff_.setZero(n);
   h_eff_d_.setZero(n);
   cavitated_.assign(static_cast<size_t>(n), 0);
@@ -187,7 +188,9 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
     }
     if (f.axial) {
       // -d/dxi(...) = 6 mu U d(h_T - sigma phi_s)/dxi: face values east minus west.
-      const double g = factors_.mean_gap(hf).value - factors_.shear_flow(hf).value;
+      const FactorValue gap = factors_.mean_gap(hf), shear = factors_.shear_flow(hf);
+      const double g = gap.value - shear.value;
+      face_wedge_d_[static_cast<Eigen::Index>(k)] = gap.derivative - shear.derivative;
       if (f.ua >= 0) full_rhs_[f.ua] += 6.0 * mu * U * wedge_geometry_[f.ua] * g;
       if (f.ub >= 0) full_rhs_[f.ub] -= 6.0 * mu * U * wedge_geometry_[f.ub] * g;
     }
@@ -320,9 +323,7 @@ void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixX
     const Face& f = faces_[k];
     const auto ki = static_cast<Eigen::Index>(k);
     const double dpa = system_p(f.a) - system_p(f.b);
-    const double dT = f.axial ? factors_.mean_gap(face_h_[ki]).derivative -
-                                    factors_.shear_flow(face_h_[ki]).derivative
-                              : 0.0;
+    const double dT = f.axial ? face_wedge_d_[ki] : 0.0;
     const double wa = f.ua >= 0 ? wedge_geometry_[static_cast<size_t>(f.ua)] : 0.0;
     const double wb = f.ub >= 0 ? wedge_geometry_[static_cast<size_t>(f.ub)] : 0.0;
     for (Eigen::Index c = 0; c < ng; ++c) {

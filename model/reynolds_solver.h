@@ -122,7 +122,7 @@ class ReynoldsSolver {
 
   // Work arrays, sized once.
   Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, squeeze_rate_, x_, p_, face_h_, face_k_,
-      face_dk_, h_eff_, h_eff_d_;
+      face_dk_, face_wedge_d_, h_eff_, h_eff_d_;
   std::vector<char> cavitated_, active_, new_active_;
   mutable Eigen::MatrixXd work_rhs_, work_x_;
   double U_ = 0.0;
