@@ -108,23 +108,6 @@ double to_unit(double si, int exponent) {
   return exponent < 0 ? si / power : si * power;
 }
 
-// 1-based gnuplot column of a cycle.csv column.
-int column_index(const std::string& name) {
-  for (std::size_t i = 0; i < kColumns.size(); ++i) {
-    if (name == kColumns[i].name) return static_cast<int>(i) + 1;
-  }
-  throw std::logic_error("no cycle.csv column " + name);
-}
-
-std::string gnuplot_quote(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) {
-    out += c;
-    if (c == '\'') out += '\'';
-  }
-  return out + "'";
-}
-
 std::string shell_quote(const std::string& text) {
   std::string out = "'";
   for (const char c : text) {
@@ -137,14 +120,6 @@ std::string shell_quote(const std::string& text) {
   return out + "'";
 }
 
-// Temporary name of a PNG while gnuplot draws it.
-std::string part_name(const std::string& name) {
-  std::string part = ".";
-  part += name;
-  part += ".part";
-  return part;
-}
-
 double cycle_mean(const std::vector<StepRecord>& steps, double StepRecord::*field) {
   if (steps.empty()) return 0.0;
   double sum = 0.0;
@@ -152,26 +127,14 @@ double cycle_mean(const std::vector<StepRecord>& steps, double StepRecord::*fiel
   return sum / static_cast<double>(steps.size());
 }
 
-// Escapes the characters that gnuplot's enhanced text mode interprets.
-std::string enhanced_escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') {
-      out += '\\';
-    }
-    out += c;
-  }
-  return out;
-}
-
 std::string plot_script(const SimulationResult& result, const PistonModelOptions& options,
                         const std::string& title, std::vector<std::string>& outputs) {
-  const auto col = [](const char* name) { return std::to_string(column_index(name)); };
+  const auto col = [](const char* name) { return std::to_string(cycle_csv_column(name)); };
   const std::string data = "'cycle.csv' skip 1 using " + col("crank_deg") + ":";
   const double contact_um = 3.0 * options.surface.roughness_m * 1e6;
   const double clearance_um = options.piston.clearance_m * 1e6;
   const SimulationSummary& s = result.summary;
-  const std::string heading = enhanced_escape(title + " — " + to_string(s.status)) +
+  const std::string heading = gnuplot_enhanced_escape(title + " — " + to_string(s.status)) +
                               ", P_{total} = " + fixed("%.4g", s.power_total_W) +
                               " W, h_{min} = " + fixed("%.3g", s.min_film_m * 1e6) + " µm";
   const std::string contact_line =
@@ -202,7 +165,7 @@ std::string plot_script(const SimulationResult& result, const PistonModelOptions
 
   const auto output = [&gp, &outputs](const std::string& name) {
     outputs.push_back(name);
-    gp << "set output " << gnuplot_quote(part_name(name)) << "\n";
+    gp << "set output " << gnuplot_quote(gnuplot_part_name(name)) << "\n";
   };
 
   // Film thickness at the four corners.
@@ -278,36 +241,114 @@ std::string plot_script(const SimulationResult& result, const PistonModelOptions
 
 }  // namespace
 
+int cycle_csv_column(const std::string& name) {
+  for (std::size_t i = 0; i < kColumns.size(); ++i) {
+    if (name == kColumns[i].name) return static_cast<int>(i) + 1;
+  }
+  throw std::logic_error("no cycle.csv column " + name);
+}
+
+std::string gnuplot_quote(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+std::string gnuplot_enhanced_escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out;
+}
+
+std::string gnuplot_part_name(const std::string& png_name) {
+  std::string part = ".";
+  part += png_name;
+  part += ".part";
+  return part;
+}
+
+bool gnuplot_available() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+
+PlotReport run_gnuplot(const fs::path& dir, const std::string& script_name,
+                       const std::string& script, const std::vector<std::string>& outputs) {
+  PlotReport report;
+  std::error_code ignored;
+  write_file_atomic(dir / script_name, script);
+
+  // gnuplot's own messages go to stderr so that stdout stays clean (--json).
+  const std::string command =
+      "cd " + shell_quote(dir.string()) + " && gnuplot " + shell_quote(script_name) + " 1>&2";
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    for (const auto& name : outputs) fs::remove(dir / gnuplot_part_name(name), ignored);
+    report.message = "gnuplot failed (exit status " + std::to_string(status) + ") on " +
+                     (dir / script_name).string();
+    return report;
+  }
+  for (const auto& name : outputs) {
+    const fs::path part = dir / gnuplot_part_name(name);
+    std::error_code ec;
+    fs::rename(part, dir / name, ec);
+    if (ec) {
+      fs::remove(part, ignored);
+      report.message = "gnuplot did not write " + name;
+      return report;
+    }
+    report.files.push_back(dir / name);
+  }
+  report.ok = true;
+  return report;
+}
+
+std::string json_quote(const std::string& text) { return json_string(text); }
+
+std::string json_value(const SummaryField::Value& value) {
+  if (const double* number = std::get_if<double>(&value)) return json_number(*number);
+  if (const int* integer = std::get_if<int>(&value)) return std::to_string(*integer);
+  if (const bool* flag = std::get_if<bool>(&value)) return *flag ? "true" : "false";
+  return json_string(std::get<std::string>(value));
+}
+
+std::vector<SummaryField> summary_fields(const SimulationSummary& s) {
+  return {
+      {"status", std::string(to_string(s.status))},
+      {"converged", s.converged()},
+      {"message", s.message},
+      {"power_hydrodynamic_W", s.power_hydrodynamic_W},
+      {"power_boundary_W", s.power_boundary_W},
+      {"power_total_W", s.power_total_W},
+      {"wear_rate_m3_per_s", s.wear_rate_m3_per_s},
+      {"min_film_um", s.min_film_m * 1e6},
+      {"min_film_crank_deg", s.min_film_crank_deg},
+      {"min_film_xi_mm", s.min_film_xi_m * 1e3},
+      {"min_film_theta_deg", s.min_film_theta_deg},
+      {"contact_fraction", s.contact_fraction},
+      {"head_land_flow_mm3_per_s", s.head_land_flow_m3_per_s * 1e9},
+      {"cycles", s.cycles},
+      {"shooting_iterations", s.shooting_iterations},
+      {"newton_iterations", s.newton_iterations},
+      {"steps_per_cycle", s.steps_per_cycle},
+      {"periodic_residual", s.periodic_residual},
+      {"wall_time_s", s.wall_time_s},
+  };
+}
+
 std::string summary_json(const SimulationSummary& s) {
-  std::ostringstream out;
-  const auto number = [&out](const char* key, double value, bool last = false) {
-    out << "  \"" << key << "\": " << json_number(value) << (last ? "\n" : ",\n");
-  };
-  const auto integer = [&out](const char* key, int value) {
-    out << "  \"" << key << "\": " << value << ",\n";
-  };
-  out << "{\n";
-  out << "  \"status\": " << json_string(to_string(s.status)) << ",\n";
-  out << "  \"converged\": " << (s.converged() ? "true" : "false") << ",\n";
-  out << "  \"message\": " << json_string(s.message) << ",\n";
-  number("power_hydrodynamic_W", s.power_hydrodynamic_W);
-  number("power_boundary_W", s.power_boundary_W);
-  number("power_total_W", s.power_total_W);
-  number("wear_rate_m3_per_s", s.wear_rate_m3_per_s);
-  number("min_film_um", s.min_film_m * 1e6);
-  number("min_film_crank_deg", s.min_film_crank_deg);
-  number("min_film_xi_mm", s.min_film_xi_m * 1e3);
-  number("min_film_theta_deg", s.min_film_theta_deg);
-  number("contact_fraction", s.contact_fraction);
-  number("head_land_flow_mm3_per_s", s.head_land_flow_m3_per_s * 1e9);
-  integer("cycles", s.cycles);
-  integer("shooting_iterations", s.shooting_iterations);
-  integer("newton_iterations", s.newton_iterations);
-  integer("steps_per_cycle", s.steps_per_cycle);
-  number("periodic_residual", s.periodic_residual);
-  number("wall_time_s", s.wall_time_s, true);
-  out << "}\n";
-  return out.str();
+  const std::vector<SummaryField> fields = summary_fields(s);
+  std::string out = "{\n";
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    out += "  \"" + fields[i].key + "\": " + json_value(fields[i].value);
+    out += i + 1 < fields.size() ? ",\n" : "\n";
+  }
+  return out + "}\n";
 }
 
 std::string summary_text(const SimulationSummary& s) {
@@ -413,37 +454,15 @@ PlotReport write_plots(const fs::path& dir, const SimulationResult& result,
     report.message = "no crank steps were recorded; plots skipped";
     return report;
   }
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+  if (!gnuplot_available()) {
     report.message = "gnuplot not found (install gnuplot-nox); plots skipped";
     return report;
   }
   fs::create_directories(dir);
   if (!fs::exists(dir / "cycle.csv")) write_file_atomic(dir / "cycle.csv", cycle_csv(result.steps));
   std::vector<std::string> outputs;
-  write_file_atomic(dir / "plots.gp", plot_script(result, options, title, outputs));
-
-  // gnuplot's own messages go to stderr so that stdout stays clean (--json).
-  const std::string command = "cd " + shell_quote(dir.string()) + " && gnuplot plots.gp 1>&2";
-  const int status = std::system(command.c_str());
-  if (status != 0) {
-    for (const auto& name : outputs) fs::remove(dir / part_name(name), ignored);
-    report.message = "gnuplot failed (exit status " + std::to_string(status) + ") on " +
-                     (dir / "plots.gp").string();
-    return report;
-  }
-  for (const auto& name : outputs) {
-    const fs::path part = dir / part_name(name);
-    std::error_code ec;
-    fs::rename(part, dir / name, ec);
-    if (ec) {
-      fs::remove(part, ignored);
-      report.message = "gnuplot did not write " + name;
-      return report;
-    }
-    report.files.push_back(dir / name);
-  }
-  report.ok = true;
-  return report;
+  const std::string script = plot_script(result, options, title, outputs);
+  return run_gnuplot(dir, "plots.gp", script, outputs);
 }
 
 std::string pressure_field_csv(const PressureSnapshot& snapshot) {

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "model/piston_options.h"
@@ -23,6 +24,20 @@ namespace pistonopt {
 // steps_per_cycle, converged, status, message, periodic_residual, wall_time_s.
 // Numbers round-trip exactly; non-finite values are written as null.
 std::string summary_json(const SimulationSummary& summary);
+
+// The same summary as ordered fields: summary_json's keys, in its order, each
+// value in the unit its key names. For tables of many runs (optim/study_output.h).
+struct SummaryField {
+  using Value = std::variant<double, int, bool, std::string>;
+  std::string key;
+  Value value;
+};
+std::vector<SummaryField> summary_fields(const SimulationSummary& summary);
+
+// JSON text of a string (quoted, escaped) and of a field value (numbers in the
+// shortest form that round-trips, non-finite numbers as null).
+std::string json_quote(const std::string& text);
+std::string json_value(const SummaryField::Value& value);
 
 // A few lines of text with units, for the terminal.
 std::string summary_text(const SimulationSummary& summary);
@@ -58,5 +73,23 @@ struct PlotReport {
 // failed plot is reported in the result, never thrown. title labels the plots.
 PlotReport write_plots(const std::filesystem::path& dir, const SimulationResult& result,
                        const PistonModelOptions& options, const std::string& title);
+
+// Helpers of the gnuplot scripts (shared with the study plots).
+// 1-based column of a cycle.csv column name (throws std::logic_error if unknown).
+int cycle_csv_column(const std::string& name);
+// A gnuplot single-quoted string.
+std::string gnuplot_quote(const std::string& text);
+// Escapes the characters that gnuplot's enhanced text mode interprets (_ ^ { } @ & ~).
+std::string gnuplot_enhanced_escape(const std::string& text);
+// The temporary name a script draws png_name to (".NAME.part"); run_gnuplot renames it.
+std::string gnuplot_part_name(const std::string& png_name);
+// Whether a gnuplot executable is on the PATH.
+bool gnuplot_available();
+// Writes script atomically as dir/script_name and runs gnuplot on it in dir
+// (its messages go to stderr). The script draws every name of outputs to its
+// gnuplot_part_name; on success each is renamed into place. Failures are
+// reported in the result (temporaries removed), never thrown.
+PlotReport run_gnuplot(const std::filesystem::path& dir, const std::string& script_name,
+                       const std::string& script, const std::vector<std::string>& outputs);
 
 }  // namespace pistonopt
