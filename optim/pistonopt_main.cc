@@ -190,7 +190,7 @@ int run_study(const StudyArgs& args) {
   for (const auto& r : result.cases) failed += r.converged() ? 0 : 1;
   if (failed > 0) {
     std::cerr << "pistonopt: " << failed << " of " << study.cases.size()
-              << " cases did not reach the periodic steady state:";
+              << " cases did not converge:";
     for (std::size_t i = 0; i < study.cases.size(); ++i) {
       if (!result.cases[i].converged()) {
         std::cerr << " " << study.cases[i].name << " ("
@@ -241,11 +241,13 @@ int main(int argc, char** argv) {
                    "the case's (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
-  study->add_option("--out", study_args.out,
-                    "write study.csv, study.md, study.json and <case>/{summary.json,cycle.csv} into DIR");
-  study->add_option("--jobs", study_args.jobs,
-                    "cases run at the same time (default: the number of hardware threads)")
-      ->check(CLI::PositiveNumber)
+  study->add_option(
+      "--out", study_args.out,
+      "write study.csv, study.md, study.json and <case>/{summary.json,cycle.csv} into DIR");
+  study
+      ->add_option("--jobs", study_args.jobs,
+                   "cases run at the same time (default: the number of hardware threads)")
+      ->check(CLI::Range(1, 4096))
       ->type_name("N");
   study->add_flag("--plot", study_args.plot,
                   "draw per-group overlay PNGs with gnuplot into the --out DIR");

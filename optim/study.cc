@@ -1,0 +1,402 @@
+#include "optim/study.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <thread>
+
+#include "optim/config.h"
+#include "optim/output.h"
+
+namespace pistonopt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string where(const std::string& source, const toml::node& node) {
+  const auto line = node.source().begin.line;
+  return line == 0 ? source : source + ":" + std::to_string(line);
+}
+
+std::string trim(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos) return {};
+  const auto last = text.find_last_not_of(" \t\r\n");
+  return std::string(text.substr(first, last - first + 1));
+}
+
+// Throws for any key of table not in allowed.
+void check_keys(const toml::table& table, std::initializer_list<std::string_view> allowed,
+                const std::string& source, const std::string& context) {
+  for (auto&& [key, node] : table) {
+    bool known = false;
+    for (const auto name : allowed) known = known || key.str() == name;
+    if (known) continue;
+    std::string list;
+    for (const auto name : allowed) {
+      if (!list.empty()) list += ", ";
+      list += name;
+    }
+    throw StudyError(where(source, node) + ": unknown key " + std::string(key.str()) + " in " +
+                     context + " (allowed: " + list + ")");
+  }
+}
+
+// table_where: where the table starts (for a missing key).
+std::string string_value(const toml::table& table, std::string_view key, const std::string& source,
+                         const std::string& table_where, const std::string& context,
+                         bool required) {
+  const toml::node* node = table.get(key);
+  if (node == nullptr) {
+    if (required) throw StudyError(table_where + ": " + context + " has no " + std::string(key));
+    return {};
+  }
+  const auto* value = node->as_string();
+  if (value == nullptr) {
+    throw StudyError(where(source, *node) + ": " + context + ": " + std::string(key) +
+                     " must be a string");
+  }
+  return value->get();
+}
+
+// pressure.table = <relative path> in the study file means relative to the
+// study file: rewritten to an absolute path (the config loader resolves a --set
+// path against the current directory).
+std::string resolve_table_path(const std::string& entry, const fs::path& base_dir) {
+  const auto equals = entry.find('=');
+  if (trim(std::string_view(entry).substr(0, equals)) != "pressure.table") return entry;
+  const std::string text = trim(std::string_view(entry).substr(equals + 1));
+  std::string path = text;
+  try {
+    const toml::table parsed = toml::parse("x = " + text);
+    const toml::node* x = parsed.get("x");
+    if (parsed.size() != 1 || x == nullptr) return entry;
+    const auto* value = x->as_string();
+    if (value == nullptr) return entry;  // not a string: the loader reports it
+    path = value->get();
+  } catch (const toml::parse_error&) {
+    // A bare word: the loader takes it as a string.
+  }
+  if (path.empty() || fs::path(path).is_absolute()) return entry;
+  return "pressure.table = " +
+         json_quote(fs::absolute(base_dir / path).lexically_normal().string());
+}
+
+// "KEY = VALUE" entries of an optional array.
+std::vector<std::string> set_entries(const toml::table& table, const std::string& source,
+                                     const std::string& context, const fs::path& base_dir) {
+  std::vector<std::string> entries;
+  const toml::node* node = table.get("set");
+  if (node == nullptr) return entries;
+  const toml::array* array = node->as_array();
+  if (array == nullptr) {
+    throw StudyError(where(source, *node) + ": " + context +
+                     ": set must be an array of \"KEY=VALUE\" strings");
+  }
+  for (const toml::node& element : *array) {
+    const auto* text = element.as_string();
+    if (text == nullptr || text->get().find('=') == std::string::npos) {
+      throw StudyError(where(source, element) + ": " + context +
+                       ": every entry of set must be a \"KEY=VALUE\" string");
+    }
+    entries.push_back(resolve_table_path(text->get(), base_dir));
+  }
+  return entries;
+}
+
+bool valid_case_name(const std::string& name) {
+  if (name.empty()) return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) return false;
+  }
+  return name.front() != '-';
+}
+
+std::string slug_of(const std::string& name) {
+  std::string slug;
+  bool gap = false;
+  for (const char c : name) {
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (alnum) {
+      if (gap && !slug.empty()) slug += '_';
+      gap = false;
+      slug += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+    } else {
+      gap = true;
+    }
+  }
+  return slug;
+}
+
+CaseStatus case_status(SimulationStatus status) {
+  switch (status) {
+    case SimulationStatus::converged:
+      return CaseStatus::converged;
+    case SimulationStatus::not_converged:
+      return CaseStatus::not_converged;
+    case SimulationStatus::numerical_failure:
+      return CaseStatus::numerical_failure;
+    case SimulationStatus::not_run:
+      break;
+  }
+  return CaseStatus::failed;
+}
+
+}  // namespace
+
+const char* to_string(CaseStatus status) {
+  switch (status) {
+    case CaseStatus::not_run:
+      return "not_run";
+    case CaseStatus::converged:
+      return "converged";
+    case CaseStatus::not_converged:
+      return "not_converged";
+    case CaseStatus::numerical_failure:
+      return "numerical_failure";
+    case CaseStatus::invalid_config:
+      return "invalid_config";
+    case CaseStatus::failed:
+      return "failed";
+  }
+  return "?";
+}
+
+bool StudyCaseResult::simulated() const {
+  return status == CaseStatus::converged || status == CaseStatus::not_converged ||
+         status == CaseStatus::numerical_failure;
+}
+
+bool StudyResult::all_converged() const {
+  for (const auto& c : cases) {
+    if (!c.converged()) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> Study::case_overrides(std::size_t i) const {
+  std::vector<std::string> all = overrides;
+  const auto& own = cases.at(i).overrides;
+  all.insert(all.end(), own.begin(), own.end());
+  return all;
+}
+
+Study load_study_string(const std::string& toml_text, const std::string& base_dir,
+                        const std::vector<std::string>& extra_overrides,
+                        const std::string& source_name) {
+  const fs::path dir(base_dir.empty() ? "." : base_dir);
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, std::string_view(source_name));
+  } catch (const toml::parse_error& e) {
+    const auto& begin = e.source().begin;
+    throw StudyError(source_name + ":" + std::to_string(begin.line) + ":" +
+                     std::to_string(begin.column) +
+                     ": TOML syntax error: " + std::string(e.description()));
+  }
+  check_keys(root, {"base", "set", "reference", "group"}, source_name, "the study file");
+
+  Study study;
+  study.source = source_name;
+  const std::string base =
+      string_value(root, "base", source_name, source_name, "the study file", true);
+  if (base.empty()) throw StudyError(source_name + ": base must name the base config file");
+  study.base_config =
+      fs::path(base).is_absolute() ? base : (dir / base).lexically_normal().string();
+  study.overrides = set_entries(root, source_name, "the study file", dir);
+  study.overrides.insert(study.overrides.end(), extra_overrides.begin(), extra_overrides.end());
+
+  const toml::node* groups_node = root.get("group");
+  const toml::array* groups = groups_node != nullptr ? groups_node->as_array() : nullptr;
+  if (groups_node != nullptr && (groups == nullptr || !groups->is_array_of_tables())) {
+    throw StudyError(where(source_name, *groups_node) +
+                     ": group must be an array of tables ([[group]])");
+  }
+  if (groups == nullptr || groups->empty()) {
+    throw StudyError(source_name + ": the study has no [[group]] of cases");
+  }
+
+  std::set<std::string> case_names;
+  std::set<std::string> slugs;
+  for (const toml::node& group_node : *groups) {
+    const toml::table& group = *group_node.as_table();
+    const std::string group_where = where(source_name, group_node);
+    check_keys(group, {"name", "case"}, source_name, "a [[group]]");
+    StudyGroup g;
+    g.name = string_value(group, "name", source_name, group_where, "a [[group]]", true);
+    g.slug = slug_of(g.name);
+    if (g.slug.empty()) {
+      throw StudyError(group_where + ": a [[group]] needs a name with letters or digits, got \"" +
+                       g.name + "\"");
+    }
+    if (!slugs.insert(g.slug).second) {
+      throw StudyError(group_where + ": duplicate group name \"" + g.name +
+                       "\" (file names use \"" + g.slug + "\")");
+    }
+    const std::string context = "group \"" + g.name + "\"";
+    const toml::node* cases_node = group.get("case");
+    const toml::array* cases = cases_node != nullptr ? cases_node->as_array() : nullptr;
+    if (cases_node != nullptr && (cases == nullptr || !cases->is_array_of_tables())) {
+      throw StudyError(where(source_name, *cases_node) + ": " + context +
+                       ": case must be an array of tables ([[group.case]])");
+    }
+    if (cases == nullptr || cases->empty()) {
+      throw StudyError(group_where + ": " + context + " has no [[group.case]]");
+    }
+    const std::size_t group_index = study.groups.size();
+    study.groups.push_back(g);
+    for (const toml::node& case_node : *cases) {
+      const toml::table& entry = *case_node.as_table();
+      const std::string case_where = where(source_name, case_node);
+      check_keys(entry, {"name", "description", "set"}, source_name, "a case of " + context);
+      StudyCase c;
+      c.group = group_index;
+      c.name = string_value(entry, "name", source_name, case_where, "a case of " + context, true);
+      if (!valid_case_name(c.name)) {
+        throw StudyError(case_where + ": case name \"" + c.name +
+                         "\" must be non-empty and made of letters, digits, '_' and '-' (it "
+                         "names the case's output directory)");
+      }
+      if (!case_names.insert(c.name).second) {
+        throw StudyError(case_where + ": duplicate case name \"" + c.name + "\"");
+      }
+      const std::string case_context = "case " + c.name;
+      c.description =
+          string_value(entry, "description", source_name, case_where, case_context, false);
+      c.overrides = set_entries(entry, source_name, case_context, dir);
+      study.cases.push_back(std::move(c));
+    }
+  }
+
+  study.reference =
+      string_value(root, "reference", source_name, source_name, "the study file", false);
+  if (!study.reference.empty() && case_names.count(study.reference) == 0) {
+    throw StudyError(where(source_name, *root.get("reference")) + ": reference \"" +
+                     study.reference + "\" names no case of the study");
+  }
+
+  std::error_code ec;
+  if (!fs::is_regular_file(study.base_config, ec)) {
+    throw StudyError(where(source_name, *root.get("base")) + ": base config " + study.base_config +
+                     " not found (base is relative to the study file)");
+  }
+  // The base config with the shared overrides must load: otherwise every case
+  // would fail the same way, which is an error of the study (or command line).
+  try {
+    (void)load_config(study.base_config, study.overrides);
+  } catch (const ConfigError& e) {
+    throw StudyError(source_name + ": the base config " + study.base_config +
+                     " with the overrides shared by every case does not load: " + e.what());
+  }
+  return study;
+}
+
+Study load_study(const std::string& path, const std::vector<std::string>& extra_overrides) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw StudyError("cannot read study file " + path + ": no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw StudyError("cannot open study file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw StudyError("error reading study file " + path);
+  const fs::path parent = fs::path(path).parent_path();
+  return load_study_string(text.str(), parent.empty() ? "." : parent.string(), extra_overrides,
+                           path);
+}
+
+StudyResult run_study(const Study& study, int jobs, const StudyProgressCallback& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t total = study.cases.size();
+  StudyResult result;
+  result.cases.resize(total);
+
+  std::mutex mutex;
+  std::size_t finished = 0;
+  std::exception_ptr callback_error;
+  std::atomic<bool> stop{false};
+  const auto report = [&](std::size_t i) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    ++finished;
+    if (!progress || callback_error) return;
+    try {
+      progress(StudyProgress{i, finished, total, &study.cases[i], &result.cases[i]});
+    } catch (...) {
+      callback_error = std::current_exception();
+      stop = true;
+    }
+  };
+
+  // Every config first: the invalid ones are reported before anything runs.
+  std::vector<std::size_t> queue;
+  for (std::size_t i = 0; i < total; ++i) {
+    StudyCaseResult& r = result.cases[i];
+    try {
+      r.options = load_config(study.base_config, study.case_overrides(i));
+      queue.push_back(i);
+    } catch (const ConfigError& e) {
+      r.status = CaseStatus::invalid_config;
+      r.message = e.what();
+      report(i);
+    }
+  }
+
+  std::atomic<std::size_t> next{0};
+  const auto work = [&]() {
+    while (!stop) {
+      const std::size_t k = next++;
+      if (k >= queue.size()) return;
+      const std::size_t i = queue[k];
+      StudyCaseResult& r = result.cases[i];
+      try {
+        r.simulation = simulate(r.options);
+        r.status = case_status(r.simulation.summary.status);
+        r.message = r.simulation.summary.message;
+        if (r.status == CaseStatus::failed && r.message.empty()) {
+          r.message = "the simulation did not run";
+        }
+      } catch (const std::exception& e) {
+        r.status = CaseStatus::failed;
+        r.message = e.what();
+      } catch (...) {
+        r.status = CaseStatus::failed;
+        r.message = "unknown exception";
+      }
+      report(i);
+    }
+  };
+
+  int workers = jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency());
+  workers =
+      std::max(1, std::min(workers, static_cast<int>(std::max<std::size_t>(queue.size(), 1))));
+  result.jobs = workers;
+  std::vector<std::thread> threads;
+  try {
+    for (int t = 0; t < workers; ++t) threads.emplace_back(work);
+  } catch (...) {
+    stop = true;
+    for (auto& thread : threads) thread.join();
+    throw;
+  }
+  for (auto& thread : threads) thread.join();
+  if (callback_error) std::rethrow_exception(callback_error);
+
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace pistonopt

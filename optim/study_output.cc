@@ -1,0 +1,460 @@
+#include "optim/study_output.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <system_error>
+
+namespace pistonopt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fixed(const char* format, double value) {
+  if (!std::isfinite(value)) return "nan";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+std::string shortest(double value) {
+  char buffer[64];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, r.ptr);
+}
+
+// The summary fields of case i: those of its simulation, or of a run that never
+// happened (every number NaN) when it was not simulated, with the case's status
+// and message.
+std::vector<SummaryField> case_fields(const StudyCaseResult& r) {
+  SimulationSummary summary = r.simulation.summary;
+  if (!r.simulated()) {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    summary = SimulationSummary{};
+    for (double* x :
+         {&summary.power_hydrodynamic_W, &summary.power_boundary_W, &summary.power_total_W,
+          &summary.wear_rate_m3_per_s, &summary.min_film_m, &summary.min_film_crank_deg,
+          &summary.min_film_xi_m, &summary.min_film_theta_deg, &summary.contact_fraction,
+          &summary.head_land_flow_m3_per_s, &summary.periodic_residual, &summary.wall_time_s}) {
+      *x = nan;
+    }
+  }
+  std::vector<SummaryField> fields = summary_fields(summary);
+  for (auto& field : fields) {
+    if (field.key == "status") field.value = std::string(to_string(r.status));
+    if (field.key == "converged") field.value = r.converged();
+    if (field.key == "message") field.value = r.message;
+  }
+  return fields;
+}
+
+std::string json_array(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += ", ";
+    out += json_quote(items[i]);
+  }
+  return out + "]";
+}
+
+std::string case_object(const Study& study, const StudyResult& result, std::size_t i,
+                        const std::string& indent) {
+  const StudyCase& c = study.cases.at(i);
+  std::vector<std::pair<std::string, std::string>> members = {
+      {"name", json_quote(c.name)},
+      {"group", json_quote(study.groups.at(c.group).name)},
+      {"description", json_quote(c.description)},
+      {"set", json_array(c.overrides)},
+  };
+  for (const auto& field : case_fields(result.cases.at(i))) {
+    members.emplace_back(field.key, json_value(field.value));
+  }
+  std::string out = "{\n";
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    out += indent + "  " + json_quote(members[k].first) + ": " + members[k].second;
+    out += k + 1 < members.size() ? ",\n" : "\n";
+  }
+  return out + indent + "}";
+}
+
+// Number of characters (UTF-8 code points) of text, for aligning columns.
+std::size_t display_width(const std::string& text) {
+  std::size_t n = 0;
+  for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+
+// One line of text: newlines and tabs become spaces.
+std::string one_line(const std::string& text) {
+  std::string out = text;
+  for (char& c : out) {
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  }
+  return out;
+}
+
+struct TableColumn {
+  const char* header;
+  bool numeric;  // right-aligned
+};
+
+const std::vector<TableColumn> kTableColumns = {
+    {"case", false},       {"what changed", false}, {"P_hyd [W]", true},  {"P_bdy [W]", true},
+    {"P_total [W]", true}, {"wear [m³/s]", true},   {"h_min [µm]", true}, {"at crank [deg]", true},
+    {"cycles", true},      {"converged", false},
+};
+
+// The cells of case i, in the order of kTableColumns.
+std::vector<std::string> table_cells(const Study& study, const StudyResult& result, std::size_t i) {
+  const StudyCase& c = study.cases.at(i);
+  const StudyCaseResult& r = result.cases.at(i);
+  std::vector<std::string> cells = {c.name, one_line(c.description)};
+  if (r.simulated()) {
+    const SimulationSummary& s = r.simulation.summary;
+    cells.push_back(fixed("%.6g", s.power_hydrodynamic_W));
+    cells.push_back(fixed("%.3g", s.power_boundary_W));
+    cells.push_back(fixed("%.6g", s.power_total_W));
+    cells.push_back(fixed("%.3g", s.wear_rate_m3_per_s));
+    cells.push_back(fixed("%.4f", s.min_film_m * 1e6));
+    cells.push_back(fixed("%.1f", s.min_film_crank_deg));
+    cells.push_back(std::to_string(s.cycles));
+  } else {
+    for (int k = 0; k < 7; ++k) cells.emplace_back("–");
+  }
+  cells.push_back(r.converged() ? "yes"
+                                : "no (" + std::string(to_string(r.status)) +
+                                      (r.message.empty() ? "" : ": " + one_line(r.message)) + ")");
+  return cells;
+}
+
+std::string markdown_cell(const std::string& text) {
+  std::string out;
+  for (const char c : one_line(text)) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string csv_cell(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string csv_value(const SummaryField::Value& value) {
+  if (const double* x = std::get_if<double>(&value))
+    return std::isfinite(*x) ? shortest(*x) : "nan";
+  if (const int* n = std::get_if<int>(&value)) return std::to_string(*n);
+  if (const bool* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
+  return csv_cell(std::get<std::string>(value));
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += separator;
+    out += items[i];
+  }
+  return out;
+}
+
+// The terminal block of a gnuplot script for a PNG of the given size.
+std::string png_terminal(int width, int height) {
+  const std::string size = std::to_string(width) + "," + std::to_string(height);
+  return "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+         "  set terminal pngcairo size " +
+         size +
+         " enhanced font 'Sans,11'\n"
+         "} else {\n"
+         "  set terminal png size " +
+         size + "\n}\n";
+}
+
+// The same value for every case of the group, or NaN.
+double common_value(const std::vector<const PistonModelOptions*>& options,
+                    double (*get)(const PistonModelOptions&)) {
+  const double first = get(*options.front());
+  for (const auto* o : options) {
+    if (get(*o) != first) return std::numeric_limits<double>::quiet_NaN();
+  }
+  return first;
+}
+
+std::string group_plot_script(const Study& study, const StudyResult& result,
+                              std::vector<std::string>& outputs) {
+  const auto col = [](const char* name) { return std::to_string(cycle_csv_column(name)); };
+  std::ostringstream gp;
+  gp << "# Drawn by pistonopt study from <case>/cycle.csv; redraw with: gnuplot study_plots.gp\n"
+     << "set encoding utf8\n"
+     << "set datafile separator ','\n"
+     << "set grid\n"
+     << "set xrange [0:360]\n"
+     << "set xtics 0,45,360\n";
+
+  // The reference case, drawn first (in black) in every group's figures.
+  std::size_t reference = study.cases.size();
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    if (!study.reference.empty() && study.cases[i].name == study.reference) reference = i;
+  }
+  const auto plotted = [&](std::size_t i) {
+    return i < study.cases.size() && result.cases[i].simulated() &&
+           !result.cases[i].simulation.steps.empty();
+  };
+
+  for (std::size_t g = 0; g < study.groups.size(); ++g) {
+    std::vector<std::size_t> members;
+    for (std::size_t i = 0; i < study.cases.size(); ++i) {
+      if (study.cases[i].group == g && i != reference && plotted(i)) members.push_back(i);
+    }
+    const bool reference_here = plotted(reference) && study.cases[reference].group == g;
+    if (members.empty() && !reference_here) continue;
+    if (plotted(reference)) members.insert(members.begin(), reference);
+    std::vector<const PistonModelOptions*> options;
+    for (const std::size_t i : members) options.push_back(&result.cases[i].options);
+    const StudyGroup& group = study.groups[g];
+    const double clearance_um = 1e6 * common_value(options, [](const PistonModelOptions& o) {
+                                  return o.piston.clearance_m;
+                                });
+    const double contact_um = 3e6 * common_value(options, [](const PistonModelOptions& o) {
+                                return o.surface.roughness_m;
+                              });
+
+    // The lines of every case of the group for one cycle.csv column; only the
+    // first panel of a figure carries the key.
+    const auto lines = [&](const char* column, bool titled) {
+      std::string out;
+      std::size_t k = 0;  // line style of the group's own cases
+      for (const std::size_t i : members) {
+        const StudyCase& c = study.cases[i];
+        std::string label = c.name;
+        if (i == reference && study.cases[i].group != g) label += " (reference)";
+        const StudyCaseResult& r = result.cases[i];
+        if (!r.converged()) label += " (" + std::string(to_string(r.status)) + ")";
+        std::string style = " with lines lw 2 lc 'black'";
+        if (i != reference) {
+          style = " with lines lw 2 lt " + std::to_string(k % 7 + 1) + " dt " +
+                  std::to_string(k / 7 + 1);
+          ++k;
+        }
+        out += gnuplot_quote(c.name + "/cycle.csv") + " skip 1 using " + col("crank_deg") + ":" +
+               col(column) + style +
+               (titled ? " title " + gnuplot_quote(gnuplot_enhanced_escape(label)) : " notitle") +
+               ", \\\n     ";
+      }
+      if (std::isfinite(clearance_um)) {
+        out += shortest(clearance_um) + " with lines dt 3 lw 1.5 lc 'gray40' " +
+               (titled ? "title 'clearance c'" : "notitle") + ", \\\n     ";
+      }
+      if (std::isfinite(contact_um)) {
+        out += shortest(contact_um) + " with lines dt 2 lw 1.5 lc 'red' " +
+               (titled ? "title 'contact onset 3σ'" : "notitle") + ", \\\n     ";
+      }
+      out.resize(out.size() - std::string(", \\\n     ").size());
+      return out + "\n";
+    };
+    const std::string title = gnuplot_enhanced_escape(group.name);
+    const std::string xlabel = "set xlabel 'crank angle α [deg] (0 = top dead centre)'\n";
+
+    const std::string films = group.slug + "_films.png";
+    outputs.push_back(films);
+    gp << "\n# group: " << one_line(group.name) << "\n"
+       << png_terminal(1500, 1000) << "set output " << gnuplot_quote(gnuplot_part_name(films))
+       << "\n"
+       << "set multiplot layout 2,2 title "
+       << gnuplot_quote(title + " — film thickness at the piston corners")
+       << " margins 0.06,0.80,0.08,0.91 spacing 0.07,0.11\n"
+       << "set key at screen 0.815,0.91 top left Left reverse\n"
+       << "set ylabel 'film thickness [µm]'\n"
+       << "set yrange [0:*]\n"
+       << "unset xlabel\n"
+       << "set title 'skirt end, thrust side (θ = 0)'\n"
+       << "plot " << lines("h_skirt_thrust_um", true) << "unset key\n"
+       << "set title 'skirt end, anti-thrust side (θ = 180°)'\n"
+       << "plot " << lines("h_skirt_anti_um", false) << xlabel
+       << "set title 'head end, thrust side (θ = 0)'\n"
+       << "plot " << lines("h_head_thrust_um", false)
+       << "set title 'head end, anti-thrust side (θ = 180°)'\n"
+       << "plot " << lines("h_head_anti_um", false) << "unset multiplot\n";
+
+    const std::string min_film = group.slug + "_min_film.png";
+    outputs.push_back(min_film);
+    gp << png_terminal(1200, 700) << "set output " << gnuplot_quote(gnuplot_part_name(min_film))
+       << "\n"
+       << "set lmargin at screen 0.08\n"
+       << "set rmargin at screen 0.74\n"
+       << "set key outside right top vertical Left reverse\n"
+       << "set title " << gnuplot_quote(title + " — minimum film thickness") << "\n"
+       << xlabel << "set ylabel 'minimum film thickness [µm]'\n"
+       << "set yrange [0:*]\n"
+       << "plot " << lines("h_min_um", true) << "set lmargin\n"
+       << "set rmargin\n";
+  }
+  gp << "set output\n";
+  return gp.str();
+}
+
+}  // namespace
+
+std::string study_table_text(const Study& study, const StudyResult& result) {
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    rows.push_back(table_cells(study, result, i));
+  }
+  std::vector<std::size_t> width(kTableColumns.size());
+  for (std::size_t k = 0; k < kTableColumns.size(); ++k) {
+    width[k] = display_width(kTableColumns[k].header);
+    for (const auto& row : rows) width[k] = std::max(width[k], display_width(row[k]));
+  }
+  const auto line = [&](const std::vector<std::string>& cells) {
+    std::string out;
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      const std::string pad(width[k] - display_width(cells[k]), ' ');
+      const bool last = k + 1 == cells.size();
+      if (k > 0) out += "  ";
+      if (kTableColumns[k].numeric) {
+        out += pad + cells[k];
+      } else {
+        out += cells[k];
+        if (!last) out += pad;
+      }
+    }
+    return out + "\n";
+  };
+  std::vector<std::string> header;
+  for (const auto& column : kTableColumns) header.emplace_back(column.header);
+  std::string out = line(header);
+  std::size_t group = study.groups.size();
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    if (study.cases[i].group != group) {
+      group = study.cases[i].group;
+      out += "[" + one_line(study.groups[group].name) + "]\n";
+    }
+    out += line(rows[i]);
+  }
+  return out;
+}
+
+std::string study_table_markdown(const Study& study, const StudyResult& result) {
+  std::string out = "| group |";
+  std::string rule = "|---|";
+  for (const auto& column : kTableColumns) {
+    out += ' ';
+    out += column.header;
+    out += " |";
+    rule += column.numeric ? "---:|" : "---|";
+  }
+  out += "\n" + rule + "\n";
+  std::size_t group = study.groups.size();
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    const bool first = study.cases[i].group != group;
+    group = study.cases[i].group;
+    out += "| " + (first ? markdown_cell(study.groups[group].name) : std::string()) + " |";
+    for (const auto& cell : table_cells(study, result, i)) {
+      out += ' ';
+      out += markdown_cell(cell);
+      out += " |";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string study_csv(const Study& study, const StudyResult& result) {
+  std::string out = "group,case,description,set";
+  for (const auto& field : summary_fields(SimulationSummary{})) out += "," + field.key;
+  out += "\n";
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    const StudyCase& c = study.cases[i];
+    out += csv_cell(study.groups.at(c.group).name) + "," + csv_cell(c.name) + "," +
+           csv_cell(c.description) + "," + csv_cell(join(c.overrides, "; "));
+    for (const auto& field : case_fields(result.cases.at(i))) {
+      out += ',';
+      out += csv_value(field.value);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string study_json(const Study& study, const StudyResult& result) {
+  std::string out = "{\n";
+  out += "  \"base\": " + json_quote(study.base_config) + ",\n";
+  out += "  \"set\": " + json_array(study.overrides) + ",\n";
+  out += "  \"cases\": [";
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    out += i == 0 ? "\n    " : ",\n    ";
+    out += case_object(study, result, i, "    ");
+  }
+  out += study.cases.empty() ? "]\n" : "\n  ]\n";
+  return out + "}\n";
+}
+
+std::string study_case_json(const Study& study, const StudyResult& result, std::size_t i) {
+  return case_object(study, result, i, "") + "\n";
+}
+
+std::vector<fs::path> write_study_results(const fs::path& dir, const Study& study,
+                                          const StudyResult& result) {
+  fs::create_directories(dir);
+  std::vector<fs::path> written;
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    const fs::path case_dir = dir / study.cases[i].name;
+    fs::create_directories(case_dir);
+    const StudyCaseResult& r = result.cases.at(i);
+    write_file_atomic(case_dir / "summary.json", study_case_json(study, result, i));
+    written.push_back(case_dir / "summary.json");
+    if (r.simulated()) {
+      write_file_atomic(case_dir / "cycle.csv", cycle_csv(r.simulation.steps));
+      written.push_back(case_dir / "cycle.csv");
+    } else {
+      std::error_code ignored;
+      fs::remove(case_dir / "cycle.csv", ignored);
+    }
+  }
+  write_file_atomic(dir / "study.csv", study_csv(study, result));
+  written.push_back(dir / "study.csv");
+  write_file_atomic(dir / "study.md", study_table_markdown(study, result));
+  written.push_back(dir / "study.md");
+  write_file_atomic(dir / "study.json", study_json(study, result));
+  written.push_back(dir / "study.json");
+  return written;
+}
+
+PlotReport write_study_plots(const fs::path& dir, const Study& study, const StudyResult& result) {
+  PlotReport report;
+  // Figures of an earlier run would not match the new results: they go first.
+  std::error_code ignored;
+  for (const auto& group : study.groups) {
+    fs::remove(dir / (group.slug + "_films.png"), ignored);
+    fs::remove(dir / (group.slug + "_min_film.png"), ignored);
+  }
+  if (!gnuplot_available()) {
+    report.message = "gnuplot not found (install gnuplot-nox); plots skipped";
+    return report;
+  }
+  std::vector<std::string> outputs;
+  const std::string script = group_plot_script(study, result, outputs);
+  if (outputs.empty()) {
+    report.message = "no case was simulated; plots skipped";
+    return report;
+  }
+  fs::create_directories(dir);
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    const StudyCaseResult& r = result.cases[i];
+    const fs::path csv = dir / study.cases[i].name / "cycle.csv";
+    if (r.simulated() && !r.simulation.steps.empty() && !fs::exists(csv)) {
+      fs::create_directories(csv.parent_path());
+      write_file_atomic(csv, cycle_csv(r.simulation.steps));
+    }
+  }
+  return run_gnuplot(dir, "study_plots.gp", script, outputs);
+}
+
+}  // namespace pistonopt

@@ -1,0 +1,190 @@
+// Runs `pistonopt study`: exit codes, the files written, --json.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "tests/mini_json.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSourceDir = PISTONOPT_SOURCE_DIR;
+
+std::string quote(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class CliStudyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pistonopt_cli_study_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+
+  int run(const std::string& args) {
+    const std::string command = quote(PISTONOPT_BINARY) + " " + args + " > " +
+                                quote((dir_ / "stdout").string()) + " 2> " +
+                                quote((dir_ / "stderr").string());
+    const int status = std::system(command.c_str());
+    stdout_ = read(dir_ / "stdout");
+    stderr_ = read(dir_ / "stderr");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  // A study of the base config on a coarse grid with the given groups and cases.
+  fs::path write_study(const std::string& cases) {
+    const fs::path path = dir_ / "study.toml";
+    std::ofstream(path) << "base = " << '"' << (kSourceDir / "configs/base.toml").string() << '"'
+                        << "\nset = [\"numerics.axial_nodes = 9\", "
+                           "\"numerics.circumferential_nodes = 5\", \"numerics.step_deg = 2\"]\n"
+                        << cases;
+    return path;
+  }
+
+  fs::path dir_;
+  std::string stdout_;
+  std::string stderr_;
+};
+
+const char* kTwoCases = R"(
+[[group]]
+name = "g"
+[[group.case]]
+name = "base"
+description = "base case"
+[[group.case]]
+name = "one_cycle"
+description = "too few cycles"
+set = ["numerics.max_cycles = 1"]
+)";
+
+TEST_F(CliStudyTest, OneCaseNotConvergedExitsWith3AndWritesEverything) {
+  const fs::path study = write_study(kTwoCases);
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(run("study " + quote(study.string()) + " --jobs 2 --out " + quote(out.string())), 3)
+      << stderr_;
+  EXPECT_NE(stdout_.find("P_total [W]"), std::string::npos) << stdout_;
+  EXPECT_NE(stdout_.find("not_converged"), std::string::npos) << stdout_;
+  EXPECT_NE(stderr_.find("one_cycle"), std::string::npos) << stderr_;
+  for (const char* file : {"study.csv", "study.md", "study.json", "base/summary.json",
+                           "base/cycle.csv", "one_cycle/summary.json", "one_cycle/cycle.csv"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  EXPECT_EQ(read(out / "base/cycle.csv").rfind("crank_deg,", 0), 0u);
+  const mini_json::Value base = mini_json::parse(read(out / "base/summary.json"));
+  EXPECT_TRUE(base.at("converged").boolean);
+  EXPECT_EQ(mini_json::parse(read(out / "one_cycle/summary.json")).at("status").string,
+            "not_converged");
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    EXPECT_NE(entry.path().filename().string().front(), '.') << "left behind: " << entry.path();
+  }
+}
+
+TEST_F(CliStudyTest, JsonParsesAndHasTheCases) {
+  const fs::path study = write_study(kTwoCases);
+  EXPECT_EQ(run("study " + quote(study.string()) + " --json"), 3) << stderr_;
+  const mini_json::Value doc = mini_json::parse(stdout_);
+  const auto& cases = doc.at("cases").array;
+  ASSERT_EQ(cases.size(), 2u);
+  EXPECT_EQ(cases[0].at("name").string, "base");
+  EXPECT_EQ(cases[0].at("group").string, "g");
+  EXPECT_TRUE(cases[0].at("converged").boolean);
+  EXPECT_GT(cases[0].at("power_total_W").number, 2.0);
+  EXPECT_FALSE(cases[1].at("converged").boolean);
+  EXPECT_EQ(stderr_.find("[1/2]"), std::string::npos) << "no progress with --json";
+}
+
+TEST_F(CliStudyTest, AllConvergedExitsWith0AndSetAppliesToEveryCase) {
+  const fs::path study = write_study(R"(
+[[group]]
+name = "g"
+[[group.case]]
+name = "base"
+[[group.case]]
+name = "thin_oil"
+set = ["lubricant.viscosity_Pa_s = 0.001"]
+)");
+  EXPECT_EQ(run("study " + quote(study.string()) + " --json --set lubricant.viscosity_Pa_s=0.004"),
+            0)
+      << stderr_;
+  const mini_json::Value doc = mini_json::parse(stdout_);
+  const auto& cases = doc.at("cases").array;
+  ASSERT_EQ(cases.size(), 2u);
+  // 4 mPa s (--set) against the case's own 1 mPa s: about 4 times the viscous loss.
+  const double ratio =
+      cases[0].at("power_hydrodynamic_W").number / cases[1].at("power_hydrodynamic_W").number;
+  EXPECT_GT(ratio, 3.5);
+  EXPECT_LT(ratio, 4.5);
+}
+
+TEST_F(CliStudyTest, InvalidCaseConfigIsARowNotAnError) {
+  const fs::path study = write_study(R"(
+[[group]]
+name = "g"
+[[group.case]]
+name = "base"
+[[group.case]]
+name = "negative_clearance"
+set = ["piston.clearance_um = -1"]
+)");
+  EXPECT_EQ(run("study " + quote(study.string())), 3) << stderr_;
+  EXPECT_NE(stdout_.find("invalid_config"), std::string::npos) << stdout_;
+  EXPECT_NE(stdout_.find("piston.clearance_um = -1"), std::string::npos) << stdout_;
+}
+
+TEST_F(CliStudyTest, BadStudyFileOrCommandLineExitsWith2AndWritesNothing) {
+  const fs::path out = dir_ / "out";
+  const fs::path duplicate = write_study(R"(
+[[group]]
+name = "g"
+[[group.case]]
+name = "a"
+[[group.case]]
+name = "a"
+)");
+  EXPECT_EQ(run("study " + quote(duplicate.string()) + " --out " + quote(out.string())), 2);
+  EXPECT_NE(stderr_.find("duplicate case name"), std::string::npos) << stderr_;
+  EXPECT_EQ(stdout_, "");
+  EXPECT_FALSE(fs::exists(out));
+
+  const fs::path study = write_study(kTwoCases);
+  EXPECT_EQ(run("study " + quote(study.string()) + " --set piston.clearence_um=3 --out " +
+                quote(out.string())),
+            2);
+  EXPECT_NE(stderr_.find("piston.clearence_um"), std::string::npos) << stderr_;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run("study " + quote(study.string()) + " --plot"), 2) << "--plot needs --out";
+  EXPECT_EQ(run("study " + quote(study.string()) + " --jobs 0"), 2);
+  EXPECT_EQ(run("study " + quote((dir_ / "none.toml").string())), 2);
+  EXPECT_EQ(run("study"), 2);
+}
+
+}  // namespace
