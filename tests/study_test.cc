@@ -255,14 +255,9 @@ TEST(StudyTest, ReadsTheShippedStudyOfModelSection7) {
   EXPECT_EQ(study.reference, "base");
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
     EXPECT_FALSE(study.cases[i].description.empty()) << study.cases[i].name;
-    // Every case loads; only the average Reynolds model may still be rejected
-    // as not implemented.
-    try {
-      (void)load_config(study.base_config, study.case_overrides(i));
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("not implemented"), std::string::npos)
-          << study.cases[i].name << ": " << e.what();
-    }
+    // Every case loads.
+    EXPECT_NO_THROW((void)load_config(study.base_config, study.case_overrides(i)))
+        << study.cases[i].name;
   }
 }
 
