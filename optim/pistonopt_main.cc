@@ -40,21 +40,27 @@ struct SimulateArgs {
   std::vector<double> pressure_at_deg;
 };
 
-int run_simulate(const SimulateArgs& args) {
-  if (args.plot && args.out.empty()) {
+// Checks --out and the options that need it; prints the error and returns false.
+bool check_out_dir(const std::string& out, bool plot) {
+  if (plot && out.empty()) {
     std::cerr << "error: --plot needs --out DIR (the PNGs are written there)\n";
-    return kExitBadInput;
+    return false;
   }
+  if (!out.empty()) {
+    std::error_code ec;
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+      std::cerr << "error: --out " << out << " exists and is not a directory\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+int run_simulate(const SimulateArgs& args) {
+  if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
   if (!args.pressure_at_deg.empty() && args.out.empty()) {
     std::cerr << "error: --pressure-at needs --out DIR (the fields are written there)\n";
     return kExitBadInput;
-  }
-  if (!args.out.empty()) {
-    std::error_code ec;
-    if (fs::exists(args.out, ec) && !fs::is_directory(args.out, ec)) {
-      std::cerr << "error: --out " << args.out << " exists and is not a directory\n";
-      return kExitBadInput;
-    }
   }
 
   pistonopt::PistonModelOptions options;
@@ -120,17 +126,7 @@ struct StudyArgs {
 };
 
 int run_study(const StudyArgs& args) {
-  if (args.plot && args.out.empty()) {
-    std::cerr << "error: --plot needs --out DIR (the PNGs are written there)\n";
-    return kExitBadInput;
-  }
-  if (!args.out.empty()) {
-    std::error_code ec;
-    if (fs::exists(args.out, ec) && !fs::is_directory(args.out, ec)) {
-      std::cerr << "error: --out " << args.out << " exists and is not a directory\n";
-      return kExitBadInput;
-    }
-  }
+  if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
 
   pistonopt::Study study;
   try {

@@ -1,7 +1,5 @@
 // Runs `pistonopt study`: exit codes, the files written, --json.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -9,56 +7,19 @@
 #include <sstream>
 #include <string>
 
+#include "tests/cli_fixture.h"
 #include "tests/mini_json.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kSourceDir = PISTONOPT_SOURCE_DIR;
+using pistonopt_test::kSourceDir;
+using pistonopt_test::quote;
+using pistonopt_test::read;
 
-std::string quote(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-class CliStudyTest : public ::testing::Test {
+class CliStudyTest : public pistonopt_test::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pistonopt_cli_study_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-
-  int run(const std::string& args) {
-    const std::string command = quote(PISTONOPT_BINARY) + " " + args + " > " +
-                                quote((dir_ / "stdout").string()) + " 2> " +
-                                quote((dir_ / "stderr").string());
-    const int status = std::system(command.c_str());
-    stdout_ = read(dir_ / "stdout");
-    stderr_ = read(dir_ / "stderr");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
   // A study of the base config on a coarse grid with the given groups and cases.
   fs::path write_study(const std::string& cases) {
     const fs::path path = dir_ / "study.toml";
@@ -68,10 +29,6 @@ class CliStudyTest : public ::testing::Test {
                         << cases;
     return path;
   }
-
-  fs::path dir_;
-  std::string stdout_;
-  std::string stderr_;
 };
 
 const char* kTwoCases = R"(

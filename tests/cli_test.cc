@@ -1,7 +1,5 @@
 // Runs the pistonopt executable: exit codes and the "nothing written" promise.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -10,55 +8,18 @@
 #include <sstream>
 #include <string>
 
+#include "tests/cli_fixture.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kSourceDir = PISTONOPT_SOURCE_DIR;
+using pistonopt_test::kSourceDir;
+using pistonopt_test::quote;
+using pistonopt_test::read;
 
-std::string quote(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-class CliTest : public ::testing::Test {
+class CliTest : public pistonopt_test::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pistonopt_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-
-  // Runs "pistonopt ARGS" with stdout/stderr captured; returns the exit code.
-  int run(const std::string& args) {
-    const std::string command = quote(PISTONOPT_BINARY) + " " + args + " > " +
-                                quote((dir_ / "stdout").string()) + " 2> " +
-                                quote((dir_ / "stderr").string());
-    const int status = std::system(command.c_str());
-    stdout_ = read(dir_ / "stdout");
-    stderr_ = read(dir_ / "stderr");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
   fs::path write_config(const std::string& name, const std::string& replace_from,
                         const std::string& replace_to) {
     std::string text = read(kSourceDir / "configs/base.toml");
@@ -69,10 +30,6 @@ class CliTest : public ::testing::Test {
     std::ofstream(path) << text;
     return path;
   }
-
-  fs::path dir_;
-  std::string stdout_;
-  std::string stderr_;
 };
 
 TEST_F(CliTest, BadConfigExitsWithCode2AndWritesNothing) {
