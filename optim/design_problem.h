@@ -1,0 +1,140 @@
+// The design problem (MODEL.md section 8), in the spirit of pagmo's problem
+// concept: a design vector -> objective and inequality constraints, with bounds,
+// names and units. Every driver (NLopt, Ceres, multi-start) sees only this.
+//
+// Evaluations go through a cache keyed by the exact design vector, so the
+// objective and every constraint of one design cost one simulation, also across
+// a resumed run (the history is preloaded into the cache). A design whose
+// simulation fails is an infeasible evaluation with its reason; it never throws
+// out of evaluate().
+//
+// Constraint convention: c_i(x) <= 0 is satisfied, scaled so that 1 is "one
+// limit's worth" of violation (e.g. (limit - h_min) / limit for h_min >= limit).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pistonopt {
+
+struct DesignVariable {
+  std::string key;      // config key the variable sets, e.g. "groove.width_mm"
+  std::string unit;     // taken from the key's suffix ("mm", "um", "Pa_s", ...), for reports
+  double lower = 0.0;   // bounds, in the key's (config) unit
+  double upper = 0.0;
+  double initial = 0.0;
+};
+
+// One figure of a simulation summary bounded from above or below.
+struct FigureConstraint {
+  std::string figure;   // summary key, e.g. "min_film_um", "wear_rate_m3_per_s"
+  bool upper = true;    // true: figure <= limit; false: figure >= limit
+  double limit = 0.0;
+  std::string reason;   // why this value (shown in reports)
+};
+
+// A linear constraint on the design variables, a . x <= b (e.g. the head land:
+// edge + width <= L - head_land_min), needing no simulation.
+struct LinearConstraint {
+  std::string name;
+  std::vector<double> a;
+  double b = 0.0;
+  double scale = 1.0;   // the constraint value is (a . x - b) / scale
+  std::string reason;
+};
+
+// What the evaluator returns for one design.
+struct EvaluatorResult {
+  bool ok = false;                       // simulation ran and converged, values finite
+  std::string status;                    // "converged", "not_converged", "invalid_design", ...
+  std::string reason;                    // why not ok
+  std::map<std::string, double> figures; // summary figures (power_total_W, min_film_um, ...)
+};
+// Maps a design (values of the variables, in config units) to its figures. Must
+// be thread-safe if drivers run in parallel; must not throw for a bad design
+// (return ok = false with the reason) — a throw is caught and recorded anyway.
+using DesignEvaluator = std::function<EvaluatorResult(const std::vector<double>& x)>;
+
+struct Evaluation {
+  std::vector<double> x;
+  EvaluatorResult result;
+  double objective = 0.0;              // the objective figure (+inf when !result.ok)
+  std::vector<double> constraints;     // figure constraints, then linear ones; <= 0 satisfied
+  bool feasible = false;               // ok and every constraint <= tolerance
+  double wall_time_s = 0.0;            // of the simulation (0 when from the cache/history)
+  int index = 0;                       // 1-based order of first evaluation
+};
+
+class DesignProblem {
+ public:
+  DesignProblem(std::vector<DesignVariable> variables, std::string objective_figure,
+                std::vector<FigureConstraint> figure_constraints,
+                std::vector<LinearConstraint> linear_constraints, DesignEvaluator evaluator,
+                double feasibility_tolerance = 1e-6);
+
+  size_t dimension() const { return variables_.size(); }
+  size_t constraint_count() const { return figure_constraints_.size() + linear_constraints_.size(); }
+  const std::vector<DesignVariable>& variables() const { return variables_; }
+  const std::string& objective_figure() const { return objective_figure_; }
+  const std::vector<FigureConstraint>& figure_constraints() const { return figure_constraints_; }
+  const std::vector<LinearConstraint>& linear_constraints() const { return linear_constraints_; }
+  std::vector<double> lower() const;
+  std::vector<double> upper() const;
+  std::vector<double> initial() const;
+  double feasibility_tolerance() const { return tolerance_; }
+
+  // Cached, thread-safe (a design being evaluated by another thread is waited for,
+  // not simulated twice). Linear constraints that are violated do not skip the
+  // simulation (drivers may probe outside); callers decide.
+  Evaluation evaluate(const std::vector<double>& x);
+  double objective(const std::vector<double>& x) { return evaluate(x).objective; }
+  double constraint(size_t i, const std::vector<double>& x) { return evaluate(x).constraints.at(i); }
+
+  // Called once per new evaluation (under the problem's lock, in evaluation
+  // order): the history writer and progress reporting hook in here.
+  void set_observer(std::function<void(const Evaluation&)> observer);
+  // Preloads earlier evaluations (from history.csv) into the cache.
+  void preload(const std::vector<Evaluation>& evaluations);
+
+  int simulations() const;             // evaluator calls made by this process
+  std::vector<Evaluation> evaluations() const;  // all known, in index order
+  // Best feasible evaluation so far (lowest objective), if any.
+  std::optional<Evaluation> best_feasible() const;
+
+ private:
+  Evaluation complete(const std::vector<double>& x, EvaluatorResult r, double wall) const;
+
+  std::vector<DesignVariable> variables_;
+  std::string objective_figure_;
+  std::vector<FigureConstraint> figure_constraints_;
+  std::vector<LinearConstraint> linear_constraints_;
+  DesignEvaluator evaluator_;
+  double tolerance_;
+  mutable std::mutex mutex_;
+  std::map<std::vector<double>, Evaluation> cache_;
+  std::map<std::vector<double>, int> in_flight_;
+  std::function<void(const Evaluation&)> observer_;
+  int simulations_ = 0, next_index_ = 1;
+};
+
+// Result of a driver run.
+struct OptimiserResult {
+  std::string driver;          // "nlopt:LN_COBYLA", "ceres", "multistart(4)x...", ...
+  std::string status;          // "converged", "max_evaluations", "max_time", "roundoff_limited",
+                               // "forced_stop", "failure", "no_feasible_point"
+  std::string message;         // driver's own message / reason
+  std::optional<Evaluation> best;  // best feasible point seen (re-checked), if any
+  int evaluations = 0;         // distinct designs evaluated during this run
+  int simulations = 0;         // of which simulated (not from cache/history)
+  double wall_time_s = 0.0;
+  // Active constraints at the best point (|c_i| <= active tolerance) and their
+  // sensitivities d(objective)/d(limit) where the driver gives them (NaN if not).
+  std::vector<std::string> active_constraints;
+  std::vector<double> sensitivities;
+};
+
+}  // namespace pistonopt
