@@ -103,17 +103,6 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
     return std::move(result);
   };
 
-  DynamicsState y = DynamicsState::Zero();
-  y[0] = y[2] = request.initial_x_cm_m;
-  y[1] = y[3] = request.initial_tilt_rad;
-
-  // Start-up cycle from rest (backward Euler first step).
-  CycleResult first = dyn.integrate_cycle(y, true, false, false);
-  ++sum.cycles;
-  sum.newton_iterations += first.newton_iterations;
-  if (!first.ok) return finish(SimulationStatus::numerical_failure, first.message, nullptr, NAN);
-  y = first.end;
-
   auto evaluate = [&](const DynamicsState& start) {
     CycleResult c = dyn.integrate_cycle(start, false, true, true);
     ++sum.cycles;
@@ -124,7 +113,29 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
     return DynamicsState(((c.end - start).array() / scale.array()).matrix());
   };
 
-  CycleResult current = evaluate(y);
+  DynamicsState y = DynamicsState::Zero();
+  CycleResult current;
+  bool warm = request.warm_start_state.size() == 8;
+  if (warm) {
+    for (int k = 0; k < 8; ++k) y[k] = request.warm_start_state[static_cast<size_t>(k)];
+    warm = y.allFinite();
+  }
+  if (warm) {
+    current = evaluate(y);
+    warm = current.ok;  // else: cold start below
+  }
+  if (!warm) {
+    y = DynamicsState::Zero();
+    y[0] = y[2] = request.initial_x_cm_m;
+    y[1] = y[3] = request.initial_tilt_rad;
+    // Start-up cycle from rest (backward Euler first step).
+    CycleResult first = dyn.integrate_cycle(y, true, false, false);
+    ++sum.cycles;
+    sum.newton_iterations += first.newton_iterations;
+    if (!first.ok) return finish(SimulationStatus::numerical_failure, first.message, nullptr, NAN);
+    y = first.end;
+    current = evaluate(y);
+  }
   if (!current.ok)
     return finish(SimulationStatus::numerical_failure, current.message, nullptr, NAN);
   DynamicsState r = scaled_residual(current, y);
@@ -209,6 +220,7 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
   if (plain_steps > 0) {
     note += (note.empty() ? "" : ", ") + std::to_string(plain_steps) + " plain repetition(s)";
   }
+  result.periodic_state.assign(y.data(), y.data() + 8);
   return finish(SimulationStatus::converged, note, &current, res);
 }
 }  // namespace pistonopt

@@ -84,6 +84,10 @@ struct SimulationResult {
   SimulationSummary summary;
   std::vector<StepRecord> steps;  // the last integrated cycle, one row per step
   std::vector<PressureSnapshot> snapshots;
+  // The multistep state (x_cm, phi at the last two steps, then their rates, SI)
+  // at the start of the last cycle: on a periodic orbit, a warm start for a
+  // neighbouring design (SimulationRequest::warm_start_state). Empty on failure.
+  std::vector<double> periodic_state;
 };
 
 // Progress reports of long runs (the kernel never prints).
@@ -100,6 +104,11 @@ struct SimulationRequest {
   // Initial state (x_cm [m], phi [rad], rates); default: centred at rest.
   double initial_x_cm_m = 0.0;
   double initial_tilt_rad = 0.0;
+  // Warm start: SimulationResult::periodic_state of a neighbouring design (same
+  // numerics.step_deg). The start-up cycle is skipped and the shooting starts
+  // from it; if that first cycle fails, the run falls back to a cold start.
+  // Empty: cold start from the initial pose at rest.
+  std::vector<double> warm_start_state;
 };
 
 // Validates options (throws std::invalid_argument on bad input) and runs.

@@ -134,6 +134,28 @@ TEST(PistonSimulation, HydrodynamicLossIsOfTheCouetteSize) {
   EXPECT_LT(r.summary.power_hydrodynamic_W, 1.15 * couette);
 }
 
+// A warm start from the periodic orbit of a neighbouring design (what an
+// optimiser does) reaches the same orbit as a cold start, in fewer cycles.
+TEST(PistonSimulation, WarmStartFromANeighbourReachesTheColdOrbit) {
+  const SimulationResult base = run(options());
+  ASSERT_EQ(base.periodic_state.size(), 8u);
+  const PistonModelOptions moved =
+      options({"groove.edge_from_skirt_mm=7.14", "piston.wristpin_from_skirt_mm=6.765"});
+  const SimulationResult cold = run(moved);
+  SimulationRequest warm_request;
+  warm_request.warm_start_state = base.periodic_state;
+  const SimulationResult warm = run(moved, warm_request);
+  EXPECT_LT(warm.summary.cycles, cold.summary.cycles);
+  EXPECT_LE(warm.summary.periodic_residual, 1e-5);
+  EXPECT_LT(rel(warm.summary.power_total_W, cold.summary.power_total_W), 1e-5);
+  EXPECT_NEAR(warm.summary.min_film_m, cold.summary.min_film_m, 1e-4 * cold.summary.min_film_m);
+  // A garbage warm start falls back to the cold start.
+  SimulationRequest bad;
+  bad.warm_start_state = std::vector<double>(8, std::nan(""));
+  const SimulationResult fallback = run(moved, bad);
+  EXPECT_EQ(fallback.summary.power_total_W, cold.summary.power_total_W);
+}
+
 // The average flow model tends to the standard Reynolds equation as the
 // roughness vanishes (every factor -> its smooth-surface value).
 TEST(PistonSimulation, AverageModelTendsToStandardAsRoughnessVanishes) {
