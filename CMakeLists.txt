@@ -15,6 +15,15 @@ option(PISTONOPT_WERROR "Treat warnings as errors" OFF)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+# NLopt's C++ API (nlopt.hpp) is header-only over the C library (Debian:
+# libnlopt-cxx-dev); its config also exists as NLopt::nlopt_cxx.
+find_package(NLopt 2.7 REQUIRED)
+if(TARGET NLopt::nlopt)
+  set(PISTONOPT_NLOPT_TARGET NLopt::nlopt)
+else()
+  set(PISTONOPT_NLOPT_TARGET NLopt::nlopt_cxx)
+endif()
+find_package(Ceres 2.1 REQUIRED)
 
 function(pistonopt_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -39,7 +48,8 @@ list(FILTER PISTONOPT_OPTIM_SOURCES EXCLUDE REGEX ".*/pistonopt_main\\.cc$")
 add_library(pistonopt_optim ${PISTONOPT_OPTIM_SOURCES})
 add_library(pistonopt::optim ALIAS pistonopt_optim)
 target_include_directories(pistonopt_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pistonopt_optim PUBLIC pistonopt::model tomlplusplus::tomlplusplus)
+target_link_libraries(pistonopt_optim PUBLIC pistonopt::model tomlplusplus::tomlplusplus
+                                      PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres)
 pistonopt_warnings(pistonopt_optim)
 
 if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/optim/pistonopt_main.cc)

@@ -1,7 +1,8 @@
 # The user's interface to pistonopt. Every target installs missing Debian
 # packages first (.ci/install-deps.sh; apt-get runs only when something is missing).
 #
-#   make run    build (Release) and simulate the base case into out/base, with plots
+#   make run    build (Release) and optimise the base design (configs/optimise.toml) into
+#               out/optimise, with plots
 #   make test   build and run every test (ctest)
 #   make bench  build and run every benchmark
 #   make deps   install the missing Debian packages only
@@ -26,7 +27,7 @@ build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 run: build
-	$(BUILD_DIR)/pistonopt simulate configs/base.toml --out out/base --plot
+	$(BUILD_DIR)/pistonopt optimise configs/optimise.toml --out out/optimise --plot
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

@@ -8,6 +8,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libtomlplusplus-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libsuitesparse-dev
+  libnlopt-cxx-dev libceres-dev
   gnuplot-nox
 )
 

@@ -12,6 +12,7 @@
 // limit's worth" of violation (e.g. (limit - h_min) / limit for h_min >= limit).
 #pragma once
 
+#include <condition_variable>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -64,7 +65,8 @@ struct Evaluation {
   EvaluatorResult result;
   double objective = 0.0;              // the objective figure (+inf when !result.ok)
   std::vector<double> constraints;     // figure constraints, then linear ones; <= 0 satisfied
-  bool feasible = false;               // ok and every constraint <= tolerance
+  bool feasible = false;               // ok, every constraint <= tolerance, and inside the
+                                       // bounds (to tolerance x range)
   double wall_time_s = 0.0;            // of the simulation (0 when from the cache/history)
   int index = 0;                       // 1-based order of first evaluation
 };
@@ -115,6 +117,7 @@ class DesignProblem {
   DesignEvaluator evaluator_;
   double tolerance_;
   mutable std::mutex mutex_;
+  std::condition_variable done_;       // an in-flight design finished
   std::map<std::vector<double>, Evaluation> cache_;
   std::map<std::vector<double>, int> in_flight_;
   std::function<void(const Evaluation&)> observer_;

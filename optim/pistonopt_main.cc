@@ -2,23 +2,39 @@
 //
 //   pistonopt simulate CONFIG [--set KEY=VALUE]... [--out DIR] [--plot] [--json]
 //   pistonopt study STUDY [--set KEY=VALUE]... [--out DIR] [--plot] [--json] [--jobs N]
+//   pistonopt optimise CONFIG [--set KEY=VALUE]... [--out DIR] [--resume] [--jobs N] [--json]
+//                             [--plot]
 //
-// Exit codes: 0 converged (every case of a study); 1 unexpected error; 2 bad
-// command line, configuration or study file (nothing written); 3 the run (or a
-// case of the study) did not reach the periodic steady state (results are still
-// printed and written).
+// Exit codes: 0 converged (every case of a study; optimise: a feasible optimum was
+// found); 1 unexpected error; 2 bad command line, configuration, study or
+// optimisation file (nothing written); 3 the run (or a case of the study) did not
+// reach the periodic steady state (results are still printed and written);
+// optimise: no feasible design was found (the report is still written).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "model/piston_simulation.h"
 #include "optim/config.h"
+#include "optim/design_problem.h"
+#include "optim/history.h"
+#include "optim/optimise.h"
+#include "optim/optimise_config.h"
+#include "optim/optimise_report.h"
 #include "optim/output.h"
+#include "optim/piston_evaluator.h"
 #include "optim/study.h"
 #include "optim/study_output.h"
 
@@ -199,6 +215,246 @@ int run_study(const StudyArgs& args) {
   return kExitOk;
 }
 
+struct OptimiseArgs {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string out;
+  bool resume = false;
+  int jobs = 0;  // 0: the file's driver.jobs
+  bool json = false;
+  bool plot = false;
+};
+
+// Set by the first Ctrl-C: the driver stops at its next evaluation and the
+// results so far are reported; a second Ctrl-C kills as usual.
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_interrupt(int /*signal*/) {
+  g_interrupted = true;
+  std::signal(SIGINT, SIG_DFL);
+}
+
+std::string seconds_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  char buffer[32];
+  if (seconds < 120) {
+    std::snprintf(buffer, sizeof buffer, "%.0f s", seconds);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%d min %02d s", static_cast<int>(seconds) / 60,
+                  static_cast<int>(seconds) % 60);
+  }
+  return buffer;
+}
+
+// The progress of an optimisation on stderr: one line rewritten in place on a
+// terminal, plain lines every few seconds otherwise. Called by the problem's
+// observer (one evaluation at a time, in order).
+class OptimiseProgress {
+ public:
+  OptimiseProgress(const pistonopt::OptimiseConfig& config, bool quiet)
+      : config_(config),
+        names_(pistonopt::constraint_names(config)),
+        budget_(static_cast<long>(config.driver.max_evaluations) * config.driver.starts),
+        quiet_(quiet),
+        terminal_(::isatty(::fileno(stderr)) == 1),
+        start_(Clock::now()),
+        last_line_(start_) {}
+
+  void update(const pistonopt::Evaluation& e) {
+    ++simulated_;
+    known_ = e.index;  // preloaded evaluations included
+    if (e.feasible) ++feasible_;
+    if (e.feasible && (!best_ || e.objective < best_->objective)) best_ = e;
+    last_ = e;
+    if (quiet_) return;
+    const auto now = Clock::now();
+    if (terminal_) {
+      std::fprintf(stderr, "\r%s\033[K", line(now).c_str());
+      std::fflush(stderr);
+    } else if (simulated_ == 1 || now - last_line_ >= std::chrono::seconds(5)) {
+      std::fprintf(stderr, "%s\n", line(now).c_str());
+      last_line_ = now;
+    }
+  }
+
+  // The last state, on its own line.
+  void finish() {
+    if (quiet_ || simulated_ == 0) return;
+    if (terminal_) {
+      std::fprintf(stderr, "\r%s\033[K\n", line(Clock::now()).c_str());
+    } else {
+      std::fprintf(stderr, "%s\n", line(Clock::now()).c_str());
+    }
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  std::string line(Clock::time_point now) const {
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const long left = std::max(0L, budget_ - static_cast<long>(known_));
+    const double remaining = elapsed / std::max(1, simulated_) * static_cast<double>(left);
+    char head[64];
+    std::snprintf(head, sizeof head, "[%3d/%ld] ", known_, budget_);
+    std::string out = head;
+    const std::string unit = pistonopt::unit_of(config_.objective);
+    if (best_) {
+      char best[96];
+      std::snprintf(best, sizeof best, "best %.6g%s%s (#%d)", best_->objective,
+                    unit.empty() ? "" : " ", unit.c_str(), best_->index);
+      out += best;
+    } else {
+      out += "no feasible design yet";
+    }
+    out += " | feasible " + std::to_string(feasible_) + "/" + std::to_string(simulated_);
+    if (last_) out += " | #" + std::to_string(last_->index) + " " + constraint_status(*last_);
+    out += " | " + seconds_text(elapsed) + ", ~" + seconds_text(remaining) + " left at most";
+    return out;
+  }
+
+  // Feasible, or the worst violated constraint, or why the design failed.
+  std::string constraint_status(const pistonopt::Evaluation& e) const {
+    if (!e.result.ok) return e.result.status;
+    if (e.feasible) return "feasible";
+    std::size_t worst = 0;
+    for (std::size_t i = 1; i < e.constraints.size(); ++i) {
+      if (e.constraints[i] > e.constraints[worst]) worst = i;
+    }
+    return worst < names_.size() ? "violates " + names_[worst] : "infeasible";
+  }
+
+  const pistonopt::OptimiseConfig& config_;
+  std::vector<std::string> names_;
+  long budget_;
+  int known_ = 0;
+  bool quiet_;
+  bool terminal_;
+  Clock::time_point start_;
+  Clock::time_point last_line_;
+  int simulated_ = 0;
+  int feasible_ = 0;
+  std::optional<pistonopt::Evaluation> best_;
+  std::optional<pistonopt::Evaluation> last_;
+};
+
+int run_optimise(const OptimiseArgs& args) {
+  if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
+  if (args.resume && args.out.empty()) {
+    std::cerr << "error: --resume needs --out DIR (it continues DIR/history.csv)\n";
+    return kExitBadInput;
+  }
+
+  pistonopt::OptimiseConfig config;
+  try {
+    config = pistonopt::load_optimise_config(args.config, args.sets);
+  } catch (const pistonopt::OptimiseConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (args.jobs > 0) config.driver.jobs = args.jobs;
+
+  const fs::path dir(args.out);
+  pistonopt::OptimiseRunOptions run;
+  if (!args.out.empty()) run.history = dir / "history.csv";
+  run.resume = args.resume;
+  if (args.resume) {
+    // Checked here so that a history that does not fit is bad input (exit 2,
+    // nothing written); run_optimise reads it again.
+    std::error_code ec;
+    if (!fs::is_regular_file(run.history, ec)) {
+      std::cerr << "error: --resume: no " << run.history.string()
+                << " to continue (run without --resume first)\n";
+      return kExitBadInput;
+    }
+    std::vector<std::string> keys;
+    for (const auto& v : config.variables) keys.push_back(v.key);
+    try {
+      (void)pistonopt::read_history(run.history, keys);
+    } catch (const pistonopt::HistoryError& e) {
+      std::cerr << "error: --resume: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+
+  if (!args.json) {
+    std::cerr << "optimise " << args.config << ": " << config.variables.size()
+              << " variables, minimise " << config.objective << ", "
+              << config.constraints.size() + config.lands.size() << " constraints, "
+              << config.driver.algorithm << " (" << config.driver.max_evaluations << " evaluations";
+    if (config.driver.starts > 1) std::cerr << " x " << config.driver.starts << " starts";
+    std::cerr << ")\n";
+  }
+  OptimiseProgress progress(config, args.json);
+  run.progress = [&progress](const pistonopt::Evaluation& e) { progress.update(e); };
+  run.note = [&args](const std::string& text) {
+    if (!args.json) std::cerr << "note: " << text << "\n";
+  };
+  run.stop = [] { return g_interrupted.load(); };
+
+  g_interrupted = false;
+  std::signal(SIGINT, on_interrupt);
+  pistonopt::OptimiseOutcome outcome;
+  try {
+    outcome = pistonopt::run_optimise(config, run);
+  } catch (...) {
+    std::signal(SIGINT, SIG_DFL);
+    throw;
+  }
+  std::signal(SIGINT, SIG_DFL);
+  progress.finish();
+  const pistonopt::OptimiserResult& result = outcome.result;
+
+  if (args.json) {
+    std::cout << pistonopt::optimise_json(config, outcome) << std::flush;
+  } else {
+    std::cout << pistonopt::comparison_table_text(config, outcome) << "\n"
+              << "driver " << result.driver << ": " << result.status
+              << (result.message.empty() ? "" : " (" + result.message + ")") << "\n";
+    if (result.best) {
+      const auto limits = pistonopt::active_limits(config, *result.best);
+      std::cout << "limiting the optimum: ";
+      if (limits.empty()) std::cout << "nothing (an interior optimum)";
+      for (std::size_t i = 0; i < limits.size(); ++i) {
+        std::cout << (i == 0 ? "" : "; ") << limits[i];
+      }
+      std::cout << "\n";
+    }
+    std::cout << outcome.simulations << " simulations (" << outcome.evaluations.size()
+              << " designs";
+    if (outcome.preloaded > 0) std::cout << ", " << outcome.preloaded << " from history.csv";
+    char time[32];
+    std::snprintf(time, sizeof time, "%.1f", outcome.wall_time_s);
+    std::cout << ") in " << time << " s\n" << std::flush;
+  }
+
+  if (!args.out.empty()) {
+    for (const auto& file : pistonopt::write_optimise_results(dir, config, outcome)) {
+      if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+    }
+    if (!args.json) std::cerr << "wrote " << run.history.string() << "\n";
+    if (args.plot) {
+      const pistonopt::PistonEvaluator evaluator(config.base_config, config.overrides,
+                                                 config.variables);
+      const pistonopt::DesignRun base_run = evaluator.run(outcome.baseline.x);
+      std::optional<pistonopt::DesignRun> best_run;
+      if (result.best) best_run = evaluator.run(result.best->x);
+      const pistonopt::PlotReport plots = pistonopt::write_optimise_plots(
+          dir, config, outcome, &base_run, best_run ? &*best_run : nullptr);
+      if (!plots.ok) std::cerr << "warning: " << plots.message << "\n";
+      for (const auto& file : plots.files) {
+        if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+      }
+    }
+  }
+
+  if (!result.best) {
+    std::cerr << "pistonopt: no feasible design was found (" << result.status
+              << (result.message.empty() ? "" : ": " + result.message) << ")\n";
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -250,6 +506,36 @@ int main(int argc, char** argv) {
   study->add_flag("--json", study_args.json,
                   "print {\"cases\": [...]} as JSON on stdout (and no progress on stderr)");
 
+  OptimiseArgs optimise_args;
+  CLI::App* optimise = app.add_subcommand(
+      "optimise", "search the design variables of an optimisation file for the least objective");
+  optimise
+      ->add_option("config", optimise_args.config,
+                   "TOML optimisation file (see configs/optimise.toml)")
+      ->required();
+  optimise
+      ->add_option("--set", optimise_args.sets,
+                   "override a config key in every evaluation, after the file's own set "
+                   "(repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  optimise->add_option("--out", optimise_args.out,
+                       "write history.csv (as it goes), report.md, optimise.json and best.toml "
+                       "into DIR");
+  optimise->add_flag("--resume", optimise_args.resume,
+                     "continue from DIR/history.csv (needs --out): its designs are not "
+                     "simulated again");
+  optimise
+      ->add_option("--jobs", optimise_args.jobs,
+                   "starts of a multi-start run at the same time (default: driver.jobs)")
+      ->check(CLI::Range(1, 4096))
+      ->type_name("N");
+  optimise->add_flag("--json", optimise_args.json,
+                     "print the result as one JSON object on stdout (and no progress on stderr)");
+  optimise->add_flag("--plot", optimise_args.plot,
+                     "draw the convergence history and the films of the optimum against the "
+                     "baseline with gnuplot into the --out DIR");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -260,6 +546,7 @@ int main(int argc, char** argv) {
   try {
     if (simulate->parsed()) return run_simulate(args);
     if (study->parsed()) return run_study(study_args);
+    if (optimise->parsed()) return run_optimise(optimise_args);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitError;

@@ -1,0 +1,260 @@
+#include "optim/design_problem.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace pistonopt {
+namespace {
+
+std::string number(double value) {
+  char buffer[64];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
+  return std::string(buffer, end);
+}
+
+// One "limit's worth" of a figure constraint: |limit|, or 1 for a zero limit.
+double limit_scale(double limit) { return limit != 0.0 ? std::abs(limit) : 1.0; }
+
+}  // namespace
+
+DesignProblem::DesignProblem(std::vector<DesignVariable> variables, std::string objective_figure,
+                             std::vector<FigureConstraint> figure_constraints,
+                             std::vector<LinearConstraint> linear_constraints,
+                             DesignEvaluator evaluator, double feasibility_tolerance)
+    : variables_(std::move(variables)),
+      objective_figure_(std::move(objective_figure)),
+      figure_constraints_(std::move(figure_constraints)),
+      linear_constraints_(std::move(linear_constraints)),
+      evaluator_(std::move(evaluator)),
+      tolerance_(feasibility_tolerance) {
+  if (variables_.empty()) throw std::invalid_argument("DesignProblem: no design variables");
+  for (const auto& v : variables_) {
+    if (!(std::isfinite(v.lower) && std::isfinite(v.upper) && v.lower < v.upper)) {
+      throw std::invalid_argument("DesignProblem: variable " + v.key + ": bounds [" +
+                                  number(v.lower) + ", " + number(v.upper) +
+                                  "] must be finite with lower < upper");
+    }
+    if (!(v.initial >= v.lower && v.initial <= v.upper)) {
+      throw std::invalid_argument("DesignProblem: variable " + v.key + ": initial " +
+                                  number(v.initial) + " is outside its bounds");
+    }
+  }
+  if (objective_figure_.empty()) throw std::invalid_argument("DesignProblem: no objective figure");
+  for (const auto& c : figure_constraints_) {
+    if (c.figure.empty() || !std::isfinite(c.limit)) {
+      throw std::invalid_argument(
+          "DesignProblem: a figure constraint needs a figure and a "
+          "finite limit");
+    }
+  }
+  for (const auto& c : linear_constraints_) {
+    if (c.a.size() != variables_.size()) {
+      throw std::invalid_argument("DesignProblem: linear constraint " + c.name + " has " +
+                                  std::to_string(c.a.size()) + " coefficients for " +
+                                  std::to_string(variables_.size()) + " variables");
+    }
+    if (!(c.scale > 0.0) || !std::isfinite(c.b)) {
+      throw std::invalid_argument("DesignProblem: linear constraint " + c.name +
+                                  " needs a finite b and a scale > 0");
+    }
+  }
+  if (!evaluator_) throw std::invalid_argument("DesignProblem: no evaluator");
+  if (!(tolerance_ >= 0.0)) {
+    throw std::invalid_argument("DesignProblem: feasibility tolerance must be >= 0");
+  }
+}
+
+std::vector<double> DesignProblem::lower() const {
+  std::vector<double> out;
+  for (const auto& v : variables_) out.push_back(v.lower);
+  return out;
+}
+
+std::vector<double> DesignProblem::upper() const {
+  std::vector<double> out;
+  for (const auto& v : variables_) out.push_back(v.upper);
+  return out;
+}
+
+std::vector<double> DesignProblem::initial() const {
+  std::vector<double> out;
+  for (const auto& v : variables_) out.push_back(v.initial);
+  return out;
+}
+
+Evaluation DesignProblem::complete(const std::vector<double>& x, EvaluatorResult r,
+                                   double wall) const {
+  // An ok result must carry every figure the problem reads, finite.
+  if (r.ok) {
+    const auto check = [&r](const std::string& figure) {
+      if (!r.ok) return;
+      const auto it = r.figures.find(figure);
+      if (it == r.figures.end()) {
+        r.ok = false;
+        r.status = "missing_figure";
+        r.reason = "the evaluation has no figure " + figure;
+      } else if (!std::isfinite(it->second)) {
+        r.ok = false;
+        r.status = "non_finite";
+        r.reason = figure + " is not finite (" + number(it->second) + ")";
+      }
+    };
+    check(objective_figure_);
+    for (const auto& c : figure_constraints_) check(c.figure);
+  }
+
+  Evaluation e;
+  e.x = x;
+  e.wall_time_s = wall;
+  e.objective = r.ok ? r.figures.at(objective_figure_) : std::numeric_limits<double>::infinity();
+  e.constraints.reserve(constraint_count());
+  for (const auto& c : figure_constraints_) {
+    if (!r.ok) {
+      e.constraints.push_back(1.0);  // a failed design violates by one limit's worth
+      continue;
+    }
+    const double value = r.figures.at(c.figure);
+    const double scale = limit_scale(c.limit);
+    e.constraints.push_back(c.upper ? (value - c.limit) / scale : (c.limit - value) / scale);
+  }
+  for (const auto& c : linear_constraints_) {
+    double ax = 0.0;
+    for (size_t i = 0; i < x.size(); ++i) ax += c.a[i] * x[i];
+    e.constraints.push_back((ax - c.b) / c.scale);
+  }
+  e.feasible = r.ok;
+  for (const double c : e.constraints) e.feasible = e.feasible && c <= tolerance_;
+  // The bounds are hard: a design outside them (a finite-difference probe, say)
+  // is simulated and cached, but it is no answer.
+  for (size_t i = 0; i < x.size(); ++i) {
+    const DesignVariable& v = variables_[i];
+    const double slack = tolerance_ * (v.upper - v.lower);
+    e.feasible = e.feasible && x[i] >= v.lower - slack && x[i] <= v.upper + slack;
+  }
+  e.result = std::move(r);
+  return e;
+}
+
+Evaluation DesignProblem::evaluate(const std::vector<double>& x) {
+  if (x.size() != dimension()) {
+    throw std::invalid_argument("DesignProblem::evaluate: design of size " +
+                                std::to_string(x.size()) + " for " + std::to_string(dimension()) +
+                                " variables");
+  }
+  for (const double xi : x) {
+    if (!std::isfinite(xi)) {
+      // Not a design (and not a key the cache can order): never simulated, never recorded.
+      EvaluatorResult r;
+      r.status = "invalid_design";
+      r.reason = "a design variable is not finite";
+      return complete(x, std::move(r), 0.0);
+    }
+  }
+
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    const auto hit = cache_.find(x);
+    if (hit != cache_.end()) {
+      Evaluation e = hit->second;
+      e.wall_time_s = 0.0;  // this call cost nothing
+      return e;
+    }
+    if (in_flight_.count(x) == 0) break;
+    done_.wait(lock);  // another thread is simulating x
+  }
+  in_flight_[x] = 1;
+  lock.unlock();
+
+  const auto start = std::chrono::steady_clock::now();
+  EvaluatorResult r;
+  try {
+    r = evaluator_(x);
+  } catch (const std::exception& error) {
+    r = EvaluatorResult{};
+    r.status = "failed";
+    r.reason = error.what();
+  } catch (...) {
+    r = EvaluatorResult{};
+    r.status = "failed";
+    r.reason = "unknown exception in the evaluator";
+  }
+  if (!r.ok && r.status.empty()) r.status = "failed";
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  Evaluation e = complete(x, std::move(r), wall);
+
+  lock.lock();
+  ++simulations_;
+  e.index = next_index_++;
+  cache_.emplace(x, e);
+  in_flight_.erase(x);
+  done_.notify_all();
+  // Under the lock, so observers see the evaluations one at a time in index
+  // order. An observer must not call back into the problem; what it throws
+  // reaches the caller (the cache is already consistent).
+  if (observer_) observer_(e);
+  return e;
+}
+
+void DesignProblem::set_observer(std::function<void(const Evaluation&)> observer) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  observer_ = std::move(observer);
+}
+
+void DesignProblem::preload(const std::vector<Evaluation>& evaluations) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& earlier : evaluations) {
+    if (earlier.x.size() != dimension()) {
+      throw std::invalid_argument("DesignProblem::preload: design of size " +
+                                  std::to_string(earlier.x.size()) + " for " +
+                                  std::to_string(dimension()) + " variables");
+    }
+    if (cache_.count(earlier.x) != 0) continue;
+    // Objective, constraints and feasibility follow this problem's limits, which
+    // may differ from those of the run that recorded the evaluation.
+    Evaluation e = complete(earlier.x, earlier.result, earlier.wall_time_s);
+    e.index = earlier.index > 0 ? earlier.index : next_index_;
+    next_index_ = std::max(next_index_, e.index + 1);
+    cache_.emplace(e.x, std::move(e));
+  }
+}
+
+int DesignProblem::simulations() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return simulations_;
+}
+
+std::vector<Evaluation> DesignProblem::evaluations() const {
+  std::vector<Evaluation> out;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    out.reserve(cache_.size());
+    for (const auto& entry : cache_) out.push_back(entry.second);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Evaluation& a, const Evaluation& b) { return a.index < b.index; });
+  return out;
+}
+
+std::optional<Evaluation> DesignProblem::best_feasible() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const Evaluation* best = nullptr;
+  for (const auto& entry : cache_) {
+    const Evaluation& e = entry.second;
+    if (!e.feasible) continue;
+    if (best == nullptr || e.objective < best->objective ||
+        (e.objective == best->objective && e.index < best->index)) {
+      best = &e;
+    }
+  }
+  if (best == nullptr) return std::nullopt;
+  return *best;
+}
+
+}  // namespace pistonopt

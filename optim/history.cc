@@ -1,0 +1,272 @@
+#include "optim/history.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <system_error>
+
+#include "optim/optimise_config.h"
+
+namespace pistonopt {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The columns after the variables and figures, in order.
+const std::vector<std::string> kTail = {"objective", "ok",     "feasible",
+                                        "status",    "reason", "evaluation_time_s"};
+
+std::string shortest(double value) {
+  if (std::isnan(value)) return "nan";
+  char buffer[64];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
+  return std::string(buffer, end);
+}
+
+std::string csv_cell(const std::string& text) {
+  std::string line = text;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  if (line.find_first_of(",\"") == std::string::npos) return line;
+  std::string out = "\"";
+  for (const char c : line) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// The fields of one CSV line (no newline inside); nullopt if a quote is not closed.
+std::optional<std::vector<std::string>> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"') {
+        if (i + 1 < line.size() && line[i + 1] == '"') {
+          field += '"';
+          ++i;
+        } else {
+          quoted = false;
+        }
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.push_back(std::move(field));
+      field.clear();
+    } else {
+      field += c;
+    }
+  }
+  if (quoted) return std::nullopt;
+  fields.push_back(std::move(field));
+  return fields;
+}
+
+std::optional<double> parse_number(const std::string& text) {
+  double value = 0.0;
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  const auto result = std::from_chars(begin, end, value);
+  if (result.ec != std::errc() || result.ptr != end) return std::nullopt;
+  return value;
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) {
+    if (!out.empty()) out += ", ";
+    out += item;
+  }
+  return out.empty() ? "none" : out;
+}
+
+}  // namespace
+
+std::vector<std::string> HistoryLayout::columns() const {
+  std::vector<std::string> names = {"index"};
+  names.insert(names.end(), variables.begin(), variables.end());
+  names.insert(names.end(), figures.begin(), figures.end());
+  names.insert(names.end(), kTail.begin(), kTail.end());
+  return names;
+}
+
+std::string HistoryLayout::header() const {
+  std::string out;
+  for (const auto& name : columns()) {
+    if (!out.empty()) out += ',';
+    out += csv_cell(name);
+  }
+  return out + "\n";
+}
+
+std::string HistoryLayout::row(const Evaluation& e) const {
+  std::string out = std::to_string(e.index);
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    out += ',';
+    out += i < e.x.size() ? shortest(e.x[i]) : "nan";
+  }
+  for (const auto& figure : figures) {
+    out += ',';
+    const auto it = e.result.figures.find(figure);
+    if (it != e.result.figures.end()) out += shortest(it->second);
+  }
+  out += ',' + shortest(e.objective);
+  out += e.result.ok ? ",true" : ",false";
+  out += e.feasible ? ",true" : ",false";
+  out += ',' + csv_cell(e.result.status);
+  out += ',' + csv_cell(e.result.reason);
+  out += ',' + shortest(e.wall_time_s);
+  return out + "\n";
+}
+
+HistoryLayout history_layout(const std::vector<DesignVariable>& variables) {
+  HistoryLayout layout;
+  for (const auto& v : variables) layout.variables.push_back(v.key);
+  layout.figures = summary_figure_names();
+  return layout;
+}
+
+HistoryWriter::HistoryWriter(const fs::path& path, HistoryLayout layout, bool append)
+    : path_(path), layout_(std::move(layout)) {
+  out_.open(path_, append ? std::ios::binary | std::ios::app : std::ios::binary | std::ios::trunc);
+  if (!out_) throw HistoryError("cannot open " + path_.string() + " for writing");
+  if (!append) {
+    out_ << layout_.header();
+    out_.flush();
+    if (!out_) throw HistoryError("cannot write " + path_.string());
+  }
+}
+
+void HistoryWriter::append(const Evaluation& e) {
+  out_ << layout_.row(e);
+  out_.flush();
+  if (!out_) throw HistoryError("cannot write " + path_.string());
+}
+
+HistoryContents read_history(const fs::path& path, const std::vector<std::string>& variable_keys) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw HistoryError("cannot read " + path.string());
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  const std::string name = path.string();
+
+  HistoryContents contents;
+  std::size_t pos = 0;
+  int line_number = 0;
+  std::vector<std::string> header;
+  std::map<std::string, std::size_t> column;
+  std::vector<std::size_t> variable_columns;
+  std::vector<std::pair<std::string, std::size_t>> figure_columns;
+  while (pos < text.size()) {
+    const std::size_t newline = text.find('\n', pos);
+    ++line_number;
+    if (newline == std::string::npos) {
+      // A run killed while writing this row: it never completed.
+      contents.note = name + ":" + std::to_string(line_number) +
+                      ": ignored the truncated last line (a run stopped while writing it)";
+      break;
+    }
+    std::string line = text.substr(pos, newline - pos);
+    pos = newline + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string at = name + ":" + std::to_string(line_number);
+    const auto fields = split_csv(line);
+    if (!fields) throw HistoryError(at + ": malformed CSV (a quote is not closed)");
+
+    if (line_number == 1) {
+      header = *fields;
+      for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+      if (header.empty() || header[0] != "index") {
+        throw HistoryError(at +
+                           ": not a pistonopt optimise history (the first column must be "
+                           "index)");
+      }
+      for (const auto& required : kTail) {
+        if (column.count(required) == 0) {
+          throw HistoryError(at + ": not a pistonopt optimise history (no column " + required +
+                             ")");
+        }
+      }
+      // Variables are the config keys (with a '.') after the index.
+      std::vector<std::string> keys;
+      std::size_t i = 1;
+      for (; i < header.size() && header[i].find('.') != std::string::npos; ++i) {
+        keys.push_back(header[i]);
+        variable_columns.push_back(i);
+      }
+      if (keys != variable_keys) {
+        throw HistoryError(at + ": the history has the design variables [" + join(keys) +
+                           "] but the optimisation has [" + join(variable_keys) +
+                           "]; resume needs the same variables in the same order (or start "
+                           "afresh without --resume)");
+      }
+      for (; i < header.size(); ++i) {
+        if (std::find(kTail.begin(), kTail.end(), header[i]) != kTail.end()) continue;
+        figure_columns.emplace_back(header[i], i);
+      }
+      contents.valid_bytes = pos;
+      continue;
+    }
+    if (line.empty()) {
+      contents.valid_bytes = pos;
+      continue;
+    }
+    if (fields->size() != header.size()) {
+      throw HistoryError(at + ": " + std::to_string(fields->size()) + " fields, the header has " +
+                         std::to_string(header.size()));
+    }
+    const auto& f = *fields;
+    const auto number = [&](std::size_t i) {
+      const auto value = parse_number(f[i]);
+      if (!value) throw HistoryError(at + ": " + header[i] + " = \"" + f[i] + "\" is not a number");
+      return *value;
+    };
+    const auto flag = [&](const std::string& key) {
+      const std::string& value = f[column.at(key)];
+      if (value != "true" && value != "false") {
+        throw HistoryError(at + ": " + key + " = \"" + value + "\" is not true or false");
+      }
+      return value == "true";
+    };
+    Evaluation e;
+    const double index = number(0);
+    if (!(index >= 1 && index == std::floor(index) && index < 1e9)) {
+      throw HistoryError(at + ": index = " + f[0] + " is not a positive integer");
+    }
+    e.index = static_cast<int>(index);
+    for (const std::size_t i : variable_columns) {
+      e.x.push_back(number(i));
+      if (!std::isfinite(e.x.back())) {
+        throw HistoryError(at + ": " + header[i] + " = " + f[i] + " is not finite");
+      }
+    }
+    for (const auto& [figure, i] : figure_columns) {
+      if (!f[i].empty()) e.result.figures[figure] = number(i);
+    }
+    e.objective = number(column.at("objective"));
+    e.result.ok = flag("ok");
+    e.feasible = flag("feasible");
+    e.result.status = f[column.at("status")];
+    e.result.reason = f[column.at("reason")];
+    e.wall_time_s = number(column.at("evaluation_time_s"));
+    contents.evaluations.push_back(std::move(e));
+    contents.valid_bytes = pos;
+  }
+  if (header.empty()) throw HistoryError(name + ": empty history (no header line)");
+  return contents;
+}
+
+}  // namespace pistonopt

@@ -1,0 +1,67 @@
+#include "optim/optimise.h"
+
+#include <chrono>
+#include <optional>
+#include <utility>
+
+#include "optim/drivers.h"
+#include "optim/history.h"
+#include "optim/piston_evaluator.h"
+
+namespace pistonopt {
+
+OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> keys;
+  for (const auto& v : config.variables) keys.push_back(v.key);
+
+  HistoryContents previous;
+  if (options.resume) {
+    if (options.history.empty()) throw HistoryError("resume needs a history file");
+    previous = read_history(options.history, keys);
+    if (!previous.note.empty() && options.note) options.note(previous.note);
+  }
+
+  DesignEvaluator evaluator = options.evaluator;
+  if (!evaluator)
+    evaluator = PistonEvaluator(config.base_config, config.overrides, config.variables);
+  DesignProblem problem(config.variables, config.objective, config.constraints,
+                        config.linear_constraints, std::move(evaluator));
+  problem.preload(previous.evaluations);
+  const int preloaded = static_cast<int>(previous.evaluations.size());
+  if (preloaded > 0 && options.note) {
+    options.note("resuming with " + std::to_string(preloaded) + " evaluations from " +
+                 options.history.string());
+  }
+
+  std::optional<HistoryWriter> history;
+  if (!options.history.empty()) {
+    if (options.history.has_parent_path()) {
+      std::filesystem::create_directories(options.history.parent_path());
+    }
+    // A row cut short by a killed run goes before new rows are appended.
+    if (options.resume) std::filesystem::resize_file(options.history, previous.valid_bytes);
+    history.emplace(options.history, history_layout(config.variables), options.resume);
+  }
+  problem.set_observer([&history, &options](const Evaluation& e) {
+    if (history) history->append(e);
+    if (options.progress) options.progress(e);
+  });
+
+  // The baseline first: evaluation #1 of a fresh history.
+  const Evaluation baseline = problem.evaluate(problem.initial());
+  OptimiseOutcome outcome;
+  outcome.result = run_multistart(problem, config.driver, options.stop);
+  outcome.evaluations = problem.evaluations();
+  outcome.baseline = baseline;  // as stored (with its wall time)
+  for (const auto& e : outcome.evaluations) {
+    if (e.x == baseline.x) outcome.baseline = e;
+  }
+  outcome.simulations = problem.simulations();
+  outcome.preloaded = preloaded;
+  outcome.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return outcome;
+}
+
+}  // namespace pistonopt

@@ -1,0 +1,39 @@
+// One run of `pistonopt optimise` without the command line: the design problem
+// of an optimisation file (optim/optimise_config.h) over the piston simulation
+// (optim/piston_evaluator.h), its history (optim/history.h) and the driver
+// (optim/drivers.h, run_multistart).
+//
+// The baseline (the initial design) is evaluated first, so it is evaluation #1
+// of a fresh history. With resume, the evaluations of the existing history are
+// preloaded into the problem's cache: a driver that retraces the interrupted
+// run's steps gets them without simulating, so the resumed run ends where an
+// uninterrupted one would have (the drivers are deterministic for a given seed).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "optim/design_problem.h"
+#include "optim/optimise_config.h"
+#include "optim/optimise_report.h"
+
+namespace pistonopt {
+
+struct OptimiseRunOptions {
+  std::filesystem::path history;  // history.csv to write as the run goes; empty: none
+  bool resume = false;            // continue `history` (which must exist) instead of replacing it
+  DesignEvaluator evaluator;      // empty: a PistonEvaluator of the config
+  // Each new evaluation, in index order (called under the problem's lock: must
+  // not call back into the problem).
+  std::function<void(const Evaluation&)> progress;
+  std::function<bool()> stop;                    // polled by the driver; true ends the run
+  std::function<void(const std::string&)> note;  // remarks for people (e.g. a truncated row)
+};
+
+// Throws HistoryError when the history to resume cannot be read or belongs to
+// other design variables (before anything is evaluated or written), and
+// whatever the evaluation observers throw (e.g. a failed history write).
+OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOptions& options);
+
+}  // namespace pistonopt

@@ -1,0 +1,677 @@
+#include "optim/optimise_config.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <initializer_list>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <utility>
+#include <variant>
+
+#include "optim/config.h"
+#include "optim/output.h"
+#include "optim/piston_evaluator.h"
+
+namespace pistonopt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string where(const std::string& source, const toml::node& node) {
+  const auto line = node.source().begin.line;
+  return line == 0 ? source : source + ":" + std::to_string(line);
+}
+
+std::string shortest(double value) {
+  char buffer[64];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
+  return std::string(buffer, end);
+}
+
+std::string trim(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos) return {};
+  const auto last = text.find_last_not_of(" \t\r\n");
+  return std::string(text.substr(first, last - first + 1));
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) {
+    if (!out.empty()) out += ", ";
+    out += item;
+  }
+  return out;
+}
+
+// Throws for any key of table not in allowed, naming it and the allowed ones.
+void check_keys(const toml::table& table, std::initializer_list<std::string_view> allowed,
+                const std::string& source, const std::string& context) {
+  for (auto&& [key, node] : table) {
+    bool known = false;
+    for (const auto name : allowed) known = known || key.str() == name;
+    if (known) continue;
+    std::vector<std::string> names;
+    for (const auto name : allowed) names.emplace_back(name);
+    throw OptimiseConfigError(where(source, node) + ": unknown key " + std::string(key.str()) +
+                              " in " + context + " (allowed: " + join(names) + ")");
+  }
+}
+
+// Typed access to the keys of one table; `at` locates the table for messages
+// about a missing key.
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string source, std::string at, std::string context)
+      : table_(table),
+        source_(std::move(source)),
+        at_(std::move(at)),
+        context_(std::move(context)) {}
+
+  const toml::node* node(std::string_view key) const { return table_.get(key); }
+
+  std::optional<std::string> text(std::string_view key, bool required = false) const {
+    const toml::node* n = present(key, required);
+    if (n == nullptr) return std::nullopt;
+    const auto* value = n->as_string();
+    if (value == nullptr) fail(*n, std::string(key) + " must be a string");
+    return value->get();
+  }
+
+  // A float; an integer is accepted.
+  std::optional<double> real(std::string_view key, bool required = false) const {
+    const toml::node* n = present(key, required);
+    if (n == nullptr) return std::nullopt;
+    double value = 0.0;
+    if (const auto* f = n->as_floating_point()) {
+      value = f->get();
+    } else if (const auto* i = n->as_integer()) {
+      value = static_cast<double>(i->get());
+    } else {
+      fail(*n, std::string(key) + " must be a number");
+    }
+    if (!std::isfinite(value)) fail(*n, std::string(key) + " must be a finite number");
+    return value;
+  }
+
+  std::optional<std::int64_t> integer(std::string_view key) const {
+    const toml::node* n = present(key, false);
+    if (n == nullptr) return std::nullopt;
+    const auto* i = n->as_integer();
+    if (i == nullptr) fail(*n, std::string(key) + " must be an integer");
+    return i->get();
+  }
+
+  [[noreturn]] void fail(const toml::node& n, const std::string& what) const {
+    throw OptimiseConfigError(where(source_, n) + ": " + context_ + ": " + what);
+  }
+  [[noreturn]] void fail(std::string_view key, const std::string& what) const {
+    const toml::node* n = node(key);
+    if (n != nullptr) fail(*n, what);
+    throw OptimiseConfigError(at_ + ": " + context_ + ": " + what);
+  }
+
+ private:
+  const toml::node* present(std::string_view key, bool required) const {
+    const toml::node* n = table_.get(key);
+    if (n == nullptr && required) {
+      throw OptimiseConfigError(at_ + ": " + context_ + " has no " + std::string(key));
+    }
+    return n;
+  }
+
+  const toml::table& table_;
+  std::string source_;
+  std::string at_;
+  std::string context_;
+};
+
+// A table of the root (or nullptr when absent); throws if it is not a table.
+const toml::table* sub_table(const toml::table& root, std::string_view key,
+                             const std::string& source) {
+  const toml::node* node = root.get(key);
+  if (node == nullptr) return nullptr;
+  const toml::table* table = node->as_table();
+  if (table == nullptr) {
+    throw OptimiseConfigError(where(source, *node) + ": " + std::string(key) +
+                              " must be a table ([" + std::string(key) + "])");
+  }
+  return table;
+}
+
+// An array of tables of the root ([[key]]); empty when absent.
+std::vector<const toml::table*> table_array(const toml::table& root, std::string_view key,
+                                            const std::string& source) {
+  std::vector<const toml::table*> out;
+  const toml::node* node = root.get(key);
+  if (node == nullptr) return out;
+  const toml::array* array = node->as_array();
+  if (array == nullptr || !array->is_array_of_tables()) {
+    throw OptimiseConfigError(where(source, *node) + ": " + std::string(key) +
+                              " must be an array of tables ([[" + std::string(key) + "]])");
+  }
+  for (const toml::node& element : *array) out.push_back(element.as_table());
+  return out;
+}
+
+// pressure.table = <relative path> in the file means relative to the file:
+// rewritten to an absolute path (the config loader resolves a --set path
+// against the current directory). As in a study file.
+std::string resolve_table_path(const std::string& entry, const fs::path& base_dir) {
+  const auto equals = entry.find('=');
+  if (trim(std::string_view(entry).substr(0, equals)) != "pressure.table") return entry;
+  const std::string text = trim(std::string_view(entry).substr(equals + 1));
+  std::string path = text;
+  try {
+    const toml::table parsed = toml::parse("x = " + text);
+    const toml::node* x = parsed.get("x");
+    if (parsed.size() != 1 || x == nullptr) return entry;
+    const auto* value = x->as_string();
+    if (value == nullptr) return entry;  // not a string: the loader reports it
+    path = value->get();
+  } catch (const toml::parse_error&) {
+    // A bare word: the loader takes it as a string.
+  }
+  if (path.empty() || fs::path(path).is_absolute()) return entry;
+  return "pressure.table = " +
+         json_quote(fs::absolute(base_dir / path).lexically_normal().string());
+}
+
+std::vector<std::string> set_entries(const toml::table& root, const std::string& source,
+                                     const fs::path& base_dir) {
+  std::vector<std::string> entries;
+  const toml::node* node = root.get("set");
+  if (node == nullptr) return entries;
+  const toml::array* array = node->as_array();
+  if (array == nullptr) {
+    throw OptimiseConfigError(where(source, *node) +
+                              ": set must be an array of \"KEY=VALUE\" strings");
+  }
+  for (const toml::node& element : *array) {
+    const auto* text = element.as_string();
+    if (text == nullptr || text->get().find('=') == std::string::npos) {
+      throw OptimiseConfigError(where(source, element) +
+                                ": every entry of set must be a \"KEY=VALUE\" string");
+    }
+    entries.push_back(resolve_table_path(text->get(), base_dir));
+  }
+  return entries;
+}
+
+// The number a key is given in the overrides (the last one wins) or in the base
+// file, exactly as written; nullopt when neither gives it (a default applies).
+std::optional<double> written_value(const std::string& key, const toml::table& base,
+                                    const std::vector<std::string>& overrides) {
+  std::optional<double> value;
+  for (const auto& entry : overrides) {
+    const auto equals = entry.find('=');
+    if (equals == std::string::npos || trim(std::string_view(entry).substr(0, equals)) != key) {
+      continue;
+    }
+    value.reset();
+    try {
+      const toml::table parsed =
+          toml::parse("x = " + trim(std::string_view(entry).substr(equals + 1)));
+      if (const toml::node* x = parsed.get("x")) value = x->value<double>();
+    } catch (const toml::parse_error&) {
+    }
+  }
+  if (value) return value;
+  const toml::node_view<const toml::node> node = base.at_path(key);
+  if (node.is_floating_point() || node.is_integer()) return node.value<double>();
+  return std::nullopt;
+}
+
+constexpr double kPi = std::numbers::pi;
+
+struct RealKey {
+  const char* key;
+  std::function<double(const PistonModelOptions&)> get;  // in the key's unit
+};
+
+const std::vector<RealKey>& real_keys() {
+  using O = PistonModelOptions;
+  static const std::vector<RealKey> keys = {
+      {"piston.diameter_mm", [](const O& o) { return o.piston.diameter_m * 1e3; }},
+      {"piston.length_mm", [](const O& o) { return o.piston.length_m * 1e3; }},
+      {"piston.mass_kg", [](const O& o) { return o.piston.mass_kg; }},
+      {"piston.inertia_kg_m2", [](const O& o) { return o.piston.inertia_kg_m2; }},
+      {"piston.cm_from_skirt_mm", [](const O& o) { return o.piston.cm_from_skirt_m * 1e3; }},
+      {"piston.wristpin_from_skirt_mm",
+       [](const O& o) { return o.piston.wristpin_from_skirt_m * 1e3; }},
+      {"piston.clearance_um", [](const O& o) { return o.piston.clearance_m * 1e6; }},
+      {"groove.edge_from_skirt_mm", [](const O& o) { return o.groove.edge_from_skirt_m * 1e3; }},
+      {"groove.width_mm", [](const O& o) { return o.groove.width_m * 1e3; }},
+      {"groove.depth_mm", [](const O& o) { return o.groove.depth_m * 1e3; }},
+      {"crank.speed_rpm", [](const O& o) { return o.crank.speed_rad_s * 60.0 / (2.0 * kPi); }},
+      {"crank.radius_mm", [](const O& o) { return o.crank.crank_radius_m * 1e3; }},
+      {"crank.rod_length_mm", [](const O& o) { return o.crank.rod_length_m * 1e3; }},
+      {"crank.offset_mm", [](const O& o) { return o.crank.offset_m * 1e3; }},
+      {"crank.rod_mass_kg", [](const O& o) { return o.crank.rod_mass_kg; }},
+      {"crank.rod_cm_from_big_end_mm",
+       [](const O& o) { return o.crank.rod_cm_from_big_end_m * 1e3; }},
+      {"lubricant.viscosity_Pa_s", [](const O& o) { return o.lubricant.viscosity_Pa_s; }},
+      {"surface.roughness_um", [](const O& o) { return o.surface.roughness_m * 1e6; }},
+      {"surface.piston_roughness_um",
+       [](const O& o) {
+         const double s = o.surface.piston_roughness_m + o.surface.bore_roughness_m > 0
+                              ? o.surface.piston_roughness_m
+                              : o.surface.roughness_m / std::numbers::sqrt2;
+         return s * 1e6;
+       }},
+      {"surface.bore_roughness_um",
+       [](const O& o) {
+         const double s = o.surface.piston_roughness_m + o.surface.bore_roughness_m > 0
+                              ? o.surface.bore_roughness_m
+                              : o.surface.roughness_m / std::numbers::sqrt2;
+         return s * 1e6;
+       }},
+      {"surface.pattern_ratio", [](const O& o) { return o.surface.pattern_ratio; }},
+      {"surface.composite_modulus_Pa", [](const O& o) { return o.surface.composite_modulus_Pa; }},
+      {"surface.sigma_eta_beta", [](const O& o) { return o.surface.sigma_eta_beta; }},
+      {"surface.sigma_over_beta", [](const O& o) { return o.surface.sigma_over_beta; }},
+      {"surface.boundary_friction", [](const O& o) { return o.surface.boundary_friction; }},
+      {"surface.wear_coefficient", [](const O& o) { return o.surface.wear_coefficient; }},
+      {"surface.hardness_Pa", [](const O& o) { return o.surface.hardness_Pa; }},
+      {"model.patch_half_angle_deg",
+       [](const O& o) { return o.model.patch_half_angle_rad * 180.0 / kPi; }},
+      {"numerics.step_deg", [](const O& o) { return o.numerics.step_rad * 180.0 / kPi; }},
+      {"numerics.periodic_tolerance", [](const O& o) { return o.numerics.periodic_tolerance; }},
+      {"numerics.film_floor_fraction", [](const O& o) { return o.numerics.film_floor_fraction; }},
+      {"pressure.shell_bar", [](const O& o) { return o.pressure.shell_Pa * 1e-5; }},
+      {"pressure.discharge_bar", [](const O& o) { return o.pressure.ideal.discharge_Pa * 1e-5; }},
+      {"pressure.polytropic_exponent",
+       [](const O& o) { return o.pressure.ideal.polytropic_exponent; }},
+      {"pressure.clearance_volume_fraction",
+       [](const O& o) { return o.pressure.ideal.clearance_volume_fraction; }},
+      {"pressure.suction_valve_drop_bar",
+       [](const O& o) { return o.pressure.ideal.suction_valve_drop_Pa * 1e-5; }},
+      {"pressure.discharge_valve_overpressure_bar",
+       [](const O& o) { return o.pressure.ideal.discharge_valve_overpressure_Pa * 1e-5; }},
+  };
+  return keys;
+}
+
+const ConfigKeyInfo* config_key(const std::string& key) {
+  for (const auto& info : config_keys()) {
+    if (key == info.key) return &info;
+  }
+  return nullptr;
+}
+
+// " (did you mean X?)" for a name that differs from a candidate only by a
+// prefix/suffix or a few letters; cheap and good enough for typos.
+std::string nearest(const std::string& name, const std::vector<std::string>& candidates) {
+  const auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
+  };
+  const std::string* best = nullptr;
+  std::size_t best_distance = 0;
+  for (const auto& c : candidates) {
+    const std::size_t d = distance(name, c);
+    if (best == nullptr || d < best_distance) {
+      best = &c;
+      best_distance = d;
+    }
+  }
+  if (best == nullptr || best_distance > std::max<std::size_t>(3, name.size() / 3)) return {};
+  return " (did you mean " + *best + "?)";
+}
+
+std::string check_figure(const TableReader& reader, std::string_view key,
+                         const std::string& figure) {
+  const std::vector<std::string> names = summary_figure_names();
+  if (std::find(names.begin(), names.end(), figure) == names.end()) {
+    reader.fail(key, "figure \"" + figure + "\" is not a numeric summary figure" +
+                         nearest(figure, names) + "; one of: " + join(names));
+  }
+  return figure;
+}
+
+}  // namespace
+
+std::vector<std::string> summary_figure_names() {
+  std::vector<std::string> names;
+  for (const auto& field : summary_fields(SimulationSummary{})) {
+    if (std::holds_alternative<double>(field.value) || std::holds_alternative<int>(field.value)) {
+      names.push_back(field.key);
+    }
+  }
+  return names;
+}
+
+std::string unit_of(const std::string& key) {
+  static const std::vector<std::pair<std::string, std::string>> suffixes = {
+      {"_mm3_per_s", "mm³/s"},
+      {"_m3_per_s", "m³/s"},
+      {"_kg_m2", "kg·m²"},
+      {"_Pa_s", "Pa·s"},
+      {"_mm", "mm"},
+      {"_um", "µm"},
+      {"_kg", "kg"},
+      {"_rpm", "rpm"},
+      {"_deg", "deg"},
+      {"_bar", "bar"},
+      {"_Pa", "Pa"},
+      {"_W", "W"},
+      {"_s", "s"},
+  };
+  for (const auto& [suffix, unit] : suffixes) {
+    if (key.size() > suffix.size() &&
+        key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      return unit;
+    }
+  }
+  return "";
+}
+
+double config_real_value(const PistonModelOptions& options, const std::string& key) {
+  for (const auto& entry : real_keys()) {
+    if (key == entry.key) return entry.get(options);
+  }
+  throw std::invalid_argument("config_real_value: " + key + " is not a float config key");
+}
+
+OptimiseConfig load_optimise_config_string(const std::string& toml_text,
+                                           const std::string& base_dir,
+                                           const std::vector<std::string>& extra_overrides,
+                                           const std::string& source_name) {
+  const fs::path dir(base_dir.empty() ? "." : base_dir);
+  const std::string& src = source_name;
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, std::string_view(source_name));
+  } catch (const toml::parse_error& e) {
+    const auto& begin = e.source().begin;
+    throw OptimiseConfigError(src + ":" + std::to_string(begin.line) + ":" +
+                              std::to_string(begin.column) +
+                              ": TOML syntax error: " + std::string(e.description()));
+  }
+  check_keys(root, {"base", "set", "variable", "objective", "constraint", "lands", "driver"}, src,
+             "the optimisation file");
+  const TableReader top(root, src, src, "the optimisation file");
+
+  OptimiseConfig config;
+  config.source = src;
+  const std::string base = *top.text("base", true);
+  if (base.empty()) top.fail("base", "base must name the model config file");
+  config.base_config =
+      fs::path(base).is_absolute() ? base : (dir / base).lexically_normal().string();
+  config.overrides = set_entries(root, src, dir);
+  config.overrides.insert(config.overrides.end(), extra_overrides.begin(), extra_overrides.end());
+
+  // The base config must exist and load with the overrides shared by every evaluation.
+  std::error_code ec;
+  if (!fs::is_regular_file(config.base_config, ec)) {
+    top.fail("base", "base config " + config.base_config +
+                         " not found (base is relative to the optimisation file)");
+  }
+  try {
+    config.base_options = load_config(config.base_config, config.overrides);
+  } catch (const ConfigError& e) {
+    throw OptimiseConfigError(src + ": the base config " + config.base_config +
+                              " with the overrides of the optimisation file and the command line "
+                              "does not load: " +
+                              e.what());
+  }
+  toml::table base_table;
+  try {
+    base_table = toml::parse_file(config.base_config);
+  } catch (const toml::parse_error& e) {
+    throw OptimiseConfigError(config.base_config + ": " + std::string(e.description()));
+  }
+  const auto base_value = [&](const std::string& key) {
+    if (const auto v = written_value(key, base_table, config.overrides)) return *v;
+    return config_real_value(config.base_options, key);
+  };
+
+  // Design variables.
+  const auto variables = table_array(root, "variable", src);
+  if (variables.empty()) {
+    throw OptimiseConfigError(src + ": the optimisation file has no [[variable]]");
+  }
+  std::vector<std::string> float_keys;
+  for (const auto& info : config_keys()) {
+    if (info.type == ConfigValueType::real) float_keys.emplace_back(info.key);
+  }
+  for (std::size_t k = 0; k < variables.size(); ++k) {
+    const toml::table& table = *variables[k];
+    const std::string context = "[[variable]] #" + std::to_string(k + 1);
+    check_keys(table, {"key", "lower", "upper", "initial"}, src, context);
+    const TableReader r(table, src, where(src, table), context);
+    DesignVariable v;
+    v.key = *r.text("key", true);
+    const ConfigKeyInfo* info = config_key(v.key);
+    if (info == nullptr) {
+      r.fail("key", "key " + v.key + " is not a config key" + nearest(v.key, float_keys));
+    }
+    if (info->type != ConfigValueType::real) {
+      r.fail("key", "key " + v.key +
+                        " is not a float config key (only continuous float keys can be design "
+                        "variables)");
+    }
+    for (const auto& other : config.variables) {
+      if (other.key == v.key) r.fail("key", "key " + v.key + " is already a design variable");
+    }
+    if (v.key.rfind("groove.", 0) == 0 && !config.base_options.groove.enabled) {
+      r.fail("key", "key " + v.key + " has no effect: the base config has groove.enabled = false");
+    }
+    v.unit = unit_of(v.key);
+    v.lower = *r.real("lower", true);
+    v.upper = *r.real("upper", true);
+    if (!(v.lower < v.upper)) {
+      r.fail("upper", v.key + ": the bounds must satisfy lower < upper (lower = " +
+                          shortest(v.lower) + ", upper = " + shortest(v.upper) + ")");
+    }
+    if (const auto initial = r.real("initial")) {
+      v.initial = *initial;
+      if (!(v.initial >= v.lower && v.initial <= v.upper)) {
+        r.fail("initial", v.key + ": initial = " + shortest(v.initial) +
+                              " is outside [lower, upper] = [" + shortest(v.lower) + ", " +
+                              shortest(v.upper) + "]");
+      }
+    } else {
+      v.initial = base_value(v.key);
+      if (!(v.initial >= v.lower && v.initial <= v.upper)) {
+        r.fail("lower", v.key + ": the base config's value " + shortest(v.initial) +
+                            " (the default initial value) is outside [lower, upper] = [" +
+                            shortest(v.lower) + ", " + shortest(v.upper) + "]; give initial");
+      }
+    }
+    config.variables.push_back(std::move(v));
+  }
+
+  // Objective.
+  const toml::table* objective = sub_table(root, "objective", src);
+  if (objective == nullptr) {
+    throw OptimiseConfigError(src + ": the optimisation file has no [objective]");
+  }
+  {
+    check_keys(*objective, {"figure"}, src, "[objective]");
+    const TableReader r(*objective, src, where(src, *objective), "[objective]");
+    config.objective = check_figure(r, "figure", *r.text("figure", true));
+  }
+
+  // Figure constraints.
+  const auto constraints = table_array(root, "constraint", src);
+  for (std::size_t k = 0; k < constraints.size(); ++k) {
+    const toml::table& table = *constraints[k];
+    const std::string context = "[[constraint]] #" + std::to_string(k + 1);
+    check_keys(table, {"figure", "min", "max", "reason"}, src, context);
+    const TableReader r(table, src, where(src, table), context);
+    FigureConstraint c;
+    c.figure = check_figure(r, "figure", *r.text("figure", true));
+    const auto min = r.real("min");
+    const auto max = r.real("max");
+    if (min.has_value() == max.has_value()) {
+      r.fail("figure", "give exactly one of min (figure >= min) and max (figure <= max)");
+    }
+    c.upper = max.has_value();
+    c.limit = c.upper ? *max : *min;
+    c.reason = trim(*r.text("reason", true));
+    if (c.reason.empty()) r.fail("reason", "reason must say why this limit");
+    config.constraints.push_back(std::move(c));
+  }
+
+  // Land lengths, linear in the groove edge and width.
+  if (const toml::table* lands = sub_table(root, "lands", src)) {
+    check_keys(*lands, {"skirt_min_mm", "head_min_mm", "reason"}, src, "[lands]");
+    const TableReader r(*lands, src, where(src, *lands), "[lands]");
+    const auto skirt = r.real("skirt_min_mm");
+    const auto head = r.real("head_min_mm");
+    if (!skirt && !head) r.fail("reason", "give skirt_min_mm, head_min_mm or both");
+    if (skirt && !(*skirt > 0)) r.fail("skirt_min_mm", "skirt_min_mm must be > 0");
+    if (head && !(*head > 0)) r.fail("head_min_mm", "head_min_mm must be > 0");
+    config.lands_reason = trim(*r.text("reason", true));
+    if (config.lands_reason.empty()) r.fail("reason", "reason must say why these lengths");
+    if (!config.base_options.groove.enabled) {
+      r.fail("reason",
+             "land constraints need a groove (the base config has groove.enabled = false)");
+    }
+    for (const auto& v : config.variables) {
+      if (v.key == "piston.length_mm") {
+        r.fail("reason",
+               "land constraints use the base piston length; piston.length_mm cannot "
+               "be a design variable with [lands]");
+      }
+    }
+    // A land's length is sum(coefficient x) + constant.
+    const std::size_t n = config.variables.size();
+    const auto land = [&](const char* name, std::string expression, double min_mm,
+                          const std::vector<std::pair<std::string, double>>& terms,
+                          double constant) {
+      LinearConstraint c;
+      c.name = std::string(name) + " >= " + shortest(min_mm) + " mm";
+      c.a.assign(n, 0.0);
+      c.b = constant - min_mm;
+      c.scale = min_mm;
+      c.reason = config.lands_reason;
+      LandLimit limit{name, std::move(expression), min_mm, constant};
+      for (const auto& [key, coefficient] : terms) {
+        const auto it = std::find_if(config.variables.begin(), config.variables.end(),
+                                     [&](const DesignVariable& v) { return v.key == key; });
+        const double value = base_value(key);
+        limit.base_mm += coefficient * value;
+        if (it == config.variables.end()) {
+          c.b += coefficient * value;
+        } else {
+          c.a[static_cast<std::size_t>(it - config.variables.begin())] = -coefficient;
+        }
+      }
+      // (min - length) / min <= 0, i.e. a . x - b <= 0 with a = -coefficients.
+      config.lands.push_back(std::move(limit));
+      config.linear_constraints.push_back(std::move(c));
+    };
+    if (skirt) {
+      land("skirt land", "groove.edge_from_skirt_mm", *skirt, {{"groove.edge_from_skirt_mm", 1.0}},
+           0.0);
+    }
+    if (head) {
+      land("head land", "piston.length_mm - groove.edge_from_skirt_mm - groove.width_mm", *head,
+           {{"groove.edge_from_skirt_mm", -1.0}, {"groove.width_mm", -1.0}},
+           base_value("piston.length_mm"));
+    }
+  }
+
+  // Driver.
+  if (const toml::table* driver = sub_table(root, "driver", src)) {
+    check_keys(
+        *driver,
+        {"algorithm", "initial_step", "xtol_rel", "ftol_rel", "max_evaluations", "max_time_s",
+         "starts", "seed", "jobs", "ceres_relative_step", "penalty_weight", "reference_objective"},
+        src, "[driver]");
+    const TableReader r(*driver, src, where(src, *driver), "[driver]");
+    DriverOptions& d = config.driver;
+    if (const auto v = r.text("algorithm")) {
+      const auto& names = driver_algorithms();
+      if (std::find(names.begin(), names.end(), *v) == names.end()) {
+        r.fail("algorithm", "algorithm \"" + *v + "\" is not known; one of: " + join(names));
+      }
+      d.algorithm = *v;
+    }
+    const auto real = [&r](const char* key, double& field) {
+      if (const auto v = r.real(key)) field = *v;
+    };
+    const auto integer = [&r](const char* key, auto& field, std::int64_t lower,
+                              std::int64_t upper) {
+      if (const auto v = r.integer(key)) {
+        if (*v < lower || *v > upper) {
+          r.fail(key, std::string(key) + " = " + std::to_string(*v) + " must be in [" +
+                          std::to_string(lower) + ", " + std::to_string(upper) + "]");
+        }
+        field = static_cast<std::remove_reference_t<decltype(field)>>(*v);
+      }
+    };
+    real("initial_step", d.initial_step);
+    real("xtol_rel", d.xtol_rel);
+    real("ftol_rel", d.ftol_rel);
+    integer("max_evaluations", d.max_evaluations, 1, 100000000);
+    real("max_time_s", d.max_time_s);
+    integer("starts", d.starts, 1, 100000);
+    integer("seed", d.seed, 0, 4294967295);
+    integer("jobs", d.jobs, 1, 4096);
+    real("ceres_relative_step", d.ceres_relative_step);
+    real("penalty_weight", d.penalty_weight);
+    real("reference_objective", d.reference_objective);
+    try {
+      d.validate();
+    } catch (const std::invalid_argument& e) {
+      throw OptimiseConfigError(where(src, *driver) + ": [driver]: " + e.what());
+    }
+  } else {
+    config.driver.validate();
+  }
+
+  // The initial design is the baseline: it must be a valid config.
+  std::vector<double> initial;
+  for (const auto& v : config.variables) initial.push_back(v.initial);
+  std::vector<std::string> initial_overrides = config.overrides;
+  for (const auto& entry : design_overrides(config.variables, initial)) {
+    initial_overrides.push_back(entry);
+  }
+  try {
+    (void)load_config(config.base_config, initial_overrides);
+  } catch (const ConfigError& e) {
+    throw OptimiseConfigError(src + ": the initial design does not load: " + e.what());
+  }
+  return config;
+}
+
+OptimiseConfig load_optimise_config(const std::string& path,
+                                    const std::vector<std::string>& extra_overrides) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw OptimiseConfigError("cannot read optimisation file " + path + ": no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw OptimiseConfigError("cannot open optimisation file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw OptimiseConfigError("error reading optimisation file " + path);
+  const fs::path parent = fs::path(path).parent_path();
+  return load_optimise_config_string(text.str(), parent.empty() ? "." : parent.string(),
+                                     extra_overrides, path);
+}
+
+}  // namespace pistonopt

@@ -1,0 +1,105 @@
+// The optimisation file of `pistonopt optimise`: which config keys are design
+// variables, the objective, the constraints (each with why its value) and the
+// driver (MODEL.md section 8). Like a study file, it names a base model config and
+// optional overrides applied to every evaluation.
+//
+//   base = "base.toml"                    # required; relative to this file
+//   set = ["numerics.grid = thesis"]      # optional; "KEY=VALUE" as for --set
+//
+//   [[variable]]                          # one or more
+//   key = "groove.edge_from_skirt_mm"     # a float config key (config_keys())
+//   lower = 2.0                           # bounds, in the key's unit; lower < upper
+//   upper = 12.0
+//   initial = 7.04                        # optional; default: the base config's value
+//
+//   [objective]
+//   figure = "power_total_W"              # a numeric summary figure, minimised
+//
+//   [[constraint]]                        # zero or more
+//   figure = "min_film_um"                # a numeric summary figure
+//   min = 1.5                             # exactly one of min / max, in the figure's unit
+//   reason = "..."                        # required: why this value
+//
+//   [lands]                               # optional; linear, needs no simulation
+//   skirt_min_mm = 2.0                    # groove.edge_from_skirt_mm >= skirt_min_mm
+//   head_min_mm = 2.0                     # L - edge - width >= head_min_mm
+//   reason = "..."                        # required
+//
+//   [driver]                              # optional; every key has a default (DriverOptions)
+//   algorithm = "LN_COBYLA"   initial_step = 0.1   xtol_rel = 1e-4   ftol_rel = 1e-6
+//   max_evaluations = 200     max_time_s = 0       starts = 1        seed = 1   jobs = 1
+//   ceres_relative_step = 1e-3   penalty_weight = 100   reference_objective = 0
+//
+// The land lengths use the base config's piston length and, for the groove edge or
+// width when it is not a variable, the base config's value. Errors throw
+// OptimiseConfigError naming the file and line before anything runs: TOML syntax,
+// unknown keys (the message lists the allowed ones), wrong types, a key that is
+// not a float config key, duplicate variables, bounds not ordered, an initial
+// value outside them, an unknown figure, a constraint with neither or both of
+// min and max or without a reason, lands without a groove, a bad driver option, a
+// missing base config, and a base config or initial design that does not load.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "model/piston_options.h"
+#include "optim/design_problem.h"
+#include "optim/drivers.h"
+
+namespace pistonopt {
+
+class OptimiseConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One land-length constraint of [lands], for reports.
+struct LandLimit {
+  std::string name;        // "skirt land", "head land"
+  std::string expression;  // how its length follows from the keys
+  double min_mm = 0.0;     // required minimum length [mm]
+  double base_mm = 0.0;    // its length in the base config [mm]
+};
+
+struct OptimiseConfig {
+  std::string source;                  // the optimisation file (labels messages)
+  std::string base_config;             // path of the model config
+  std::vector<std::string> overrides;  // the file's set, then the caller's extra overrides
+  std::vector<DesignVariable> variables;
+  std::string objective;  // summary figure minimised
+  std::vector<FigureConstraint> constraints;
+  std::vector<LandLimit> lands;                      // [lands], in the order skirt, head
+  std::vector<LinearConstraint> linear_constraints;  // one per LandLimit, same order
+  std::string lands_reason;
+  DriverOptions driver;
+  PistonModelOptions base_options;  // the base config with the overrides
+};
+
+// Reads and checks an optimisation file; extra_overrides (the command line's
+// --set) go after the file's own set.
+OptimiseConfig load_optimise_config(const std::string& path,
+                                    const std::vector<std::string>& extra_overrides = {});
+
+// The same from TOML text: base_dir resolves the relative paths in it,
+// source_name labels messages.
+OptimiseConfig load_optimise_config_string(const std::string& toml_text,
+                                           const std::string& base_dir,
+                                           const std::vector<std::string>& extra_overrides = {},
+                                           const std::string& source_name = "<optimise>");
+
+// The numeric summary figures (summary_fields() keys with a number value), in
+// their order: what an objective or a constraint may name.
+std::vector<std::string> summary_figure_names();
+
+// The unit a key or figure name carries in its suffix, for people: "mm", "µm",
+// "W", "m³/s", "Pa·s", ...; "" when dimensionless or a count.
+std::string unit_of(const std::string& key);
+
+// The value of a float config key in the config's unit (from the loaded options;
+// e.g. 7.04 for groove.edge_from_skirt_mm). Throws std::invalid_argument for a
+// key that is not a float key.
+double config_real_value(const PistonModelOptions& options, const std::string& key);
+
+}  // namespace pistonopt

@@ -1,0 +1,686 @@
+#include "optim/optimise_report.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <system_error>
+#include <variant>
+
+#include "optim/config.h"
+
+namespace pistonopt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string shortest(double value) {
+  char buffer[64];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
+  return std::string(buffer, end);
+}
+
+std::string fixed(const char* format, double value) {
+  if (!std::isfinite(value)) return std::isnan(value) ? "–" : (value > 0 ? "inf" : "-inf");
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+std::string number6(double value) { return fixed("%.6g", value); }
+
+std::string one_line(const std::string& text) {
+  std::string out = text;
+  for (char& c : out) {
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  }
+  return out;
+}
+
+std::string markdown_cell(const std::string& text) {
+  std::string out;
+  for (const char c : one_line(text)) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::size_t display_width(const std::string& text) {
+  std::size_t n = 0;
+  for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+
+double figure_of(const Evaluation& e, const std::string& figure) {
+  const auto it = e.result.figures.find(figure);
+  return it == e.result.figures.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+}
+
+// Relative change from a to b in percent, when it means something.
+std::string change(double a, double b) {
+  if (!std::isfinite(a) || !std::isfinite(b)) return "";
+  if (a == b) return "0 %";
+  if (a == 0.0) return "";
+  const double percent = 100.0 * (b - a) / std::abs(a);
+  if (std::abs(percent) >= 1e4) return "×" + fixed("%.3g", b / a);
+  return fixed("%+.3g", percent) + " %";
+}
+
+std::string with_unit(const std::string& name, const std::string& unit) {
+  return unit.empty() ? name : name + " [" + unit + "]";
+}
+
+// The rows of the baseline-vs-optimum table: name, unit, baseline, optimum, change.
+std::vector<std::vector<std::string>> comparison_rows(const OptimiseConfig& config,
+                                                      const OptimiseOutcome& outcome) {
+  std::vector<std::vector<std::string>> rows;
+  const Evaluation* best = outcome.result.best ? &*outcome.result.best : nullptr;
+  for (std::size_t i = 0; i < config.variables.size(); ++i) {
+    const DesignVariable& v = config.variables[i];
+    const double a = i < outcome.baseline.x.size() ? outcome.baseline.x[i] : NAN;
+    const double b = best != nullptr ? best->x[i] : NAN;
+    rows.push_back({v.key, unit_of(v.key), number6(a), number6(b), change(a, b)});
+  }
+  rows.push_back({});  // separator
+  for (const auto& figure : summary_figure_names()) {
+    const double a = figure_of(outcome.baseline, figure);
+    const double b = best != nullptr ? figure_of(*best, figure) : NAN;
+    // A relative change means something for the results, not for where the
+    // minimum film sits or for solver counts.
+    static const std::vector<std::string> kCompared = {
+        "power_hydrodynamic_W", "power_boundary_W", "power_total_W",           "wear_rate_m3_per_s",
+        "min_film_um",          "contact_fraction", "head_land_flow_mm3_per_s"};
+    const bool compared = figure == config.objective ||
+                          std::find(kCompared.begin(), kCompared.end(), figure) != kCompared.end();
+    rows.push_back({figure + (figure == config.objective ? " (objective)" : ""), unit_of(figure),
+                    number6(a), number6(b), compared ? change(a, b) : ""});
+  }
+  rows.push_back({});
+  rows.push_back({"status", "", outcome.baseline.result.status,
+                  best != nullptr ? best->result.status : "–", ""});
+  rows.push_back({"feasible", "", outcome.baseline.feasible ? "yes" : "no",
+                  best != nullptr ? "yes" : "no feasible design", ""});
+  rows.push_back({"evaluation", "", "#" + std::to_string(outcome.baseline.index),
+                  best != nullptr ? "#" + std::to_string(best->index) : "–", ""});
+  return rows;
+}
+
+const std::vector<std::string> kComparisonHeader = {"quantity", "unit", "baseline", "optimum",
+                                                    "change"};
+
+// The value of constraint i at e in its own unit: the figure, or the land length.
+double constraint_quantity(const OptimiseConfig& config, const Evaluation& e, std::size_t i) {
+  if (i < config.constraints.size()) return figure_of(e, config.constraints[i].figure);
+  const std::size_t k = i - config.constraints.size();
+  if (k >= config.lands.size() || i >= e.constraints.size()) return NAN;
+  // c = (min - length) / min.
+  return config.lands[k].min_mm * (1.0 - e.constraints[i]);
+}
+
+std::string constraint_limit(const OptimiseConfig& config, std::size_t i) {
+  if (i < config.constraints.size()) {
+    const FigureConstraint& c = config.constraints[i];
+    const std::string unit = unit_of(c.figure);
+    return (c.upper ? "≤ " : "≥ ") + shortest(c.limit) + (unit.empty() ? "" : " " + unit);
+  }
+  return "≥ " + shortest(config.lands.at(i - config.constraints.size()).min_mm) + " mm";
+}
+
+std::string constraint_state(const Evaluation& e, std::size_t i, double tolerance) {
+  if (i >= e.constraints.size()) return "–";
+  const double c = e.constraints[i];
+  if (c > tolerance) return "violated";
+  if (c >= -kActiveTolerance) return "active";
+  return "inactive";
+}
+
+std::string json_number(double value) { return std::isfinite(value) ? shortest(value) : "null"; }
+
+// One evaluation as a JSON object: the summary keys, design, feasible.
+std::string evaluation_object(const OptimiseConfig& config, const Evaluation& e,
+                              const std::string& indent) {
+  std::vector<std::pair<std::string, std::string>> members;
+  for (const auto& field : summary_fields(SimulationSummary{})) {
+    if (field.key == "status") {
+      members.emplace_back(field.key, json_quote(e.result.status));
+    } else if (field.key == "converged") {
+      members.emplace_back(field.key,
+                           e.result.status == "converged" || e.result.ok ? "true" : "false");
+    } else if (field.key == "message") {
+      members.emplace_back(field.key, json_quote(e.result.reason));
+    } else {
+      members.emplace_back(field.key, json_number(figure_of(e, field.key)));
+    }
+  }
+  std::string design = "{";
+  for (std::size_t i = 0; i < config.variables.size(); ++i) {
+    if (i > 0) design += ", ";
+    design += json_quote(config.variables[i].key);
+    design += ": ";
+    design += json_number(i < e.x.size() ? e.x[i] : NAN);
+  }
+  members.emplace_back("design", design + "}");
+  members.emplace_back("feasible", e.feasible ? "true" : "false");
+  members.emplace_back("objective", json_number(e.objective));
+  members.emplace_back("index", std::to_string(e.index));
+  std::string out = "{\n";
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    out += indent + "  " + json_quote(members[k].first) + ": " + members[k].second;
+    out += k + 1 < members.size() ? ",\n" : "\n";
+  }
+  return out + indent + "}";
+}
+
+// A TOML value from the text of a --set value: TOML, or a bare word as a string.
+toml::table parse_assignment(const std::string& text) {
+  try {
+    toml::table parsed = toml::parse("x = " + text);
+    if (parsed.size() == 1 && parsed.contains("x")) return parsed;
+  } catch (const toml::parse_error&) {
+  }
+  toml::table parsed;
+  parsed.insert("x", text);
+  return parsed;
+}
+
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return {};
+  const auto last = text.find_last_not_of(" \t\r\n");
+  return text.substr(first, last - first + 1);
+}
+
+toml::table& section_of(toml::table& root, const std::string& key) {
+  const std::string section = key.substr(0, key.find('.'));
+  if (!root.contains(section) || !root.get(section)->is_table()) {
+    root.insert_or_assign(section, toml::table{});
+  }
+  return *root.get(section)->as_table();
+}
+
+std::string name_of(const std::string& key) { return key.substr(key.find('.') + 1); }
+
+// A scalar as TOML text; floats in the shortest form that reads back exactly.
+std::string toml_value(const toml::node& node) {
+  if (const auto* f = node.as_floating_point()) {
+    std::string text = shortest(f->get());
+    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // stays a float
+    return text;
+  }
+  if (const auto* i = node.as_integer()) return std::to_string(i->get());
+  if (const auto* b = node.as_boolean()) return b->get() ? "true" : "false";
+  if (const auto* t = node.as_string()) return json_quote(t->get());  // valid TOML escapes
+  std::ostringstream other;
+  other << toml::toml_formatter(node);
+  return other.str();
+}
+
+std::string gnuplot_string(const std::string& text) {
+  return gnuplot_quote(gnuplot_enhanced_escape(text));
+}
+
+std::string png_terminal(int width, int height) {
+  const std::string size = std::to_string(width) + "," + std::to_string(height);
+  return "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+         "  set terminal pngcairo size " +
+         size +
+         " enhanced font 'Sans,11'\n"
+         "} else {\n"
+         "  set terminal png size " +
+         size + "\n}\n";
+}
+
+}  // namespace
+
+std::vector<std::string> constraint_names(const OptimiseConfig& config) {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < config.constraints.size() + config.lands.size(); ++i) {
+    const std::string what = i < config.constraints.size()
+                                 ? config.constraints[i].figure
+                                 : config.lands[i - config.constraints.size()].name;
+    names.push_back(what + " " + constraint_limit(config, i));
+  }
+  return names;
+}
+
+std::vector<std::string> active_limits(const OptimiseConfig& config, const Evaluation& e) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < config.variables.size() && i < e.x.size(); ++i) {
+    const DesignVariable& v = config.variables[i];
+    const double margin = kActiveTolerance * (v.upper - v.lower);
+    const std::string unit = unit_of(v.key).empty() ? "" : " " + unit_of(v.key);
+    if (e.x[i] <= v.lower + margin) {
+      out.push_back(v.key + " = " + number6(e.x[i]) + unit + " (lower bound " + shortest(v.lower) +
+                    ")");
+    } else if (e.x[i] >= v.upper - margin) {
+      out.push_back(v.key + " = " + number6(e.x[i]) + unit + " (upper bound " + shortest(v.upper) +
+                    ")");
+    }
+  }
+  const auto names = constraint_names(config);
+  for (std::size_t i = 0; i < names.size() && i < e.constraints.size(); ++i) {
+    if (e.constraints[i] >= -kActiveTolerance) out.push_back(names[i]);
+  }
+  return out;
+}
+
+std::string comparison_table_text(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
+  const auto rows = comparison_rows(config, outcome);
+  std::vector<std::size_t> width(kComparisonHeader.size());
+  for (std::size_t k = 0; k < width.size(); ++k) {
+    width[k] = display_width(kComparisonHeader[k]);
+    for (const auto& row : rows) {
+      if (!row.empty()) width[k] = std::max(width[k], display_width(row[k]));
+    }
+  }
+  const auto line = [&](const std::vector<std::string>& cells) {
+    std::string out;
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      const std::string pad(width[k] - display_width(cells[k]), ' ');
+      if (k > 0) out += "  ";
+      if (k >= 2) {
+        out += pad + cells[k];
+      } else {
+        out += cells[k] + pad;
+      }
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    return out + "\n";
+  };
+  std::string out = line(kComparisonHeader);
+  for (const auto& row : rows) out += row.empty() ? "\n" : line(row);
+  return out;
+}
+
+std::string comparison_table_markdown(const OptimiseConfig& config,
+                                      const OptimiseOutcome& outcome) {
+  std::string out = "| quantity | unit | baseline | optimum | change |\n|---|---|---:|---:|---:|\n";
+  for (const auto& row : comparison_rows(config, outcome)) {
+    if (row.empty()) continue;
+    out += "|";
+    for (const auto& cell : row) {
+      out += ' ';
+      out += markdown_cell(cell);
+      out += " |";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
+  const OptimiserResult& r = outcome.result;
+  std::string active = "[";
+  for (std::size_t i = 0; i < r.active_constraints.size(); ++i) {
+    if (i > 0) active += ", ";
+    active += json_quote(r.active_constraints[i]);
+  }
+  active += "]";
+  std::string out = "{\n";
+  out += "  \"baseline\": " + evaluation_object(config, outcome.baseline, "  ") + ",\n";
+  out +=
+      "  \"best\": " + (r.best ? evaluation_object(config, *r.best, "  ") : std::string("null")) +
+      ",\n";
+  out += "  \"evaluations\": " + std::to_string(outcome.simulations) + ",\n";
+  out += "  \"status\": " + json_quote(r.status) + ",\n";
+  out += "  \"message\": " + json_quote(r.message) + ",\n";
+  out += "  \"driver\": " + json_quote(r.driver) + ",\n";
+  out += "  \"objective\": " + json_quote(config.objective) + ",\n";
+  out += "  \"designs\": " + std::to_string(outcome.evaluations.size()) + ",\n";
+  out += "  \"preloaded\": " + std::to_string(outcome.preloaded) + ",\n";
+  out += "  \"active_constraints\": " + active + ",\n";
+  out += "  \"wall_time_s\": " + json_number(outcome.wall_time_s) + "\n";
+  return out + "}\n";
+}
+
+std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
+  const OptimiserResult& r = outcome.result;
+  const Evaluation* best = r.best ? &*r.best : nullptr;
+  std::ostringstream md;
+  md << "# Design optimisation: " << config.source << "\n\n"
+     << "Base config `" << config.base_config << "`";
+  if (!config.overrides.empty()) {
+    md << " with";
+    for (std::size_t i = 0; i < config.overrides.size(); ++i) {
+      md << (i == 0 ? " " : ", ") << "`" << config.overrides[i] << "`";
+    }
+  }
+  md << ". Minimise **" << config.objective << "**"
+     << (unit_of(config.objective).empty() ? "" : " [" + unit_of(config.objective) + "]")
+     << " over " << config.variables.size() << " design variable"
+     << (config.variables.size() == 1 ? "" : "s") << ".\n\n";
+
+  md << "## Design variables\n\n| key | unit | lower | upper | baseline | optimum |\n"
+     << "|---|---|---:|---:|---:|---:|\n";
+  for (std::size_t i = 0; i < config.variables.size(); ++i) {
+    const DesignVariable& v = config.variables[i];
+    md << "| " << v.key << " | " << unit_of(v.key) << " | " << shortest(v.lower) << " | "
+       << shortest(v.upper) << " | " << number6(v.initial) << " | "
+       << (best != nullptr ? number6(best->x[i]) : "–") << " |\n";
+  }
+
+  md << "\n## Constraints\n\n";
+  const auto names = constraint_names(config);
+  if (names.empty()) {
+    md << "None.\n";
+  } else {
+    md << "A constraint is *active* when the optimum is within " << 100.0 * kActiveTolerance
+       << " % of its limit.\n\n"
+       << "| constraint | baseline | optimum | at the optimum | why this limit |\n"
+       << "|---|---:|---:|---|---|\n";
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const std::string reason =
+          i < config.constraints.size() ? config.constraints[i].reason : config.lands_reason;
+      md << "| " << markdown_cell(names[i]) << " | "
+         << fixed("%.4g", constraint_quantity(config, outcome.baseline, i)) << " | "
+         << (best != nullptr ? fixed("%.4g", constraint_quantity(config, *best, i)) : "–") << " | "
+         << (best != nullptr ? constraint_state(*best, i, 1e-6) : "–") << " | "
+         << markdown_cell(reason) << " |\n";
+    }
+    if (!config.lands.empty()) {
+      md << "\nLand lengths: ";
+      for (std::size_t k = 0; k < config.lands.size(); ++k) {
+        md << (k == 0 ? "" : "; ") << config.lands[k].name << " = " << config.lands[k].expression
+           << " (base " << fixed("%.4g", config.lands[k].base_mm) << " mm)";
+      }
+      md << ".\n";
+    }
+  }
+
+  md << "\n## Result\n\n"
+     << "- driver: " << r.driver << ", status **" << r.status << "**"
+     << (r.message.empty() ? "" : ": " + one_line(r.message)) << "\n"
+     << "- simulations run: " << outcome.simulations << " (" << outcome.evaluations.size()
+     << " distinct designs";
+  if (outcome.preloaded > 0) md << ", " << outcome.preloaded << " read from history.csv";
+  md << "), " << fixed("%.1f", outcome.wall_time_s) << " s\n";
+  if (best != nullptr) {
+    md << "- optimum: evaluation #" << best->index << ", " << config.objective << " = "
+       << number6(best->objective) << " against " << number6(outcome.baseline.objective)
+       << " at the baseline (" << change(outcome.baseline.objective, best->objective) << ")\n";
+  } else {
+    md << "- **no feasible design was found**\n";
+  }
+  if (best != nullptr) {
+    const auto limits = active_limits(config, *best);
+    md << "- what limits the optimum (within " << 100.0 * kActiveTolerance
+       << " % of a bound or limit): "
+       << (limits.empty() ? std::string("nothing (an interior optimum)") : "");
+    for (std::size_t i = 0; i < limits.size(); ++i) md << (i == 0 ? "" : "; ") << limits[i];
+    md << "\n";
+  }
+  if (!r.active_constraints.empty()) {
+    md << "- active constraints reported by the driver: ";
+    for (std::size_t i = 0; i < r.active_constraints.size(); ++i) {
+      md << (i == 0 ? "" : ", ") << r.active_constraints[i];
+      if (i < r.sensitivities.size() && std::isfinite(r.sensitivities[i])) {
+        md << " (d objective / d limit = " << number6(r.sensitivities[i]) << ")";
+      }
+    }
+    md << "\n";
+  }
+  md << "\n" << comparison_table_markdown(config, outcome);
+
+  md << "\n## Evaluations\n\n";
+  std::map<std::string, int> by_status;
+  int feasible = 0;
+  for (const auto& e : outcome.evaluations) {
+    ++by_status[e.result.status];
+    feasible += e.feasible ? 1 : 0;
+  }
+  md << outcome.evaluations.size() << " designs, " << feasible << " feasible; by status:";
+  for (const auto& [status, count] : by_status) md << " " << status << " " << count << ";";
+  md << " (history.csv has every figure of every one).\n\n| # |";
+  for (const auto& v : config.variables) md << " " << v.key << " |";
+  md << " " << config.objective << " |";
+  for (const auto& c : config.constraints) md << " " << c.figure << " |";
+  md << " feasible | status |\n|---:|";
+  for (std::size_t i = 0; i < config.variables.size() + config.constraints.size() + 1; ++i) {
+    md << "---:|";
+  }
+  md << "---|---|\n";
+  for (const auto& e : outcome.evaluations) {
+    md << "| " << e.index << " |";
+    for (const double x : e.x) md << " " << number6(x) << " |";
+    md << " " << number6(figure_of(e, config.objective)) << " |";
+    for (const auto& c : config.constraints)
+      md << " " << fixed("%.4g", figure_of(e, c.figure)) << " |";
+    std::string why;
+    if (!e.result.ok) {
+      why = ": " + markdown_cell(e.result.reason);
+    } else if (!e.feasible) {
+      for (std::size_t i = 0; i < names.size() && i < e.constraints.size(); ++i) {
+        if (e.constraints[i] > 1e-6) why += (why.empty() ? "; violates " : ", ") + names[i];
+      }
+      if (why.empty()) why = "; outside the bounds";
+    }
+    md << " " << (e.feasible ? "yes" : "no") << " | " << e.result.status << why << " |\n";
+  }
+  return md.str();
+}
+
+std::string best_config_toml(const OptimiseConfig& config, const std::vector<double>& x,
+                             const fs::path& out_dir) {
+  toml::table root;
+  try {
+    root = toml::parse_file(config.base_config);
+  } catch (const toml::parse_error& e) {
+    throw OptimiseConfigError(config.base_config + ": " + std::string(e.description()));
+  }
+
+  // The overrides, then the design, as one layer over the file (the later wins).
+  std::vector<std::pair<std::string, toml::table>> layer;
+  for (const auto& entry : config.overrides) {
+    const auto equals = entry.find('=');
+    if (equals == std::string::npos) continue;
+    layer.emplace_back(trim(entry.substr(0, equals)),
+                       parse_assignment(trim(entry.substr(equals + 1))));
+  }
+  bool nodes_overridden = false;
+  for (const auto& [key, value] : layer) {
+    nodes_overridden = nodes_overridden || key == "numerics.axial_nodes" ||
+                       key == "numerics.circumferential_nodes";
+    section_of(root, key).insert_or_assign(name_of(key), *value.get("x"));
+  }
+  for (std::size_t i = 0; i < config.variables.size() && i < x.size(); ++i) {
+    section_of(root, config.variables[i].key)
+        .insert_or_assign(name_of(config.variables[i].key), x[i]);
+  }
+  // The grid preset: an overriding preset replaces the node counts of the file,
+  // overriding node counts replace a preset of the file (as the loader does).
+  if (const auto* numerics = root.get_as<toml::table>("numerics")) {
+    const auto* grid = numerics->get_as<std::string>("grid");
+    if (grid != nullptr && grid->get() == "thesis") {
+      toml::table& n = section_of(root, "numerics.grid");
+      if (nodes_overridden) {
+        n.insert_or_assign("grid", "custom");
+      } else {
+        n.erase("axial_nodes");
+        n.erase("circumferential_nodes");
+      }
+    }
+  }
+  // A pressure table relative to the base config (or the current directory) is
+  // made relative to where best.toml is written.
+  if (config.base_options.pressure.source == PressureSource::table) {
+    const fs::path table = fs::absolute(config.base_options.pressure.table_path).lexically_normal();
+    const fs::path dir = fs::absolute(out_dir).lexically_normal();
+    section_of(root, "pressure.table")
+        .insert_or_assign("table", table.lexically_proximate(dir).generic_string());
+  }
+
+  std::ostringstream out;
+  out << "# The optimum found by pistonopt optimise " << config.source << ":\n"
+      << "# the base config " << config.base_config << " with";
+  if (config.overrides.empty()) out << " the design";
+  for (std::size_t i = 0; i < config.overrides.size(); ++i) {
+    out << (i == 0 ? "\n#   " : ",\n#   ") << one_line(config.overrides[i]);
+  }
+  out << (config.overrides.empty() ? "" : "\n# and the design");
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    out << (i == 0 ? " " : ", ") << config.variables[i].key << " = " << shortest(x[i]);
+  }
+  out << ".\n# Run it with: pistonopt simulate best.toml\n";
+  // Sections and keys in the order of the config documentation (README, base.toml).
+  std::string section;
+  for (const auto& info : config_keys()) {
+    const std::string key = info.key;
+    const toml::node* value = root.at_path(key).node();
+    if (value == nullptr) continue;
+    const std::string this_section = key.substr(0, key.find('.'));
+    if (this_section != section) {
+      section = this_section;
+      out << "\n[" << section << "]\n";
+    }
+    out << name_of(key) << " = " << toml_value(*value) << "\n";
+  }
+  return out.str();
+}
+
+std::vector<fs::path> write_optimise_results(const fs::path& dir, const OptimiseConfig& config,
+                                             const OptimiseOutcome& outcome) {
+  fs::create_directories(dir);
+  std::vector<fs::path> written;
+  if (outcome.result.best) {
+    write_file_atomic(dir / "best.toml", best_config_toml(config, outcome.result.best->x, dir));
+    written.push_back(dir / "best.toml");
+  } else {
+    std::error_code ignored;
+    fs::remove(dir / "best.toml", ignored);
+  }
+  write_file_atomic(dir / "report.md", report_markdown(config, outcome));
+  written.push_back(dir / "report.md");
+  write_file_atomic(dir / "optimise.json", optimise_json(config, outcome));
+  written.push_back(dir / "optimise.json");
+  return written;
+}
+
+PlotReport write_optimise_plots(const fs::path& dir, const OptimiseConfig& config,
+                                const OptimiseOutcome& outcome, const DesignRun* baseline,
+                                const DesignRun* best) {
+  PlotReport report;
+  std::error_code ignored;
+  for (const char* name : {"convergence.png", "films.png", "min_film.png"}) {
+    fs::remove(dir / name, ignored);
+  }
+  fs::create_directories(dir);
+
+  // convergence.csv: the objective of every evaluation and the running best feasible.
+  std::string csv = "index,objective,feasible,best_feasible\n";
+  double running = std::numeric_limits<double>::quiet_NaN();
+  int failed = 0;
+  for (const auto& e : outcome.evaluations) {
+    if (e.feasible && !(e.objective >= running)) running = e.objective;
+    failed += e.result.ok ? 0 : 1;
+    csv += std::to_string(e.index) + "," +
+           (std::isfinite(e.objective) ? shortest(e.objective) : "NaN") + "," +
+           (e.feasible ? "1" : "0") + "," + (std::isfinite(running) ? shortest(running) : "NaN") +
+           "\n";
+  }
+  write_file_atomic(dir / "convergence.csv", csv);
+
+  if (!gnuplot_available()) {
+    report.message = "gnuplot not found (install gnuplot-nox); plots skipped";
+    return report;
+  }
+  const std::string objective_label = with_unit(config.objective, unit_of(config.objective));
+  std::vector<std::string> outputs = {"convergence.png"};
+  std::ostringstream gp;
+  gp << "# Drawn by pistonopt optimise; redraw with: gnuplot optimise_plots.gp\n"
+     << "set encoding utf8\n"
+     << "set datafile separator ','\n"
+     << "set grid\n"
+     << png_terminal(1200, 700) << "set output " << gnuplot_quote(gnuplot_part_name(outputs[0]))
+     << "\n"
+     << "set title "
+     << gnuplot_string("convergence: " + outcome.result.driver + ", " +
+                       std::to_string(outcome.evaluations.size()) + " designs" +
+                       (failed > 0 ? " (" + std::to_string(failed) + " failed, not drawn)" : ""))
+     << "\n"
+     << "set xlabel 'evaluation'\n"
+     << "set ylabel " << gnuplot_string(objective_label) << "\n"
+     << "set key outside right top vertical Left reverse\n"
+     << "set lmargin at screen 0.09\n"
+     << "set rmargin at screen 0.74\n"
+     << "plot 'convergence.csv' skip 1 using 1:($3 == 1 ? $2 : 1/0) with points pt 7 ps 1.2 "
+        "lc 'web-blue' title 'feasible', \\\n"
+     << "     'convergence.csv' skip 1 using 1:($3 == 0 ? $2 : 1/0) with points pt 6 ps 1.2 "
+        "lc 'red' title 'infeasible', \\\n"
+     << "     'convergence.csv' skip 1 using 1:4 with steps lw 2 lc 'black' title 'best feasible "
+        "so far'";
+  if (std::isfinite(outcome.baseline.objective)) {
+    gp << ", \\\n     " << shortest(outcome.baseline.objective)
+       << " with lines dt 2 lw 1.5 lc 'gray40' title 'baseline'";
+  }
+  gp << "\nunset lmargin\nunset rmargin\n";
+
+  const bool films = baseline != nullptr && baseline->simulated && best != nullptr &&
+                     best->simulated && !baseline->simulation.steps.empty() &&
+                     !best->simulation.steps.empty();
+  if (films) {
+    for (const auto& [name, run] : {std::pair{"baseline", baseline}, std::pair{"best", best}}) {
+      write_results(dir / name, run->simulation);
+    }
+    const auto col = [](const char* name) { return std::to_string(cycle_csv_column(name)); };
+    const double clearance_um = baseline->options.piston.clearance_m * 1e6;
+    const std::string objective_unit =
+        unit_of(config.objective).empty() ? "" : " " + unit_of(config.objective);
+    const double contact_um = 3e6 * baseline->options.surface.roughness_m;
+    const auto lines = [&](const char* column, bool titled) {
+      const auto title = [&](const std::string& t) {
+        return titled ? " title " + gnuplot_string(t) : std::string(" notitle");
+      };
+      return "'baseline/cycle.csv' skip 1 using " + col("crank_deg") + ":" + col(column) +
+             " with lines lw 2 lc 'black'" +
+             title("baseline (" + fixed("%.4g", outcome.baseline.objective) + objective_unit +
+                   ")") +
+             ", \\\n     'best/cycle.csv' skip 1 using " + col("crank_deg") + ":" + col(column) +
+             " with lines lw 2 lc 'web-blue'" +
+             title("optimum (" + fixed("%.4g", outcome.result.best->objective) + objective_unit +
+                   ")") +
+             ", \\\n     " + shortest(clearance_um) + " with lines dt 3 lw 1.5 lc 'gray40'" +
+             title("clearance c") + ", \\\n     " + shortest(contact_um) +
+             " with lines dt 2 lw 1.5 lc 'red'" + title("contact onset 3σ") + "\n";
+    };
+    const std::string xlabel = "set xlabel 'crank angle α [deg] (0 = top dead centre)'\n";
+    outputs.push_back("films.png");
+    gp << png_terminal(1500, 1000) << "set output " << gnuplot_quote(gnuplot_part_name("films.png"))
+       << "\n"
+       << "set xrange [0:360]\nset xtics 0,45,360\n"
+       << "set multiplot layout 2,2 title 'film thickness at the piston corners: optimum against "
+          "baseline' margins 0.06,0.80,0.08,0.91 spacing 0.07,0.11\n"
+       << "set key at screen 0.815,0.91 top left Left reverse\n"
+       << "set ylabel 'film thickness [µm]'\nset yrange [0:*]\nset offsets 0, 0, graph 0.06, 0\n"
+       << "unset xlabel\n"
+       << "set title 'skirt end, thrust side (θ = 0)'\nplot " << lines("h_skirt_thrust_um", true)
+       << "unset key\n"
+       << "set title 'skirt end, anti-thrust side (θ = 180°)'\nplot "
+       << lines("h_skirt_anti_um", false) << xlabel
+       << "set title 'head end, thrust side (θ = 0)'\nplot " << lines("h_head_thrust_um", false)
+       << "set title 'head end, anti-thrust side (θ = 180°)'\nplot "
+       << lines("h_head_anti_um", false) << "unset multiplot\n";
+    outputs.push_back("min_film.png");
+    gp << png_terminal(1200, 700) << "set output "
+       << gnuplot_quote(gnuplot_part_name("min_film.png")) << "\n"
+       << "set key outside right top vertical Left reverse\n"
+       << "set lmargin at screen 0.08\nset rmargin at screen 0.70\n"
+       << "set title 'minimum film thickness: optimum against baseline'\n"
+       << xlabel << "set ylabel 'minimum film thickness [µm]'\nset yrange [0:*]\n"
+       << "plot " << lines("h_min_um", true) << "unset lmargin\nunset rmargin\n";
+  }
+  gp << "set output\n";
+  report = run_gnuplot(dir, "optimise_plots.gp", gp.str(), outputs);
+  if (report.ok && !films) {
+    report.ok = false;
+    report.message = "no feasible optimum: only convergence.png was drawn";
+  }
+  return report;
+}
+
+}  // namespace pistonopt

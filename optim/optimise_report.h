@@ -1,0 +1,85 @@
+// Results of `pistonopt optimise` for people and for programs:
+//  - the baseline-vs-optimum table (every design variable and every numeric
+//    summary figure, with units), as aligned text and as markdown;
+//  - report.md: the design problem (variables, bounds, objective), the
+//    constraints with their justification, their values at the baseline and at
+//    the optimum and which are active there, the driver's status and message, the
+//    table above and every evaluation;
+//  - the JSON document of --json and optimise.json:
+//      {"baseline": {<summary keys>, "design": {key: value}, "feasible": bool},
+//       "best": {...} or null, "evaluations": N (simulations run by this process),
+//       "status": ..., "message": ..., and a few more (driver, designs, preloaded,
+//       wall_time_s, active_constraints)};
+//  - best.toml: a complete model config of the optimum that `pistonopt simulate`
+//    runs as is (the base config with the shared overrides and the design applied);
+//  - with --plot: the convergence history and the optimum's films against the
+//    baseline's (gnuplot, through optim/output.h's helpers).
+// Files are written atomically.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optim/design_problem.h"
+#include "optim/optimise_config.h"
+#include "optim/output.h"
+#include "optim/piston_evaluator.h"
+
+namespace pistonopt {
+
+// A constraint counts as active when it is within this many limits' worth of its
+// limit (scaled value c >= -kActiveTolerance): within 1 %; a variable when it is
+// within this fraction of its range of a bound.
+inline constexpr double kActiveTolerance = 1e-2;
+
+struct OptimiseOutcome {
+  Evaluation baseline;                  // the initial design (evaluated first)
+  OptimiserResult result;               // from the driver; result.best: the optimum, if any
+  std::vector<Evaluation> evaluations;  // every design known, in index order
+  int simulations = 0;                  // simulations run by this process
+  int preloaded = 0;                    // evaluations read from history.csv (--resume)
+  double wall_time_s = 0.0;             // of the whole run
+
+  bool found_feasible() const { return result.best.has_value(); }
+};
+
+// Names of the problem's constraints, figure constraints then lands, e.g.
+// "min_film_um >= 1.5 µm", "head land >= 2 mm".
+std::vector<std::string> constraint_names(const OptimiseConfig& config);
+
+// What limits the optimum x: each variable at a bound (within kActiveTolerance
+// of its range), "groove.width_mm = 8 mm (upper bound)", and each constraint of
+// e that is active (within kActiveTolerance of its limit), "head land >= 2 mm".
+std::vector<std::string> active_limits(const OptimiseConfig& config, const Evaluation& e);
+
+std::string comparison_table_text(const OptimiseConfig& config, const OptimiseOutcome& outcome);
+std::string comparison_table_markdown(const OptimiseConfig& config, const OptimiseOutcome& outcome);
+std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& outcome);
+std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome& outcome);
+
+// The TOML text of best.toml for design x, to be written into out_dir (a relative
+// pressure table is made relative to it). Throws OptimiseConfigError if the base
+// config cannot be read.
+std::string best_config_toml(const OptimiseConfig& config, const std::vector<double>& x,
+                             const std::filesystem::path& out_dir);
+
+// Writes report.md, optimise.json and, when a feasible optimum was found,
+// best.toml into dir (created if missing); a stale best.toml is removed when
+// not. Returns the paths written.
+std::vector<std::filesystem::path> write_optimise_results(const std::filesystem::path& dir,
+                                                          const OptimiseConfig& config,
+                                                          const OptimiseOutcome& outcome);
+
+// Writes convergence.csv and draws convergence.png (objective of every
+// evaluation, feasible and infeasible, the running best feasible and the
+// baseline); with the simulated baseline and optimum (their cycle.csv are
+// written into dir/baseline and dir/best with summary.json), films.png (the film
+// at the four corners) and min_film.png, optimum against baseline. Problems
+// (no gnuplot, ...) are reported, never thrown.
+PlotReport write_optimise_plots(const std::filesystem::path& dir, const OptimiseConfig& config,
+                                const OptimiseOutcome& outcome, const DesignRun* baseline,
+                                const DesignRun* best);
+
+}  // namespace pistonopt

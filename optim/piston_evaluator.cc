@@ -1,0 +1,117 @@
+#include "optim/piston_evaluator.h"
+
+#include <charconv>
+#include <cmath>
+#include <exception>
+#include <stdexcept>
+#include <utility>
+#include <variant>
+
+#include "optim/config.h"
+#include "optim/output.h"
+
+namespace pistonopt {
+namespace {
+
+std::string shortest(double value) {
+  char buffer[64];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
+  return std::string(buffer, end);
+}
+
+}  // namespace
+
+std::vector<std::string> design_overrides(const std::vector<DesignVariable>& variables,
+                                          const std::vector<double>& x) {
+  if (x.size() != variables.size()) {
+    throw std::invalid_argument("design_overrides: " + std::to_string(x.size()) + " values for " +
+                                std::to_string(variables.size()) + " variables");
+  }
+  std::vector<std::string> out;
+  out.reserve(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    out.push_back(variables[i].key + " = " + shortest(x[i]));
+  }
+  return out;
+}
+
+std::map<std::string, double> summary_figures(const SimulationSummary& summary) {
+  std::map<std::string, double> figures;
+  for (const auto& field : summary_fields(summary)) {
+    if (const double* value = std::get_if<double>(&field.value)) {
+      figures[field.key] = *value;
+    } else if (const int* count = std::get_if<int>(&field.value)) {
+      figures[field.key] = static_cast<double>(*count);
+    }
+  }
+  return figures;
+}
+
+PistonEvaluator::PistonEvaluator(std::string base_config, std::vector<std::string> overrides,
+                                 std::vector<DesignVariable> variables)
+    : base_config_(std::move(base_config)),
+      overrides_(std::move(overrides)),
+      variables_(std::move(variables)) {}
+
+std::vector<std::string> PistonEvaluator::overrides_for(const std::vector<double>& x) const {
+  std::vector<std::string> all = overrides_;
+  for (auto& entry : design_overrides(variables_, x)) all.push_back(std::move(entry));
+  return all;
+}
+
+DesignRun PistonEvaluator::run(const std::vector<double>& x) const {
+  DesignRun run;
+  EvaluatorResult& r = run.result;
+  try {
+    for (const double value : x) {
+      if (!std::isfinite(value)) {
+        r.status = "invalid_design";
+        r.reason = "a design variable is not finite";
+        return run;
+      }
+    }
+    try {
+      run.options = load_config(base_config_, overrides_for(x));
+      run.loaded = true;
+    } catch (const ConfigError& e) {
+      r.status = "invalid_design";
+      r.reason = e.what();
+      return run;
+    }
+    try {
+      run.simulation = simulate(run.options);
+      run.simulated = true;
+    } catch (const std::invalid_argument& e) {
+      r.status = "invalid_design";
+      r.reason = e.what();
+      return run;
+    }
+    const SimulationSummary& s = run.simulation.summary;
+    r.figures = summary_figures(s);
+    r.status = to_string(s.status);
+    if (!s.converged()) {
+      r.reason =
+          s.message.empty() ? "the simulation did not reach the periodic steady state" : s.message;
+      return run;
+    }
+    for (const auto& [figure, value] : r.figures) {
+      if (!std::isfinite(value)) {
+        r.status = "non_finite";
+        r.reason = figure + " is not finite (" + shortest(value) + ")";
+        return run;
+      }
+    }
+    r.ok = true;
+  } catch (const std::exception& e) {
+    r.ok = false;
+    r.status = "failed";
+    r.reason = e.what();
+  } catch (...) {
+    r.ok = false;
+    r.status = "failed";
+    r.reason = "unknown exception in the simulation";
+  }
+  return run;
+}
+
+}  // namespace pistonopt

@@ -1,0 +1,65 @@
+// The piston simulation as a DesignEvaluator (optim/design_problem.h): a design
+// (values of the design-variable keys, in config units) becomes "KEY = VALUE"
+// overrides after the shared ones, the config is loaded and checked exactly as
+// `pistonopt simulate --set` would, and one periodic cycle is simulated; the
+// figures are the numeric summary fields (summary_fields(), in their units).
+//
+// Never throws for a bad design: a config the loader rejects (e.g. a groove that
+// reaches the head end) is status "invalid_design" with the loader's message; a
+// run that does not reach the periodic state is "not_converged" or
+// "numerical_failure" with the model's message (its last-cycle figures are kept);
+// a non-finite figure is "non_finite"; anything the simulation throws is "failed"
+// with what(). Only "converged" is ok. Thread-safe: every call is independent.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "model/piston_options.h"
+#include "model/piston_simulation.h"
+#include "optim/design_problem.h"
+
+namespace pistonopt {
+
+// "KEY = VALUE" overrides setting each variable's key to x[i]; VALUE is the
+// shortest decimal that reads back as exactly x[i].
+std::vector<std::string> design_overrides(const std::vector<DesignVariable>& variables,
+                                          const std::vector<double>& x);
+
+// The numeric summary fields as figures (integers as doubles).
+std::map<std::string, double> summary_figures(const SimulationSummary& summary);
+
+// One design run in full: the evaluator's result and, when the config loaded,
+// the options and the simulation with its last cycle (for plots).
+struct DesignRun {
+  EvaluatorResult result;
+  bool loaded = false;     // the config loaded (options valid)
+  bool simulated = false;  // simulate() returned (simulation valid)
+  PistonModelOptions options;
+  SimulationResult simulation;
+};
+
+class PistonEvaluator {
+ public:
+  // base_config: path of the model config; overrides: applied to every design
+  // before the design's own values; variables: the keys the design sets.
+  PistonEvaluator(std::string base_config, std::vector<std::string> overrides,
+                  std::vector<DesignVariable> variables);
+
+  EvaluatorResult operator()(const std::vector<double>& x) const { return run(x).result; }
+  DesignRun run(const std::vector<double>& x) const;
+
+  // Every override of design x, in the order they are applied.
+  std::vector<std::string> overrides_for(const std::vector<double>& x) const;
+
+  const std::string& base_config() const { return base_config_; }
+  const std::vector<DesignVariable>& variables() const { return variables_; }
+
+ private:
+  std::string base_config_;
+  std::vector<std::string> overrides_;
+  std::vector<DesignVariable> variables_;
+};
+
+}  // namespace pistonopt

@@ -1,0 +1,110 @@
+#include "optim/piston_evaluator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "model/piston_simulation.h"
+#include "optim/config.h"
+#include "optim/optimise_config.h"
+
+namespace pistonopt {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBase = (fs::path(PISTONOPT_SOURCE_DIR) / "configs" / "base.toml").string();
+// A coarse grid and a 2 degree step: a few hundredths of a second per design.
+const std::vector<std::string> kCoarse = {
+    "numerics.axial_nodes = 9", "numerics.circumferential_nodes = 5", "numerics.step_deg = 2"};
+const std::vector<DesignVariable> kVariables = {
+    {"groove.edge_from_skirt_mm", "mm", 2.0, 12.0, 7.04},
+    {"groove.width_mm", "mm", 1.0, 8.0, 2.82},
+};
+
+TEST(PistonEvaluator, DesignOverridesReadBackExactly) {
+  const std::vector<double> x = {0.1 + 0.2, 7.04};
+  const auto entries = design_overrides(kVariables, x);
+  ASSERT_EQ(entries.size(), 2u);
+  EXPECT_EQ(entries[0], "groove.edge_from_skirt_mm = 0.30000000000000004");
+  EXPECT_EQ(entries[1], "groove.width_mm = 7.04");
+  EXPECT_THROW((void)design_overrides(kVariables, {1.0}), std::invalid_argument);
+}
+
+// The figures are those of `simulate` of the same config, bit for bit.
+TEST(PistonEvaluator, AConvergedDesignHasEverySummaryFigure) {
+  const PistonEvaluator evaluator(kBase, kCoarse, kVariables);
+  const std::vector<double> x = {5.04, 3.5};
+  const EvaluatorResult r = evaluator(x);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_EQ(r.status, "converged");
+  EXPECT_TRUE(r.reason.empty());
+  for (const auto& figure : summary_figure_names())
+    EXPECT_EQ(r.figures.count(figure), 1u) << figure;
+
+  std::vector<std::string> overrides = kCoarse;
+  overrides.push_back("groove.edge_from_skirt_mm = 5.04");
+  overrides.push_back("groove.width_mm = 3.5");
+  const SimulationSummary s = simulate(load_config(kBase, overrides)).summary;
+  EXPECT_EQ(r.figures.at("power_total_W"), s.power_total_W);
+  EXPECT_EQ(r.figures.at("min_film_um"), s.min_film_m * 1e6);
+  EXPECT_EQ(r.figures.at("wear_rate_m3_per_s"), s.wear_rate_m3_per_s);
+  EXPECT_EQ(r.figures.at("cycles"), s.cycles);
+
+  const DesignRun run = evaluator.run(x);
+  EXPECT_TRUE(run.loaded);
+  EXPECT_TRUE(run.simulated);
+  EXPECT_FALSE(run.simulation.steps.empty());
+  EXPECT_EQ(run.options.groove.width_m, 3.5e-3);
+}
+
+TEST(PistonEvaluator, AnInvalidGeometryIsAnInvalidDesignWithTheLoadersMessage) {
+  const PistonEvaluator evaluator(kBase, kCoarse, kVariables);
+  const EvaluatorResult r = evaluator({12.0, 8.0});  // groove reaches past the head end
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.status, "invalid_design");
+  EXPECT_NE(r.reason.find("groove.width_mm"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("piston.length_mm = 16.57"), std::string::npos) << r.reason;
+  EXPECT_TRUE(r.figures.empty());
+  EXPECT_FALSE(evaluator.run({12.0, 8.0}).loaded);
+
+  const EvaluatorResult nan = evaluator({std::nan(""), 2.0});
+  EXPECT_FALSE(nan.ok);
+  EXPECT_EQ(nan.status, "invalid_design");
+}
+
+TEST(PistonEvaluator, ANonConvergedRunKeepsItsLastCycleFiguresAndReason) {
+  std::vector<std::string> overrides = kCoarse;
+  overrides.push_back("numerics.max_cycles = 1");
+  const PistonEvaluator evaluator(kBase, overrides, kVariables);
+  const EvaluatorResult r = evaluator({7.04, 2.82});
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.status, "not_converged");
+  EXPECT_FALSE(r.reason.empty());
+  EXPECT_TRUE(std::isfinite(r.figures.at("power_total_W")));
+}
+
+TEST(PistonEvaluator, ConcurrentCallsGiveTheSequentialResults) {
+  const PistonEvaluator evaluator(kBase, kCoarse, kVariables);
+  const std::vector<std::vector<double>> designs = {{5.0, 2.0}, {6.0, 3.0}, {7.0, 4.0}, {8.0, 5.0}};
+  std::vector<EvaluatorResult> sequential;
+  for (const auto& x : designs) sequential.push_back(evaluator(x));
+  std::vector<EvaluatorResult> parallel(designs.size());
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    threads.emplace_back([&, i] { parallel[i] = evaluator(designs[i]); });
+  }
+  for (auto& t : threads) t.join();
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    EXPECT_EQ(parallel[i].status, sequential[i].status);
+    EXPECT_EQ(parallel[i].figures.at("power_total_W"), sequential[i].figures.at("power_total_W"));
+    EXPECT_EQ(parallel[i].figures.at("min_film_um"), sequential[i].figures.at("min_film_um"));
+  }
+}
+
+}  // namespace
+}  // namespace pistonopt
