@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "optim/optimise_config.h"
+#include "optim/output.h"
 
 namespace pistonopt {
 namespace {
@@ -19,13 +20,6 @@ namespace fs = std::filesystem;
 // The columns after the variables and figures, in order.
 const std::vector<std::string> kTail = {"objective", "ok",     "feasible",
                                         "status",    "reason", "evaluation_time_s"};
-
-std::string shortest(double value) {
-  if (std::isnan(value)) return "nan";
-  char buffer[64];
-  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
-  return std::string(buffer, end);
-}
 
 std::string csv_cell(const std::string& text) {
   std::string line = text;

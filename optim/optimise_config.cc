@@ -21,6 +21,7 @@
 #include "optim/config.h"
 #include "optim/output.h"
 #include "optim/piston_evaluator.h"
+#include "optim/study.h"
 
 namespace pistonopt {
 namespace {
@@ -30,12 +31,6 @@ namespace fs = std::filesystem;
 std::string where(const std::string& source, const toml::node& node) {
   const auto line = node.source().begin.line;
   return line == 0 ? source : source + ":" + std::to_string(line);
-}
-
-std::string shortest(double value) {
-  char buffer[64];
-  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
-  return std::string(buffer, end);
 }
 
 std::string trim(std::string_view text) {
@@ -164,29 +159,6 @@ std::vector<const toml::table*> table_array(const toml::table& root, std::string
   return out;
 }
 
-// pressure.table = <relative path> in the file means relative to the file:
-// rewritten to an absolute path (the config loader resolves a --set path
-// against the current directory). As in a study file.
-std::string resolve_table_path(const std::string& entry, const fs::path& base_dir) {
-  const auto equals = entry.find('=');
-  if (trim(std::string_view(entry).substr(0, equals)) != "pressure.table") return entry;
-  const std::string text = trim(std::string_view(entry).substr(equals + 1));
-  std::string path = text;
-  try {
-    const toml::table parsed = toml::parse("x = " + text);
-    const toml::node* x = parsed.get("x");
-    if (parsed.size() != 1 || x == nullptr) return entry;
-    const auto* value = x->as_string();
-    if (value == nullptr) return entry;  // not a string: the loader reports it
-    path = value->get();
-  } catch (const toml::parse_error&) {
-    // A bare word: the loader takes it as a string.
-  }
-  if (path.empty() || fs::path(path).is_absolute()) return entry;
-  return "pressure.table = " +
-         json_quote(fs::absolute(base_dir / path).lexically_normal().string());
-}
-
 std::vector<std::string> set_entries(const toml::table& root, const std::string& source,
                                      const fs::path& base_dir) {
   std::vector<std::string> entries;
@@ -203,7 +175,7 @@ std::vector<std::string> set_entries(const toml::table& root, const std::string&
       throw OptimiseConfigError(where(source, element) +
                                 ": every entry of set must be a \"KEY=VALUE\" string");
     }
-    entries.push_back(resolve_table_path(text->get(), base_dir));
+    entries.push_back(resolve_table_override(text->get(), base_dir));
   }
   return entries;
 }

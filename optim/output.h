@@ -7,6 +7,7 @@
 // into place, so a reader never sees a half-written file.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <variant>
@@ -91,5 +92,13 @@ bool gnuplot_available();
 // reported in the result (temporaries removed), never thrown.
 PlotReport run_gnuplot(const std::filesystem::path& dir, const std::string& script_name,
                        const std::string& script, const std::vector<std::string>& outputs);
+
+// Small text helpers shared by the reports (simulate, study, optimise).
+std::string shortest(double value);                  // shortest round-trip decimal form
+std::string one_line(const std::string& text);       // newlines and tabs to spaces
+std::string markdown_cell(const std::string& text);  // one line, '|' escaped
+std::size_t display_width(const std::string& text);  // UTF-8 code points
+// gnuplot commands selecting pngcairo (else png) at the given size.
+std::string png_terminal(int width, int height);
 
 }  // namespace pistonopt

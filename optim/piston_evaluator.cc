@@ -11,15 +11,7 @@
 #include "optim/output.h"
 
 namespace pistonopt {
-namespace {
-
-std::string shortest(double value) {
-  char buffer[64];
-  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
-  return std::string(buffer, end);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<std::string> design_overrides(const std::vector<DesignVariable>& variables,
                                           const std::vector<double>& x) {

@@ -69,29 +69,6 @@ std::string string_value(const toml::table& table, std::string_view key, const s
   return value->get();
 }
 
-// pressure.table = <relative path> in the study file means relative to the
-// study file: rewritten to an absolute path (the config loader resolves a --set
-// path against the current directory).
-std::string resolve_table_path(const std::string& entry, const fs::path& base_dir) {
-  const auto equals = entry.find('=');
-  if (trim(std::string_view(entry).substr(0, equals)) != "pressure.table") return entry;
-  const std::string text = trim(std::string_view(entry).substr(equals + 1));
-  std::string path = text;
-  try {
-    const toml::table parsed = toml::parse("x = " + text);
-    const toml::node* x = parsed.get("x");
-    if (parsed.size() != 1 || x == nullptr) return entry;
-    const auto* value = x->as_string();
-    if (value == nullptr) return entry;  // not a string: the loader reports it
-    path = value->get();
-  } catch (const toml::parse_error&) {
-    // A bare word: the loader takes it as a string.
-  }
-  if (path.empty() || fs::path(path).is_absolute()) return entry;
-  return "pressure.table = " +
-         json_quote(fs::absolute(base_dir / path).lexically_normal().string());
-}
-
 // "KEY = VALUE" entries of an optional array.
 std::vector<std::string> set_entries(const toml::table& table, const std::string& source,
                                      const std::string& context, const fs::path& base_dir) {
@@ -109,7 +86,7 @@ std::vector<std::string> set_entries(const toml::table& table, const std::string
       throw StudyError(where(source, element) + ": " + context +
                        ": every entry of set must be a \"KEY=VALUE\" string");
     }
-    entries.push_back(resolve_table_path(text->get(), base_dir));
+    entries.push_back(resolve_table_override(text->get(), base_dir));
   }
   return entries;
 }
@@ -155,6 +132,26 @@ CaseStatus case_status(SimulationStatus status) {
 }
 
 }  // namespace
+
+std::string resolve_table_override(const std::string& entry, const fs::path& base_dir) {
+  const auto equals = entry.find('=');
+  if (trim(std::string_view(entry).substr(0, equals)) != "pressure.table") return entry;
+  const std::string text = trim(std::string_view(entry).substr(equals + 1));
+  std::string path = text;
+  try {
+    const toml::table parsed = toml::parse("x = " + text);
+    const toml::node* x = parsed.get("x");
+    if (parsed.size() != 1 || x == nullptr) return entry;
+    const auto* value = x->as_string();
+    if (value == nullptr) return entry;  // not a string: the loader reports it
+    path = value->get();
+  } catch (const toml::parse_error&) {
+    // A bare word: the loader takes it as a string.
+  }
+  if (path.empty() || fs::path(path).is_absolute()) return entry;
+  return "pressure.table = " +
+         json_quote(fs::absolute(base_dir / path).lexically_normal().string());
+}
 
 const char* to_string(CaseStatus status) {
   switch (status) {

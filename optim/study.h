@@ -29,6 +29,7 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -123,5 +124,11 @@ using StudyProgressCallback = std::function<void(const StudyProgress&)>;
 // result with its status and message; the others still run. An exception thrown
 // by the progress callback stops the remaining cases and is rethrown.
 StudyResult run_study(const Study& study, int jobs = 0, const StudyProgressCallback& progress = {});
+
+// A "KEY = VALUE" override from a study or optimisation file: a relative
+// pressure.table there means relative to that file, so it is rewritten to an
+// absolute path (the config loader resolves a --set path against the current
+// directory). Any other entry is returned unchanged.
+std::string resolve_table_override(const std::string& entry, const std::filesystem::path& base_dir);
 
 }  // namespace pistonopt

@@ -19,12 +19,6 @@ std::string fixed(const char* format, double value) {
   return buffer;
 }
 
-std::string shortest(double value) {
-  char buffer[64];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, r.ptr);
-}
-
 // The summary fields of case i: those of its simulation, or of a run that never
 // happened (every number NaN) when it was not simulated, with the case's status
 // and message.
@@ -80,21 +74,7 @@ std::string case_object(const Study& study, const StudyResult& result, std::size
 }
 
 // Number of characters (UTF-8 code points) of text, for aligning columns.
-std::size_t display_width(const std::string& text) {
-  std::size_t n = 0;
-  for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80 ? 1 : 0;
-  return n;
-}
-
 // One line of text: newlines and tabs become spaces.
-std::string one_line(const std::string& text) {
-  std::string out = text;
-  for (char& c : out) {
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-  }
-  return out;
-}
-
 struct TableColumn {
   const char* header;
   bool numeric;  // right-aligned
@@ -129,15 +109,6 @@ std::vector<std::string> table_cells(const Study& study, const StudyResult& resu
   return cells;
 }
 
-std::string markdown_cell(const std::string& text) {
-  std::string out;
-  for (const char c : one_line(text)) {
-    if (c == '|') out += '\\';
-    out += c;
-  }
-  return out;
-}
-
 std::string csv_cell(const std::string& text) {
   if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
   std::string out = "\"";
@@ -166,17 +137,6 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
 }
 
 // The terminal block of a gnuplot script for a PNG of the given size.
-std::string png_terminal(int width, int height) {
-  const std::string size = std::to_string(width) + "," + std::to_string(height);
-  return "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-         "  set terminal pngcairo size " +
-         size +
-         " enhanced font 'Sans,11'\n"
-         "} else {\n"
-         "  set terminal png size " +
-         size + "\n}\n";
-}
-
 // The same value for every case of the group, or NaN.
 double common_value(const std::vector<const PistonModelOptions*>& options,
                     double (*get)(const PistonModelOptions&)) {
