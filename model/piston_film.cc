@@ -89,6 +89,8 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   out = FilmLoad{};
   out.ok = reynolds_->solve(h_, hdot_, U, p_head);
   const Eigen::VectorXd& p = reynolds_->pressure();
+  const Eigen::VectorXd& h_eff = reynolds_->effective_films();
+  const Eigen::VectorXd& h_eff_d = reynolds_->effective_film_derivatives();
 
   const auto& area = m.land_area();
   const auto& garea = m.groove_area();
@@ -116,8 +118,8 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
       g_h += a * p[k] * d;
       g_c += a * pc_[k] * d;
       if (jacobian) dgc += a * dpc_[k] * d * d.transpose();
-      const double he = reynolds_->effective_film(h_[k]);
-      const double hed = reynolds_->effective_film_derivative(h_[k]);
+      const double he = h_eff[k];
+      const double hed = h_eff_d[k];
       const FactorValue phif = factors_.shear_sliding(he);
       const double tau_h = -mu * U * phif.value / he;
       const double dtau_h = -mu * U * (phif.derivative * hed / he - phif.value * hed / (he * he));
@@ -148,8 +150,8 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
       wc += pc_[k] * std::abs(U) * a;
     }
     if (ag > 0.0) {
-      const double he = reynolds_->effective_film(h_[k]) + depth;
-      const double hed = reynolds_->effective_film_derivative(h_[k]);
+      const double he = h_eff[k] + depth;
+      const double hed = h_eff_d[k];
       const double tau = -mu * U / he;
       mf += -R * cs[ks] * tau * ag;
       if (jacobian) dmf_dq += -R * cs[ks] * (mu * U * hed / (he * he)) * ag * d;
@@ -181,8 +183,7 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
       const auto& patch = m.patches()[static_cast<size_t>(pi)];
       for (int j = 0; j < patch.n_theta; ++j) {
         const int a = m.node(pi, s, j), b = m.node(pi, s + 1, j);
-        const double hf =
-            0.5 * (reynolds_->effective_film(h_[a]) + reynolds_->effective_film(h_[b]));
+        const double hf = 0.5 * (h_eff[a] + h_eff[b]);
         const double phi_xi = factors_.pressure_flow_xi(hf).value;
         const double hT = factors_.mean_gap(hf).value;
         const double shear = factors_.shear_flow(hf).value;  // sigma phi_s

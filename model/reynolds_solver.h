@@ -76,6 +76,11 @@ class ReynoldsSolver {
   void derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot,
                    Eigen::MatrixXd& dp) const;
 
+  // The floored film and dh_eff/dh at every node of the last solve (the shear
+  // integration reuses them instead of recomputing the floor).
+  const Eigen::VectorXd& effective_films() const { return h_eff_; }
+  const Eigen::VectorXd& effective_film_derivatives() const { return h_eff_d_; }
+
   // Smooth film floor used by the solver and the shear integration.
   double effective_film(double h) const;
   double effective_film_derivative(double h) const;

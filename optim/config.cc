@@ -20,6 +20,7 @@
 
 #include "model/cylinder_pressure.h"
 #include "model/kinematics.h"
+#include "optim/text_file.h"
 
 namespace pistonopt {
 namespace {
@@ -331,20 +332,13 @@ void flatten(const toml::table& root, const std::string& source, ValueMap& value
   }
 }
 
-std::string trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r\n");
-  return std::string(text.substr(first, last - first + 1));
-}
-
 void apply_override(const std::string& assignment, ValueMap& values) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos) {
     throw ConfigError("--set " + assignment + ": expected KEY=VALUE");
   }
-  const std::string key = trim(std::string_view(assignment).substr(0, equals));
-  const std::string text = trim(std::string_view(assignment).substr(equals + 1));
+  const std::string key = trim_text(std::string_view(assignment).substr(0, equals));
+  const std::string text = trim_text(std::string_view(assignment).substr(equals + 1));
   if (find_key(key) == nullptr) {
     throw ConfigError(
         "--set " + assignment + ": unknown key " + key + suggestion(key, all_key_names()), key);
@@ -851,17 +845,9 @@ PistonModelOptions load_config_string(const std::string& toml_text, const std::s
 }
 
 PistonModelOptions load_config(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw ConfigError("cannot read config file " + path + ": no such file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("cannot open config file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError("error reading config file " + path);
+  const std::string text = read_text_file<ConfigError>(path, "config file");
   const fs::path parent = fs::path(path).parent_path();
-  return load_config_string(text.str(), parent.empty() ? "." : parent.string(), overrides, path);
+  return load_config_string(text, parent.empty() ? "." : parent.string(), overrides, path);
 }
 
 }  // namespace pistonopt

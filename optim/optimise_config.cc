@@ -22,23 +22,12 @@
 #include "optim/output.h"
 #include "optim/piston_evaluator.h"
 #include "optim/study.h"
+#include "optim/text_file.h"
 
 namespace pistonopt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string where(const std::string& source, const toml::node& node) {
-  const auto line = node.source().begin.line;
-  return line == 0 ? source : source + ":" + std::to_string(line);
-}
-
-std::string trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r\n");
-  return std::string(text.substr(first, last - first + 1));
-}
 
 std::string join(const std::vector<std::string>& items) {
   std::string out;
@@ -50,19 +39,6 @@ std::string join(const std::vector<std::string>& items) {
 }
 
 // Throws for any key of table not in allowed, naming it and the allowed ones.
-void check_keys(const toml::table& table, std::initializer_list<std::string_view> allowed,
-                const std::string& source, const std::string& context) {
-  for (auto&& [key, node] : table) {
-    bool known = false;
-    for (const auto name : allowed) known = known || key.str() == name;
-    if (known) continue;
-    std::vector<std::string> names;
-    for (const auto name : allowed) names.emplace_back(name);
-    throw OptimiseConfigError(where(source, node) + ": unknown key " + std::string(key.str()) +
-                              " in " + context + " (allowed: " + join(names) + ")");
-  }
-}
-
 // Typed access to the keys of one table; `at` locates the table for messages
 // about a missing key.
 class TableReader {
@@ -108,7 +84,7 @@ class TableReader {
   }
 
   [[noreturn]] void fail(const toml::node& n, const std::string& what) const {
-    throw OptimiseConfigError(where(source_, n) + ": " + context_ + ": " + what);
+    throw OptimiseConfigError(toml_where(source_, n) + ": " + context_ + ": " + what);
   }
   [[noreturn]] void fail(std::string_view key, const std::string& what) const {
     const toml::node* n = node(key);
@@ -138,7 +114,7 @@ const toml::table* sub_table(const toml::table& root, std::string_view key,
   if (node == nullptr) return nullptr;
   const toml::table* table = node->as_table();
   if (table == nullptr) {
-    throw OptimiseConfigError(where(source, *node) + ": " + std::string(key) +
+    throw OptimiseConfigError(toml_where(source, *node) + ": " + std::string(key) +
                               " must be a table ([" + std::string(key) + "])");
   }
   return table;
@@ -152,7 +128,7 @@ std::vector<const toml::table*> table_array(const toml::table& root, std::string
   if (node == nullptr) return out;
   const toml::array* array = node->as_array();
   if (array == nullptr || !array->is_array_of_tables()) {
-    throw OptimiseConfigError(where(source, *node) + ": " + std::string(key) +
+    throw OptimiseConfigError(toml_where(source, *node) + ": " + std::string(key) +
                               " must be an array of tables ([[" + std::string(key) + "]])");
   }
   for (const toml::node& element : *array) out.push_back(element.as_table());
@@ -166,13 +142,13 @@ std::vector<std::string> set_entries(const toml::table& root, const std::string&
   if (node == nullptr) return entries;
   const toml::array* array = node->as_array();
   if (array == nullptr) {
-    throw OptimiseConfigError(where(source, *node) +
+    throw OptimiseConfigError(toml_where(source, *node) +
                               ": set must be an array of \"KEY=VALUE\" strings");
   }
   for (const toml::node& element : *array) {
     const auto* text = element.as_string();
     if (text == nullptr || text->get().find('=') == std::string::npos) {
-      throw OptimiseConfigError(where(source, element) +
+      throw OptimiseConfigError(toml_where(source, element) +
                                 ": every entry of set must be a \"KEY=VALUE\" string");
     }
     entries.push_back(resolve_table_override(text->get(), base_dir));
@@ -187,13 +163,14 @@ std::optional<double> written_value(const std::string& key, const toml::table& b
   std::optional<double> value;
   for (const auto& entry : overrides) {
     const auto equals = entry.find('=');
-    if (equals == std::string::npos || trim(std::string_view(entry).substr(0, equals)) != key) {
+    if (equals == std::string::npos ||
+        trim_text(std::string_view(entry).substr(0, equals)) != key) {
       continue;
     }
     value.reset();
     try {
       const toml::table parsed =
-          toml::parse("x = " + trim(std::string_view(entry).substr(equals + 1)));
+          toml::parse("x = " + trim_text(std::string_view(entry).substr(equals + 1)));
       if (const toml::node* x = parsed.get("x")) value = x->value<double>();
     } catch (const toml::parse_error&) {
     }
@@ -380,8 +357,9 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
                               std::to_string(begin.column) +
                               ": TOML syntax error: " + std::string(e.description()));
   }
-  check_keys(root, {"base", "set", "variable", "objective", "constraint", "lands", "driver"}, src,
-             "the optimisation file");
+  check_known_keys<OptimiseConfigError>(
+      root, {"base", "set", "variable", "objective", "constraint", "lands", "driver"}, src,
+      "the optimisation file");
   const TableReader top(root, src, src, "the optimisation file");
 
   OptimiseConfig config;
@@ -430,8 +408,9 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
   for (std::size_t k = 0; k < variables.size(); ++k) {
     const toml::table& table = *variables[k];
     const std::string context = "[[variable]] #" + std::to_string(k + 1);
-    check_keys(table, {"key", "lower", "upper", "initial"}, src, context);
-    const TableReader r(table, src, where(src, table), context);
+    check_known_keys<OptimiseConfigError>(table, {"key", "lower", "upper", "initial"}, src,
+                                          context);
+    const TableReader r(table, src, toml_where(src, table), context);
     DesignVariable v;
     v.key = *r.text("key", true);
     const ConfigKeyInfo* info = config_key(v.key);
@@ -480,8 +459,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     throw OptimiseConfigError(src + ": the optimisation file has no [objective]");
   }
   {
-    check_keys(*objective, {"figure"}, src, "[objective]");
-    const TableReader r(*objective, src, where(src, *objective), "[objective]");
+    check_known_keys<OptimiseConfigError>(*objective, {"figure"}, src, "[objective]");
+    const TableReader r(*objective, src, toml_where(src, *objective), "[objective]");
     config.objective = check_figure(r, "figure", *r.text("figure", true));
   }
 
@@ -490,8 +469,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
   for (std::size_t k = 0; k < constraints.size(); ++k) {
     const toml::table& table = *constraints[k];
     const std::string context = "[[constraint]] #" + std::to_string(k + 1);
-    check_keys(table, {"figure", "min", "max", "reason"}, src, context);
-    const TableReader r(table, src, where(src, table), context);
+    check_known_keys<OptimiseConfigError>(table, {"figure", "min", "max", "reason"}, src, context);
+    const TableReader r(table, src, toml_where(src, table), context);
     FigureConstraint c;
     c.figure = check_figure(r, "figure", *r.text("figure", true));
     const auto min = r.real("min");
@@ -501,21 +480,22 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     }
     c.upper = max.has_value();
     c.limit = c.upper ? *max : *min;
-    c.reason = trim(*r.text("reason", true));
+    c.reason = trim_text(*r.text("reason", true));
     if (c.reason.empty()) r.fail("reason", "reason must say why this limit");
     config.constraints.push_back(std::move(c));
   }
 
   // Land lengths, linear in the groove edge and width.
   if (const toml::table* lands = sub_table(root, "lands", src)) {
-    check_keys(*lands, {"skirt_min_mm", "head_min_mm", "reason"}, src, "[lands]");
-    const TableReader r(*lands, src, where(src, *lands), "[lands]");
+    check_known_keys<OptimiseConfigError>(*lands, {"skirt_min_mm", "head_min_mm", "reason"}, src,
+                                          "[lands]");
+    const TableReader r(*lands, src, toml_where(src, *lands), "[lands]");
     const auto skirt = r.real("skirt_min_mm");
     const auto head = r.real("head_min_mm");
     if (!skirt && !head) r.fail("reason", "give skirt_min_mm, head_min_mm or both");
     if (skirt && !(*skirt > 0)) r.fail("skirt_min_mm", "skirt_min_mm must be > 0");
     if (head && !(*head > 0)) r.fail("head_min_mm", "head_min_mm must be > 0");
-    config.lands_reason = trim(*r.text("reason", true));
+    config.lands_reason = trim_text(*r.text("reason", true));
     if (config.lands_reason.empty()) r.fail("reason", "reason must say why these lengths");
     if (!config.base_options.groove.enabled) {
       r.fail("reason",
@@ -568,12 +548,12 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
 
   // Driver.
   if (const toml::table* driver = sub_table(root, "driver", src)) {
-    check_keys(
+    check_known_keys<OptimiseConfigError>(
         *driver,
         {"algorithm", "initial_step", "xtol_rel", "ftol_rel", "max_evaluations", "max_time_s",
          "starts", "seed", "jobs", "ceres_relative_step", "penalty_weight", "reference_objective"},
         src, "[driver]");
-    const TableReader r(*driver, src, where(src, *driver), "[driver]");
+    const TableReader r(*driver, src, toml_where(src, *driver), "[driver]");
     DriverOptions& d = config.driver;
     if (const auto v = r.text("algorithm")) {
       const auto& names = driver_algorithms();
@@ -609,7 +589,7 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     try {
       d.validate();
     } catch (const std::invalid_argument& e) {
-      throw OptimiseConfigError(where(src, *driver) + ": [driver]: " + e.what());
+      throw OptimiseConfigError(toml_where(src, *driver) + ": [driver]: " + e.what());
     }
   } else {
     config.driver.validate();
@@ -632,18 +612,10 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
 
 OptimiseConfig load_optimise_config(const std::string& path,
                                     const std::vector<std::string>& extra_overrides) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw OptimiseConfigError("cannot read optimisation file " + path + ": no such file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw OptimiseConfigError("cannot open optimisation file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw OptimiseConfigError("error reading optimisation file " + path);
+  const std::string text = read_text_file<OptimiseConfigError>(path, "optimisation file");
   const fs::path parent = fs::path(path).parent_path();
-  return load_optimise_config_string(text.str(), parent.empty() ? "." : parent.string(),
-                                     extra_overrides, path);
+  return load_optimise_config_string(text, parent.empty() ? "." : parent.string(), extra_overrides,
+                                     path);
 }
 
 }  // namespace pistonopt

@@ -17,40 +17,12 @@
 
 #include "optim/config.h"
 #include "optim/output.h"
+#include "optim/text_file.h"
 
 namespace pistonopt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string where(const std::string& source, const toml::node& node) {
-  const auto line = node.source().begin.line;
-  return line == 0 ? source : source + ":" + std::to_string(line);
-}
-
-std::string trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r\n");
-  return std::string(text.substr(first, last - first + 1));
-}
-
-// Throws for any key of table not in allowed.
-void check_keys(const toml::table& table, std::initializer_list<std::string_view> allowed,
-                const std::string& source, const std::string& context) {
-  for (auto&& [key, node] : table) {
-    bool known = false;
-    for (const auto name : allowed) known = known || key.str() == name;
-    if (known) continue;
-    std::string list;
-    for (const auto name : allowed) {
-      if (!list.empty()) list += ", ";
-      list += name;
-    }
-    throw StudyError(where(source, node) + ": unknown key " + std::string(key.str()) + " in " +
-                     context + " (allowed: " + list + ")");
-  }
-}
 
 // table_where: where the table starts (for a missing key).
 std::string string_value(const toml::table& table, std::string_view key, const std::string& source,
@@ -63,7 +35,7 @@ std::string string_value(const toml::table& table, std::string_view key, const s
   }
   const auto* value = node->as_string();
   if (value == nullptr) {
-    throw StudyError(where(source, *node) + ": " + context + ": " + std::string(key) +
+    throw StudyError(toml_where(source, *node) + ": " + context + ": " + std::string(key) +
                      " must be a string");
   }
   return value->get();
@@ -77,13 +49,13 @@ std::vector<std::string> set_entries(const toml::table& table, const std::string
   if (node == nullptr) return entries;
   const toml::array* array = node->as_array();
   if (array == nullptr) {
-    throw StudyError(where(source, *node) + ": " + context +
+    throw StudyError(toml_where(source, *node) + ": " + context +
                      ": set must be an array of \"KEY=VALUE\" strings");
   }
   for (const toml::node& element : *array) {
     const auto* text = element.as_string();
     if (text == nullptr || text->get().find('=') == std::string::npos) {
-      throw StudyError(where(source, element) + ": " + context +
+      throw StudyError(toml_where(source, element) + ": " + context +
                        ": every entry of set must be a \"KEY=VALUE\" string");
     }
     entries.push_back(resolve_table_override(text->get(), base_dir));
@@ -135,8 +107,8 @@ CaseStatus case_status(SimulationStatus status) {
 
 std::string resolve_table_override(const std::string& entry, const fs::path& base_dir) {
   const auto equals = entry.find('=');
-  if (trim(std::string_view(entry).substr(0, equals)) != "pressure.table") return entry;
-  const std::string text = trim(std::string_view(entry).substr(equals + 1));
+  if (trim_text(std::string_view(entry).substr(0, equals)) != "pressure.table") return entry;
+  const std::string text = trim_text(std::string_view(entry).substr(equals + 1));
   std::string path = text;
   try {
     const toml::table parsed = toml::parse("x = " + text);
@@ -203,7 +175,8 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
                      std::to_string(begin.column) +
                      ": TOML syntax error: " + std::string(e.description()));
   }
-  check_keys(root, {"base", "set", "reference", "group"}, source_name, "the study file");
+  check_known_keys<StudyError>(root, {"base", "set", "reference", "group"}, source_name,
+                               "the study file");
 
   Study study;
   study.source = source_name;
@@ -218,7 +191,7 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
   const toml::node* groups_node = root.get("group");
   const toml::array* groups = groups_node != nullptr ? groups_node->as_array() : nullptr;
   if (groups_node != nullptr && (groups == nullptr || !groups->is_array_of_tables())) {
-    throw StudyError(where(source_name, *groups_node) +
+    throw StudyError(toml_where(source_name, *groups_node) +
                      ": group must be an array of tables ([[group]])");
   }
   if (groups == nullptr || groups->empty()) {
@@ -229,8 +202,8 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
   std::set<std::string> slugs;
   for (const toml::node& group_node : *groups) {
     const toml::table& group = *group_node.as_table();
-    const std::string group_where = where(source_name, group_node);
-    check_keys(group, {"name", "case"}, source_name, "a [[group]]");
+    const std::string group_where = toml_where(source_name, group_node);
+    check_known_keys<StudyError>(group, {"name", "case"}, source_name, "a [[group]]");
     StudyGroup g;
     g.name = string_value(group, "name", source_name, group_where, "a [[group]]", true);
     g.slug = slug_of(g.name);
@@ -246,7 +219,7 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
     const toml::node* cases_node = group.get("case");
     const toml::array* cases = cases_node != nullptr ? cases_node->as_array() : nullptr;
     if (cases_node != nullptr && (cases == nullptr || !cases->is_array_of_tables())) {
-      throw StudyError(where(source_name, *cases_node) + ": " + context +
+      throw StudyError(toml_where(source_name, *cases_node) + ": " + context +
                        ": case must be an array of tables ([[group.case]])");
     }
     if (cases == nullptr || cases->empty()) {
@@ -256,8 +229,9 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
     study.groups.push_back(g);
     for (const toml::node& case_node : *cases) {
       const toml::table& entry = *case_node.as_table();
-      const std::string case_where = where(source_name, case_node);
-      check_keys(entry, {"name", "description", "set"}, source_name, "a case of " + context);
+      const std::string case_where = toml_where(source_name, case_node);
+      check_known_keys<StudyError>(entry, {"name", "description", "set"}, source_name,
+                                   "a case of " + context);
       StudyCase c;
       c.group = group_index;
       c.name = string_value(entry, "name", source_name, case_where, "a case of " + context, true);
@@ -280,14 +254,14 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
   study.reference =
       string_value(root, "reference", source_name, source_name, "the study file", false);
   if (!study.reference.empty() && case_names.count(study.reference) == 0) {
-    throw StudyError(where(source_name, *root.get("reference")) + ": reference \"" +
+    throw StudyError(toml_where(source_name, *root.get("reference")) + ": reference \"" +
                      study.reference + "\" names no case of the study");
   }
 
   std::error_code ec;
   if (!fs::is_regular_file(study.base_config, ec)) {
-    throw StudyError(where(source_name, *root.get("base")) + ": base config " + study.base_config +
-                     " not found (base is relative to the study file)");
+    throw StudyError(toml_where(source_name, *root.get("base")) + ": base config " +
+                     study.base_config + " not found (base is relative to the study file)");
   }
   // The base config with the shared overrides must load: otherwise every case
   // would fail the same way, which is an error of the study (or command line).
@@ -301,18 +275,9 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
 }
 
 Study load_study(const std::string& path, const std::vector<std::string>& extra_overrides) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw StudyError("cannot read study file " + path + ": no such file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw StudyError("cannot open study file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw StudyError("error reading study file " + path);
+  const std::string text = read_text_file<StudyError>(path, "study file");
   const fs::path parent = fs::path(path).parent_path();
-  return load_study_string(text.str(), parent.empty() ? "." : parent.string(), extra_overrides,
-                           path);
+  return load_study_string(text, parent.empty() ? "." : parent.string(), extra_overrides, path);
 }
 
 StudyResult run_study(const Study& study, int jobs, const StudyProgressCallback& progress) {

@@ -129,3 +129,65 @@ TEST(PistonFilm, SqueezeResistsLateralMotion) {
 
 }  // namespace
 }  // namespace pistonopt
+
+namespace pistonopt {
+namespace {
+
+// Head-land flow of a centred piston (uniform film): with U only, pure Couette
+// flow -U h/2 per unit width towards the skirt; with p_head only, the head land
+// carries the linear pressure rise of its Dirichlet edges exactly (FV is exact
+// for linear p), so the Poiseuille flow is h^3 p_head / (12 mu L_head) per unit
+// width towards the groove. Width: the lubricated arc of both patches, both halves.
+TEST(PistonFilm, HeadLandFlowOfACentredPiston) {
+  PistonModelOptions o;
+  o.model.cavitation = CavitationModel::half_sommerfeld;
+  PistonFilm film(o, MeshOptions{17, 11, 0});
+  const double R = 0.5 * o.piston.diameter_m, c = o.piston.clearance_m;
+  const double h = film.reynolds().effective_film(c);
+  const double arc = 2.0 * 2.0 * o.model.patch_half_angle_rad * R;
+  const double U = 3.0, p_head = 5e5, mu = o.lubricant.viscosity_Pa_s;
+  const double head_land = o.piston.length_m - o.groove.edge_from_skirt_m - o.groove.width_m;
+  const FilmLoad couette = film.evaluate(Pose{}, Pose{}, U, 0.0, false);
+  EXPECT_NEAR(couette.head_land_flow_m3_s, 0.5 * U * h * arc, 1e-12 * U * h * arc);
+  const FilmLoad poiseuille = film.evaluate(Pose{}, Pose{}, 0.0, p_head, false);
+  const double expected = h * h * h / (12.0 * mu) * p_head / head_land * arc;
+  EXPECT_NEAR(poiseuille.head_land_flow_m3_s, expected, 1e-9 * expected);
+}
+
+// The friction moment of an eccentric piston against an independent quadrature
+// of M_f = 2 mu U R L_land * integral over the patches of cos(theta) / h(theta) dtheta
+// (Couette shear -mu U / h on the lands, h = c - x cos(theta), no tilt), plus
+// the groove's with h + depth. It changes sign with the eccentricity.
+TEST(PistonFilm, FrictionMomentMatchesQuadrature) {
+  PistonModelOptions o;
+  PistonFilm film(o, MeshOptions{33, 41, 0});
+  const double R = 0.5 * o.piston.diameter_m, c = o.piston.clearance_m, x = 1.2e-6;
+  const double U = 2.0, mu = o.lubricant.viscosity_Pa_s, tp = o.model.patch_half_angle_rad;
+  const double land = o.piston.length_m - o.groove.width_m, depth = o.groove.depth_m;
+  double integral_land = 0.0, integral_groove = 0.0;
+  const int n = 20000;
+  for (int side = 0; side < 2; ++side) {  // thrust patch [0, tp], anti-thrust [pi - tp, pi]
+    for (int k = 0; k < n; ++k) {
+      const double th = (side == 0 ? 0.0 : 3.14159265358979323846 - tp) + (k + 0.5) * tp / n;
+      const double hh = film.reynolds().effective_film(c - x * std::cos(th));
+      integral_land += std::cos(th) / hh * tp / n;
+      integral_groove += std::cos(th) / (hh + depth) * tp / n;
+    }
+  }
+  const double expected =
+      2.0 * mu * U * R * R * (land * integral_land + o.groove.width_m * integral_groove);
+  const FilmLoad f = film.evaluate(Pose{x, 0.0}, Pose{}, U, 0.0, false);
+  // Trapezoidal rule in theta on 41 nodes per patch: O(dtheta^2) ~ 5e-4 relative.
+  EXPECT_NEAR(f.friction_moment_N_m, expected, 1e-3 * std::abs(expected));
+  EXPECT_GT(expected, 0.0);
+  const FilmLoad g = film.evaluate(Pose{-x, 0.0}, Pose{}, U, 0.0, false);
+  EXPECT_NEAR(g.friction_moment_N_m, -f.friction_moment_N_m, 1e-9 * std::abs(expected));
+  // Boundary power and the Archard integrand belong together: P_bdy = f * int p_c |U|.
+  const FilmLoad contact = film.evaluate(Pose{2.2e-6, 1e-4}, Pose{}, U, 0.0, false);
+  ASSERT_GT(contact.contact_work_rate_N_m_s, 0.0);
+  EXPECT_NEAR(contact.power_bdy_W, o.surface.boundary_friction * contact.contact_work_rate_N_m_s,
+              1e-12 * contact.power_bdy_W);
+}
+
+}  // namespace
+}  // namespace pistonopt

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "model/piston_simulation.h"
@@ -145,6 +146,8 @@ TEST(PistonSimulation, WarmStartFromANeighbourReachesTheColdOrbit) {
   SimulationRequest warm_request;
   warm_request.warm_start_state = base.periodic_state;
   const SimulationResult warm = run(moved, warm_request);
+  std::printf("cold: %d cycles, warm: %d cycles, P_total difference %.2e\n", cold.summary.cycles,
+              warm.summary.cycles, rel(warm.summary.power_total_W, cold.summary.power_total_W));
   EXPECT_LT(warm.summary.cycles, cold.summary.cycles);
   EXPECT_LE(warm.summary.periodic_residual, 1e-5);
   EXPECT_LT(rel(warm.summary.power_total_W, cold.summary.power_total_W), 1e-5);
@@ -170,6 +173,8 @@ TEST(PistonSimulation, AverageModelTendsToStandardAsRoughnessVanishes) {
     average.push_back("model.reynolds=\"average\"");
     const SimulationResult rs = run(options(standard)), ra = run(options(average));
     differences.push_back(rel(ra.summary.power_total_W, rs.summary.power_total_W));
+    std::printf("sigma %.2f um: P_total standard %.6f W, average %.6f W, difference %.2e\n",
+                sigma_um, rs.summary.power_total_W, ra.summary.power_total_W, differences.back());
   }
   EXPECT_GT(differences[0], 0.005) << "at sigma = 0.36 um the models must differ";
   EXPECT_LT(differences[1], differences[0]);
