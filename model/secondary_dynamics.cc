@@ -57,8 +57,7 @@ SecondaryDynamics::SecondaryDynamics(const PistonModelOptions& options, const Me
   }
 }
 
-Eigen::Vector2d SecondaryDynamics::raw_residual(const StepInput& in, const Eigen::Vector2d&,
-                                                const Eigen::Vector2d&, const Eigen::Vector2d& a,
+Eigen::Vector2d SecondaryDynamics::raw_residual(const StepInput& in, const Eigen::Vector2d& a,
                                                 const FilmLoad& load) const {
   const double arm = options_.piston.wristpin_from_skirt_m - options_.piston.cm_from_skirt_m;
   const Eigen::Vector2d pin(in.pin_force_N, arm * in.pin_force_N);
@@ -85,7 +84,7 @@ Eigen::Vector2d SecondaryDynamics::residual(int step, const Eigen::Vector2d& q,
   if (jacobian) {
     *jacobian = mass_ * (c[0] * c[0] / (dt_ * dt_)) - load.d_pose - load.d_rate * (c[0] / dt_);
   }
-  return raw_residual(in, q, v, a, load);
+  return raw_residual(in, a, load);
 }
 
 PressureSnapshot SecondaryDynamics::snapshot(double crank_deg) const {
@@ -137,7 +136,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       const Eigen::Vector2d a = (c[0] * v + c[1] * vn + c[2] * vp) / dt_;
       const FilmLoad& load =
           film_.evaluate({q[0], q[1]}, {v[0], v[1]}, in.crank.velocity_m_s, in.p_head_Pa, true);
-      r = raw_residual(in, q, v, a, load);
+      r = raw_residual(in, a, load);
       J = mass_ * (c[0] * c[0] / (dt_ * dt_)) - load.d_pose - load.d_rate * (c[0] / dt_);
       norm = scaled_norm(in, r, load);
       if (!load.ok || !std::isfinite(norm)) norm = std::numeric_limits<double>::infinity();

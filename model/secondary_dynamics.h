@@ -93,8 +93,8 @@ class SecondaryDynamics {
     double p_head_Pa = 0.0;
     double pin_force_N = 0.0;
   };
-  Eigen::Vector2d raw_residual(const StepInput& in, const Eigen::Vector2d& q,
-                               const Eigen::Vector2d& v, const Eigen::Vector2d& a,
+  // M a - F_pin - G: the unscaled residual of the equations of motion.
+  Eigen::Vector2d raw_residual(const StepInput& in, const Eigen::Vector2d& a,
                                const FilmLoad& load) const;
   PressureSnapshot snapshot(double crank_deg) const;
   double scaled_norm(const StepInput& in, const Eigen::Vector2d& r, const FilmLoad& load) const;
