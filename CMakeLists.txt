@@ -12,6 +12,28 @@ option(PISTONOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PISTONOPT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(PISTONOPT_WERROR "Treat warnings as errors" OFF)
 
+# --- Sanitizers (issue #7): `make test` runs the unit tests in such a build. ---
+option(PISTONOPT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+if(PISTONOPT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# --- end sanitizers ---
+
+# --- Fuzzing (issue #7): libFuzzer targets tests/fuzz/*_fuzzer.cc, needs clang
+# (cmake -DCMAKE_CXX_COMPILER=clang++ -DPISTONOPT_FUZZ=ON, usually with
+# PISTONOPT_SANITIZE=ON); every target gets the coverage instrumentation. ---
+option(PISTONOPT_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(PISTONOPT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PISTONOPT_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=fuzzer-no-link)
+endif()
+# --- end fuzzing ---
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
@@ -24,6 +46,8 @@ else()
   set(PISTONOPT_NLOPT_TARGET NLopt::nlopt_cxx)
 endif()
 find_package(Ceres 2.1 REQUIRED)
+# pagmo2 (Debian: libpagmo-dev): NSGA-II and the hypervolume of `pistonopt pareto`.
+find_package(Pagmo 2.18 REQUIRED)
 
 function(pistonopt_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -49,7 +73,7 @@ add_library(pistonopt_optim ${PISTONOPT_OPTIM_SOURCES})
 add_library(pistonopt::optim ALIAS pistonopt_optim)
 target_include_directories(pistonopt_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pistonopt_optim PUBLIC pistonopt::model tomlplusplus::tomlplusplus
-                                      PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres)
+                                      PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres Pagmo::pagmo)
 pistonopt_warnings(pistonopt_optim)
 
 if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/optim/pistonopt_main.cc)
@@ -105,4 +129,60 @@ if(PISTONOPT_BUILD_BENCHMARKS)
     target_compile_definitions(${name} PRIVATE PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     pistonopt_warnings(${name})
   endforeach()
+  # SuiteSparse (CHOLMOD, UMFPACK, KLU) for the linear-solver comparison only;
+  # Debian ships no CMake config or pkg-config file for SuiteSparse 5, so the
+  # headers and libraries are looked up directly. Without them those solvers are
+  # skipped at run time.
+  if(TARGET reynolds_linear_solver_benchmark)
+    find_path(PISTONOPT_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+    find_library(PISTONOPT_CHOLMOD_LIBRARY cholmod)
+    find_library(PISTONOPT_UMFPACK_LIBRARY umfpack)
+    find_library(PISTONOPT_KLU_LIBRARY klu)
+    if(PISTONOPT_CHOLMOD_INCLUDE_DIR AND PISTONOPT_CHOLMOD_LIBRARY AND PISTONOPT_UMFPACK_LIBRARY
+       AND PISTONOPT_KLU_LIBRARY)
+      target_include_directories(reynolds_linear_solver_benchmark SYSTEM PRIVATE
+                                 ${PISTONOPT_CHOLMOD_INCLUDE_DIR})
+      target_link_libraries(reynolds_linear_solver_benchmark PRIVATE ${PISTONOPT_CHOLMOD_LIBRARY}
+                            ${PISTONOPT_UMFPACK_LIBRARY} ${PISTONOPT_KLU_LIBRARY})
+      target_compile_definitions(reynolds_linear_solver_benchmark PRIVATE
+                                 PISTONOPT_HAVE_SUITESPARSE=1)
+    else()
+      message(STATUS "SuiteSparse not found: the CHOLMOD/UMFPACK/KLU benchmarks are skipped")
+    endif()
+  endif()
 endif()
+
+# --- Fuzz targets (issue #7). In every build, <name>_replay runs a target once
+# on each seed and regression input (ctest fuzz_<name>_regressions, label unit);
+# with PISTONOPT_FUZZ the libFuzzer executable <name> too (make test runs it for
+# a bounded time, see the Makefile). ---
+if(PISTONOPT_BUILD_TESTS)
+  file(GLOB PISTONOPT_FUZZ_SOURCES CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/*_fuzzer.cc)
+  foreach(source ${PISTONOPT_FUZZ_SOURCES})
+    get_filename_component(name ${source} NAME_WE)
+    string(REGEX REPLACE "_fuzzer$" "" input_kind ${name})
+    set(fuzz_targets ${name}_replay)
+    add_executable(${name}_replay ${source} tests/fuzz/replay_main.cc)
+    if(PISTONOPT_FUZZ)
+      add_executable(${name} ${source})
+      target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+      list(APPEND fuzz_targets ${name})
+    endif()
+    foreach(target ${fuzz_targets})
+      target_link_libraries(${target} PRIVATE pistonopt::optim)
+      target_compile_definitions(${target} PRIVATE
+        PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+      pistonopt_warnings(${target})
+    endforeach()
+    set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/configs)
+    foreach(dir seeds regressions)
+      if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/${dir}/${input_kind})
+        list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/${dir}/${input_kind})
+      endif()
+    endforeach()
+    add_test(NAME fuzz_${name}_regressions COMMAND ${name}_replay ${inputs})
+    set_tests_properties(fuzz_${name}_regressions PROPERTIES LABELS unit)
+  endforeach()
+endif()
+# --- end fuzz targets ---

@@ -8,8 +8,9 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libtomlplusplus-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libsuitesparse-dev
-  libnlopt-cxx-dev libceres-dev
+  libnlopt-cxx-dev libceres-dev libpagmo-dev
   gnuplot-nox
+  clang libclang-rt-14-dev
 )
 
 if ! command -v dpkg-query > /dev/null 2>&1; then

@@ -47,10 +47,11 @@ DesignProblem::DesignProblem(std::vector<DesignVariable> variables, std::string 
   }
   if (objective_figure_.empty()) throw std::invalid_argument("DesignProblem: no objective figure");
   for (const auto& c : figure_constraints_) {
-    if (c.figure.empty() || !std::isfinite(c.limit)) {
+    if (c.figure.empty() || !std::isfinite(c.limit) || !(c.scale >= 0.0) ||
+        !std::isfinite(c.scale)) {
       throw std::invalid_argument(
-          "DesignProblem: a figure constraint needs a figure and a "
-          "finite limit");
+          "DesignProblem: a figure constraint needs a figure, a finite limit and a finite "
+          "scale >= 0");
     }
   }
   for (const auto& c : linear_constraints_) {
@@ -120,7 +121,7 @@ Evaluation DesignProblem::complete(const std::vector<double>& x, EvaluatorResult
       continue;
     }
     const double value = r.figures.at(c.figure);
-    const double scale = limit_scale(c.limit);
+    const double scale = c.scale > 0.0 ? c.scale : limit_scale(c.limit);
     e.constraints.push_back(c.upper ? (value - c.limit) / scale : (c.limit - value) / scale);
   }
   for (const auto& c : linear_constraints_) {

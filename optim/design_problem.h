@@ -23,19 +23,23 @@
 namespace pistonopt {
 
 struct DesignVariable {
-  std::string key;      // config key the variable sets, e.g. "groove.width_mm"
-  std::string unit;     // taken from the key's suffix ("mm", "um", "Pa_s", ...), for reports
-  double lower = 0.0;   // bounds, in the key's (config) unit
+  std::string key;     // config key the variable sets, e.g. "groove.width_mm"
+  std::string unit;    // taken from the key's suffix ("mm", "um", "Pa_s", ...), for reports
+  double lower = 0.0;  // bounds, in the key's (config) unit
   double upper = 0.0;
   double initial = 0.0;
 };
 
 // One figure of a simulation summary bounded from above or below.
 struct FigureConstraint {
-  std::string figure;   // summary key, e.g. "min_film_um", "wear_rate_m3_per_s"
-  bool upper = true;    // true: figure <= limit; false: figure >= limit
+  std::string figure;  // summary key, e.g. "min_film_um", "wear_rate_m3_per_s"
+  bool upper = true;   // true: figure <= limit; false: figure >= limit
   double limit = 0.0;
-  std::string reason;   // why this value (shown in reports)
+  std::string reason;  // why this value (shown in reports)
+  // One "limit's worth" of violation, in the figure's unit: the constraint value
+  // is (figure - limit) / scale (or its negative for a lower bound). 0: |limit|,
+  // or 1 for a zero limit.
+  double scale = 0.0;
 };
 
 // A linear constraint on the design variables, a . x <= b (e.g. the head land:
@@ -44,16 +48,16 @@ struct LinearConstraint {
   std::string name;
   std::vector<double> a;
   double b = 0.0;
-  double scale = 1.0;   // the constraint value is (a . x - b) / scale
+  double scale = 1.0;  // the constraint value is (a . x - b) / scale
   std::string reason;
 };
 
 // What the evaluator returns for one design.
 struct EvaluatorResult {
-  bool ok = false;                       // simulation ran and converged, values finite
-  std::string status;                    // "converged", "not_converged", "invalid_design", ...
-  std::string reason;                    // why not ok
-  std::map<std::string, double> figures; // summary figures (power_total_W, min_film_um, ...)
+  bool ok = false;                        // simulation ran and converged, values finite
+  std::string status;                     // "converged", "not_converged", "invalid_design", ...
+  std::string reason;                     // why not ok
+  std::map<std::string, double> figures;  // summary figures (power_total_W, min_film_um, ...)
 };
 // Maps a design (values of the variables, in config units) to its figures. Must
 // be thread-safe if drivers run in parallel; must not throw for a bad design
@@ -63,12 +67,12 @@ using DesignEvaluator = std::function<EvaluatorResult(const std::vector<double>&
 struct Evaluation {
   std::vector<double> x;
   EvaluatorResult result;
-  double objective = 0.0;              // the objective figure (+inf when !result.ok)
-  std::vector<double> constraints;     // figure constraints, then linear ones; <= 0 satisfied
-  bool feasible = false;               // ok, every constraint <= tolerance, and inside the
-                                       // bounds (to tolerance x range)
-  double wall_time_s = 0.0;            // of the simulation (0 when from the cache/history)
-  int index = 0;                       // 1-based order of first evaluation
+  double objective = 0.0;           // the objective figure (+inf when !result.ok)
+  std::vector<double> constraints;  // figure constraints, then linear ones; <= 0 satisfied
+  bool feasible = false;            // ok, every constraint <= tolerance, and inside the
+                                    // bounds (to tolerance x range)
+  double wall_time_s = 0.0;         // of the simulation (0 when from the cache/history)
+  int index = 0;                    // 1-based order of first evaluation
 };
 
 class DesignProblem {
@@ -79,7 +83,9 @@ class DesignProblem {
                 double feasibility_tolerance = 1e-6);
 
   size_t dimension() const { return variables_.size(); }
-  size_t constraint_count() const { return figure_constraints_.size() + linear_constraints_.size(); }
+  size_t constraint_count() const {
+    return figure_constraints_.size() + linear_constraints_.size();
+  }
   const std::vector<DesignVariable>& variables() const { return variables_; }
   const std::string& objective_figure() const { return objective_figure_; }
   const std::vector<FigureConstraint>& figure_constraints() const { return figure_constraints_; }
@@ -94,7 +100,9 @@ class DesignProblem {
   // simulation (drivers may probe outside); callers decide.
   Evaluation evaluate(const std::vector<double>& x);
   double objective(const std::vector<double>& x) { return evaluate(x).objective; }
-  double constraint(size_t i, const std::vector<double>& x) { return evaluate(x).constraints.at(i); }
+  double constraint(size_t i, const std::vector<double>& x) {
+    return evaluate(x).constraints.at(i);
+  }
 
   // Called once per new evaluation (under the problem's lock, in evaluation
   // order): the history writer and progress reporting hook in here.
@@ -102,7 +110,7 @@ class DesignProblem {
   // Preloads earlier evaluations (from history.csv) into the cache.
   void preload(const std::vector<Evaluation>& evaluations);
 
-  int simulations() const;             // evaluator calls made by this process
+  int simulations() const;                      // evaluator calls made by this process
   std::vector<Evaluation> evaluations() const;  // all known, in index order
   // Best feasible evaluation so far (lowest objective), if any.
   std::optional<Evaluation> best_feasible() const;
@@ -117,7 +125,7 @@ class DesignProblem {
   DesignEvaluator evaluator_;
   double tolerance_;
   mutable std::mutex mutex_;
-  std::condition_variable done_;       // an in-flight design finished
+  std::condition_variable done_;  // an in-flight design finished
   std::map<std::vector<double>, Evaluation> cache_;
   std::map<std::vector<double>, int> in_flight_;
   std::function<void(const Evaluation&)> observer_;
@@ -126,13 +134,13 @@ class DesignProblem {
 
 // Result of a driver run.
 struct OptimiserResult {
-  std::string driver;          // "nlopt:LN_COBYLA", "ceres", "multistart(4)x...", ...
-  std::string status;          // "converged", "max_evaluations", "max_time", "roundoff_limited",
-                               // "forced_stop", "failure", "no_feasible_point"
-  std::string message;         // driver's own message / reason
+  std::string driver;   // "nlopt:LN_COBYLA", "ceres", "multistart(4)x...", ...
+  std::string status;   // "converged", "max_evaluations", "max_time", "roundoff_limited",
+                        // "forced_stop", "failure", "no_feasible_point"
+  std::string message;  // driver's own message / reason
   std::optional<Evaluation> best;  // best feasible point seen (re-checked), if any
-  int evaluations = 0;         // distinct designs evaluated during this run
-  int simulations = 0;         // of which simulated (not from cache/history)
+  int evaluations = 0;             // distinct designs evaluated during this run
+  int simulations = 0;             // of which simulated (not from cache/history)
   double wall_time_s = 0.0;
   // Active constraints at the best point (|c_i| <= active tolerance) and their
   // sensitivities d(objective)/d(limit) where the driver gives them (NaN if not).

@@ -1,7 +1,7 @@
 #include "optim/optimise.h"
 
 #include <chrono>
-#include <optional>
+#include <memory>
 #include <utility>
 
 #include "optim/drivers.h"
@@ -10,8 +10,7 @@
 
 namespace pistonopt {
 
-OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+RecordedProblem::RecordedProblem(const OptimiseConfig& config, const OptimiseRunOptions& options) {
   std::vector<std::string> keys;
   for (const auto& v : config.variables) keys.push_back(v.key);
 
@@ -25,28 +24,36 @@ OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOpti
   DesignEvaluator evaluator = options.evaluator;
   if (!evaluator)
     evaluator = PistonEvaluator(config.base_config, config.overrides, config.variables);
-  DesignProblem problem(config.variables, config.objective, config.constraints,
-                        config.linear_constraints, std::move(evaluator));
-  problem.preload(previous.evaluations);
-  const int preloaded = static_cast<int>(previous.evaluations.size());
-  if (preloaded > 0 && options.note) {
-    options.note("resuming with " + std::to_string(preloaded) + " evaluations from " +
+  problem_ = std::make_unique<DesignProblem>(config.variables, config.objective, config.constraints,
+                                             config.linear_constraints, std::move(evaluator));
+  problem_->preload(previous.evaluations);
+  preloaded_ = static_cast<int>(previous.evaluations.size());
+  if (preloaded_ > 0 && options.note) {
+    options.note("resuming with " + std::to_string(preloaded_) + " evaluations from " +
                  options.history.string());
   }
 
-  std::optional<HistoryWriter> history;
   if (!options.history.empty()) {
     if (options.history.has_parent_path()) {
       std::filesystem::create_directories(options.history.parent_path());
     }
     // A row cut short by a killed run goes before new rows are appended.
     if (options.resume) std::filesystem::resize_file(options.history, previous.valid_bytes);
-    history.emplace(options.history, history_layout(config.variables), options.resume);
+    history_ = std::make_unique<HistoryWriter>(options.history, history_layout(config.variables),
+                                               options.resume);
   }
-  problem.set_observer([&history, &options](const Evaluation& e) {
-    if (history) history->append(e);
-    if (options.progress) options.progress(e);
+  HistoryWriter* history = history_.get();
+  problem_->set_observer([history, progress = options.progress](const Evaluation& e) {
+    if (history != nullptr) history->append(e);
+    if (progress) progress(e);
   });
+}
+
+OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  RecordedProblem recorded(config, options);
+  DesignProblem& problem = recorded.problem();
+  const int preloaded = recorded.preloaded();
 
   // The baseline first: evaluation #1 of a fresh history.
   const Evaluation baseline = problem.evaluate(problem.initial());

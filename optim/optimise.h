@@ -12,9 +12,11 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "optim/design_problem.h"
+#include "optim/history.h"
 #include "optim/optimise_config.h"
 #include "optim/optimise_report.h"
 
@@ -35,5 +37,24 @@ struct OptimiseRunOptions {
 // other design variables (before anything is evaluated or written), and
 // whatever the evaluation observers throw (e.g. a failed history write).
 OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOptions& options);
+
+// The design problem of an optimisation file with its history: the evaluations
+// of the history to resume preloaded into the cache (a row cut short by a killed
+// run dropped), every new evaluation appended to it and passed to
+// options.progress. Shared by `optimise` and `pareto`. Throws as run_optimise.
+class RecordedProblem {
+ public:
+  RecordedProblem(const OptimiseConfig& config, const OptimiseRunOptions& options);
+  RecordedProblem(const RecordedProblem&) = delete;
+  RecordedProblem& operator=(const RecordedProblem&) = delete;
+
+  DesignProblem& problem() { return *problem_; }
+  int preloaded() const { return preloaded_; }
+
+ private:
+  std::unique_ptr<DesignProblem> problem_;
+  std::unique_ptr<HistoryWriter> history_;
+  int preloaded_ = 0;
+};
 
 }  // namespace pistonopt

@@ -149,7 +149,9 @@ std::vector<std::string> set_entries(const toml::table& root, const std::string&
     const auto* text = element.as_string();
     if (text == nullptr || text->get().find('=') == std::string::npos) {
       throw OptimiseConfigError(toml_where(source, element) +
-                                ": every entry of set must be a \"KEY=VALUE\" string");
+                                ": every entry of set must be a \"KEY=VALUE\" string, got " +
+                                (text == nullptr ? std::string("a value that is not a string")
+                                                 : "\"" + text->get() + "\""));
     }
     entries.push_back(resolve_table_override(text->get(), base_dir));
   }
@@ -358,8 +360,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
                               ": TOML syntax error: " + std::string(e.description()));
   }
   check_known_keys<OptimiseConfigError>(
-      root, {"base", "set", "variable", "objective", "constraint", "lands", "driver"}, src,
-      "the optimisation file");
+      root, {"base", "set", "variable", "objective", "constraint", "lands", "driver", "pareto"},
+      src, "the optimisation file");
   const TableReader top(root, src, src, "the optimisation file");
 
   OptimiseConfig config;
@@ -522,7 +524,9 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
       LandLimit limit{name, std::move(expression), min_mm, constant};
       for (const auto& [key, coefficient] : terms) {
         const auto it = std::find_if(config.variables.begin(), config.variables.end(),
-                                     [&](const DesignVariable& v) { return v.key == key; });
+                                     [&wanted = key](const DesignVariable& v) {
+                                       return v.key == wanted;  // clang 14: no binding captures
+                                     });
         const double value = base_value(key);
         limit.base_mm += coefficient * value;
         if (it == config.variables.end()) {
@@ -593,6 +597,80 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     }
   } else {
     config.driver.validate();
+  }
+
+  // Pareto front settings.
+  if (const toml::table* pareto = sub_table(root, "pareto", src)) {
+    config.has_pareto = true;
+    check_known_keys<OptimiseConfigError>(
+        *pareto,
+        {"figure", "goal", "method", "points", "spacing", "floor", "population", "generations",
+         "seed", "jobs", "reference"},
+        src, "[pareto]");
+    const TableReader r(*pareto, src, toml_where(src, *pareto), "[pareto]");
+    ParetoOptions& p = config.pareto;
+    if (const auto v = r.text("figure")) p.figure = check_figure(r, "figure", *v);
+    if (p.figure == config.objective) {
+      r.fail("figure", "figure \"" + p.figure +
+                           "\" is the [objective] figure already; the front needs a second one");
+    }
+    if (const auto v = r.text("goal")) {
+      if (*v != "min" && *v != "max") {
+        r.fail("goal", "goal = \"" + *v + "\" must be \"min\" or \"max\"");
+      }
+      p.maximise = *v == "max";
+    }
+    const auto choice = [&r](const char* key, std::string& field,
+                             std::initializer_list<const char*> allowed) {
+      if (const auto v = r.text(key)) {
+        std::vector<std::string> names(allowed.begin(), allowed.end());
+        if (std::find(names.begin(), names.end(), *v) == names.end()) {
+          r.fail(key, std::string(key) + " = \"" + *v + "\" is not known; one of: " + join(names));
+        }
+        field = *v;
+      }
+    };
+    choice("method", p.method, {"epsilon", "nsga2"});
+    choice("spacing", p.spacing, {"auto", "log", "linear"});
+    const auto integer = [&r](const char* key, auto& field, std::int64_t lower,
+                              std::int64_t upper) {
+      if (const auto v = r.integer(key)) {
+        if (*v < lower || *v > upper) {
+          r.fail(key, std::string(key) + " = " + std::to_string(*v) + " must be in [" +
+                          std::to_string(lower) + ", " + std::to_string(upper) + "]");
+        }
+        field = static_cast<std::remove_reference_t<decltype(field)>>(*v);
+      }
+    };
+    integer("points", p.points, 1, 1000);
+    integer("population", p.population, 8, 100000);
+    integer("generations", p.generations, 1, 100000);
+    integer("seed", p.seed, 0, 4294967295);
+    integer("jobs", p.jobs, 1, 4096);
+    if (const auto v = r.real("floor")) {
+      if (*v < 0.0) r.fail("floor", "floor = " + shortest(*v) + " must be >= 0 (0: automatic)");
+      p.floor = *v;
+    }
+    if (const toml::node* node = r.node("reference")) {
+      const toml::array* array = node->as_array();
+      if (array == nullptr || array->size() != 2) {
+        r.fail(*node, "reference must be an array of 2 numbers: [" + config.objective + ", " +
+                          p.figure + "] in their units");
+      }
+      p.reference.clear();
+      for (const toml::node& element : *array) {
+        const std::optional<double> value = element.value<double>();
+        if (!value || !std::isfinite(*value)) {
+          r.fail(element, "reference values must be finite numbers");
+        }
+        p.reference.push_back(*value);
+      }
+    }
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      throw OptimiseConfigError(toml_where(src, *pareto) + ": [pareto]: " + e.what());
+    }
   }
 
   // The initial design is the baseline: it must be a valid config.

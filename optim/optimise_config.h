@@ -30,6 +30,15 @@
 //   max_evaluations = 200     max_time_s = 0       starts = 1        seed = 1   jobs = 1
 //   ceres_relative_step = 1e-3   penalty_weight = 100   reference_objective = 0
 //
+//   [pareto]                              # optional; read by `pistonopt pareto` only
+//   figure = "wear_rate_m3_per_s"         # second objective (the first is [objective])
+//   goal = "min"                          # or "max" (e.g. min_film_um)
+//   method = "epsilon"                    # or "nsga2"
+//   points = 8   spacing = "auto"   floor = 0           # epsilon ladder
+//   population = 32   generations = 30   seed = 1       # nsga2
+//   jobs = 1                              # parallel solves / evaluations
+//   reference = [3.0, 1e-18]              # hypervolume reference (first, second figure)
+//
 // The land lengths use the base config's piston length and, for the groove edge or
 // width when it is not a variable, the base config's value. Errors throw
 // OptimiseConfigError naming the file and line before anything runs: TOML syntax,
@@ -47,6 +56,7 @@
 #include "model/piston_options.h"
 #include "optim/design_problem.h"
 #include "optim/drivers.h"
+#include "optim/pareto_front.h"
 
 namespace pistonopt {
 
@@ -74,6 +84,8 @@ struct OptimiseConfig {
   std::vector<LinearConstraint> linear_constraints;  // one per LandLimit, same order
   std::string lands_reason;
   DriverOptions driver;
+  ParetoOptions pareto;             // [pareto] (defaults when absent)
+  bool has_pareto = false;          // the file has a [pareto] table
   PistonModelOptions base_options;  // the base config with the overrides
 };
 

@@ -19,19 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fixed(const char* format, double value) {
-  if (!std::isfinite(value)) return std::isnan(value) ? "–" : (value > 0 ? "inf" : "-inf");
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
-
-std::string number6(double value) { return fixed("%.6g", value); }
-
-double figure_of(const Evaluation& e, const std::string& figure) {
-  const auto it = e.result.figures.find(figure);
-  return it == e.result.figures.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
-}
+std::string number6(double value) { return format_number("%.6g", value); }
 
 // Relative change from a to b in percent, when it means something.
 std::string change(double a, double b) {
@@ -39,12 +27,8 @@ std::string change(double a, double b) {
   if (a == b) return "0 %";
   if (a == 0.0) return "";
   const double percent = 100.0 * (b - a) / std::abs(a);
-  if (std::abs(percent) >= 1e4) return "×" + fixed("%.3g", b / a);
-  return fixed("%+.3g", percent) + " %";
-}
-
-std::string with_unit(const std::string& name, const std::string& unit) {
-  return unit.empty() ? name : name + " [" + unit + "]";
+  if (std::abs(percent) >= 1e4) return "×" + format_number("%.3g", b / a);
+  return format_number("%+.3g", percent) + " %";
 }
 
 // The rows of the baseline-vs-optimum table: name, unit, baseline, optimum, change.
@@ -111,43 +95,6 @@ std::string constraint_state(const Evaluation& e, std::size_t i, double toleranc
   return "inactive";
 }
 
-std::string json_number(double value) { return std::isfinite(value) ? shortest(value) : "null"; }
-
-// One evaluation as a JSON object: the summary keys, design, feasible.
-std::string evaluation_object(const OptimiseConfig& config, const Evaluation& e,
-                              const std::string& indent) {
-  std::vector<std::pair<std::string, std::string>> members;
-  for (const auto& field : summary_fields(SimulationSummary{})) {
-    if (field.key == "status") {
-      members.emplace_back(field.key, json_quote(e.result.status));
-    } else if (field.key == "converged") {
-      members.emplace_back(field.key,
-                           e.result.status == "converged" || e.result.ok ? "true" : "false");
-    } else if (field.key == "message") {
-      members.emplace_back(field.key, json_quote(e.result.reason));
-    } else {
-      members.emplace_back(field.key, json_number(figure_of(e, field.key)));
-    }
-  }
-  std::string design = "{";
-  for (std::size_t i = 0; i < config.variables.size(); ++i) {
-    if (i > 0) design += ", ";
-    design += json_quote(config.variables[i].key);
-    design += ": ";
-    design += json_number(i < e.x.size() ? e.x[i] : NAN);
-  }
-  members.emplace_back("design", design + "}");
-  members.emplace_back("feasible", e.feasible ? "true" : "false");
-  members.emplace_back("objective", json_number(e.objective));
-  members.emplace_back("index", std::to_string(e.index));
-  std::string out = "{\n";
-  for (std::size_t k = 0; k < members.size(); ++k) {
-    out += indent + "  " + json_quote(members[k].first) + ": " + members[k].second;
-    out += k + 1 < members.size() ? ",\n" : "\n";
-  }
-  return out + indent + "}";
-}
-
 // A TOML value from the text of a --set value: TOML, or a bare word as a string.
 toml::table parse_assignment(const std::string& text) {
   try {
@@ -197,6 +144,58 @@ std::string gnuplot_string(const std::string& text) {
 }
 
 }  // namespace
+
+std::string format_number(const char* format, double value) {
+  if (!std::isfinite(value)) return std::isnan(value) ? "–" : (value > 0 ? "inf" : "-inf");
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+std::string json_number(double value) { return std::isfinite(value) ? shortest(value) : "null"; }
+
+double figure_of(const Evaluation& e, const std::string& figure) {
+  const auto it = e.result.figures.find(figure);
+  return it == e.result.figures.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+}
+
+std::string with_unit(const std::string& name, const std::string& unit) {
+  return unit.empty() ? name : name + " [" + unit + "]";
+}
+
+std::string evaluation_json(const OptimiseConfig& config, const Evaluation& e,
+                            const std::string& indent) {
+  std::vector<std::pair<std::string, std::string>> members;
+  for (const auto& field : summary_fields(SimulationSummary{})) {
+    if (field.key == "status") {
+      members.emplace_back(field.key, json_quote(e.result.status));
+    } else if (field.key == "converged") {
+      members.emplace_back(field.key,
+                           e.result.status == "converged" || e.result.ok ? "true" : "false");
+    } else if (field.key == "message") {
+      members.emplace_back(field.key, json_quote(e.result.reason));
+    } else {
+      members.emplace_back(field.key, json_number(figure_of(e, field.key)));
+    }
+  }
+  std::string design = "{";
+  for (std::size_t i = 0; i < config.variables.size(); ++i) {
+    if (i > 0) design += ", ";
+    design += json_quote(config.variables[i].key);
+    design += ": ";
+    design += json_number(i < e.x.size() ? e.x[i] : NAN);
+  }
+  members.emplace_back("design", design + "}");
+  members.emplace_back("feasible", e.feasible ? "true" : "false");
+  members.emplace_back("objective", json_number(e.objective));
+  members.emplace_back("index", std::to_string(e.index));
+  std::string out = "{\n";
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    out += indent + "  " + json_quote(members[k].first) + ": " + members[k].second;
+    out += k + 1 < members.size() ? ",\n" : "\n";
+  }
+  return out + indent + "}";
+}
 
 std::vector<std::string> constraint_names(const OptimiseConfig& config) {
   std::vector<std::string> names;
@@ -283,10 +282,9 @@ std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& o
   }
   active += "]";
   std::string out = "{\n";
-  out += "  \"baseline\": " + evaluation_object(config, outcome.baseline, "  ") + ",\n";
-  out +=
-      "  \"best\": " + (r.best ? evaluation_object(config, *r.best, "  ") : std::string("null")) +
-      ",\n";
+  out += "  \"baseline\": " + evaluation_json(config, outcome.baseline, "  ") + ",\n";
+  out += "  \"best\": " + (r.best ? evaluation_json(config, *r.best, "  ") : std::string("null")) +
+         ",\n";
   out += "  \"evaluations\": " + std::to_string(outcome.simulations) + ",\n";
   out += "  \"status\": " + json_quote(r.status) + ",\n";
   out += "  \"message\": " + json_quote(r.message) + ",\n";
@@ -338,16 +336,16 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
       const std::string reason =
           i < config.constraints.size() ? config.constraints[i].reason : config.lands_reason;
       md << "| " << markdown_cell(names[i]) << " | "
-         << fixed("%.4g", constraint_quantity(config, outcome.baseline, i)) << " | "
-         << (best != nullptr ? fixed("%.4g", constraint_quantity(config, *best, i)) : "–") << " | "
-         << (best != nullptr ? constraint_state(*best, i, 1e-6) : "–") << " | "
+         << format_number("%.4g", constraint_quantity(config, outcome.baseline, i)) << " | "
+         << (best != nullptr ? format_number("%.4g", constraint_quantity(config, *best, i)) : "–")
+         << " | " << (best != nullptr ? constraint_state(*best, i, 1e-6) : "–") << " | "
          << markdown_cell(reason) << " |\n";
     }
     if (!config.lands.empty()) {
       md << "\nLand lengths: ";
       for (std::size_t k = 0; k < config.lands.size(); ++k) {
         md << (k == 0 ? "" : "; ") << config.lands[k].name << " = " << config.lands[k].expression
-           << " (base " << fixed("%.4g", config.lands[k].base_mm) << " mm)";
+           << " (base " << format_number("%.4g", config.lands[k].base_mm) << " mm)";
       }
       md << ".\n";
     }
@@ -359,7 +357,7 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
      << "- simulations run: " << outcome.simulations << " (" << outcome.evaluations.size()
      << " distinct designs";
   if (outcome.preloaded > 0) md << ", " << outcome.preloaded << " read from history.csv";
-  md << "), " << fixed("%.1f", outcome.wall_time_s) << " s\n";
+  md << "), " << format_number("%.1f", outcome.wall_time_s) << " s\n";
   if (best != nullptr) {
     md << "- optimum: evaluation #" << best->index << ", " << config.objective << " = "
        << number6(best->objective) << " against " << number6(outcome.baseline.objective)
@@ -410,7 +408,7 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
     for (const double x : e.x) md << " " << number6(x) << " |";
     md << " " << number6(figure_of(e, config.objective)) << " |";
     for (const auto& c : config.constraints)
-      md << " " << fixed("%.4g", figure_of(e, c.figure)) << " |";
+      md << " " << format_number("%.4g", figure_of(e, c.figure)) << " |";
     std::string why;
     if (!e.result.ok) {
       why = ": " + markdown_cell(e.result.reason);
@@ -598,12 +596,12 @@ PlotReport write_optimise_plots(const fs::path& dir, const OptimiseConfig& confi
       };
       return "'baseline/cycle.csv' skip 1 using " + col("crank_deg") + ":" + col(column) +
              " with lines lw 2 lc 'black'" +
-             title("baseline (" + fixed("%.4g", outcome.baseline.objective) + objective_unit +
-                   ")") +
+             title("baseline (" + format_number("%.4g", outcome.baseline.objective) +
+                   objective_unit + ")") +
              ", \\\n     'best/cycle.csv' skip 1 using " + col("crank_deg") + ":" + col(column) +
              " with lines lw 2 lc 'web-blue'" +
-             title("optimum (" + fixed("%.4g", outcome.result.best->objective) + objective_unit +
-                   ")") +
+             title("optimum (" + format_number("%.4g", outcome.result.best->objective) +
+                   objective_unit + ")") +
              ", \\\n     " + shortest(clearance_um) + " with lines dt 3 lw 1.5 lc 'gray40'" +
              title("clearance c") + ", \\\n     " + shortest(contact_um) +
              " with lines dt 2 lw 1.5 lc 'red'" + title("contact onset 3σ") + "\n";

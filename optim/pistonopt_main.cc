@@ -4,12 +4,15 @@
 //   pistonopt study STUDY [--set KEY=VALUE]... [--out DIR] [--plot] [--json] [--jobs N]
 //   pistonopt optimise CONFIG [--set KEY=VALUE]... [--out DIR] [--resume] [--jobs N] [--json]
 //                             [--plot]
+//   pistonopt pareto CONFIG [--set KEY=VALUE]... [--out DIR] [--method epsilon|nsga2]
+//                           [--jobs N] [--resume] [--plot] [--json]
 //
 // Exit codes: 0 converged (every case of a study; optimise: a feasible optimum was
 // found); 1 unexpected error; 2 bad command line, configuration, study or
 // optimisation file (nothing written); 3 the run (or a case of the study) did not
 // reach the periodic steady state (results are still printed and written);
-// optimise: no feasible design was found (the report is still written).
+// optimise: no feasible design was found (the report is still written); pareto:
+// the front is empty.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -34,6 +37,8 @@
 #include "optim/optimise_config.h"
 #include "optim/optimise_report.h"
 #include "optim/output.h"
+#include "optim/pareto_report.h"
+#include "optim/pareto_run.h"
 #include "optim/piston_evaluator.h"
 #include "optim/study.h"
 #include "optim/study_output.h"
@@ -66,6 +71,24 @@ bool check_out_dir(const std::string& out, bool plot) {
     std::error_code ec;
     if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
       std::cerr << "error: --out " << out << " exists and is not a directory\n";
+      return false;
+    }
+    // The directory (or the nearest existing one above it, where it will be
+    // created) must be a writable directory, checked before anything runs.
+    fs::path existing = fs::absolute(fs::path(out), ec);
+    while (!existing.empty() && !fs::exists(existing, ec) && existing.has_relative_path()) {
+      existing = existing.parent_path();
+    }
+    if (!fs::is_directory(existing, ec)) {
+      std::cerr << "error: --out " << out << " cannot be created: " << existing.string()
+                << " is not a directory (must be a writable directory or a path that can be "
+                   "created)\n";
+      return false;
+    }
+    if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+      std::cerr << "error: --out " << out << " cannot be written: " << existing.string()
+                << " is not writable (must be a writable directory or a path that can be "
+                   "created)\n";
       return false;
     }
   }
@@ -455,11 +478,135 @@ int run_optimise(const OptimiseArgs& args) {
   return kExitOk;
 }
 
+struct ParetoArgs {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string out;
+  std::string method;  // empty: [pareto] method
+  int jobs = 0;        // 0: [pareto] jobs
+  bool resume = false;
+  bool plot = false;
+  bool json = false;
+};
+
+int run_pareto(const ParetoArgs& args) {
+  if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
+  if (args.resume && args.out.empty()) {
+    std::cerr << "error: --resume needs --out DIR (it continues DIR/evaluations.csv)\n";
+    return kExitBadInput;
+  }
+  pistonopt::OptimiseConfig config;
+  try {
+    config = pistonopt::load_optimise_config(args.config, args.sets);
+  } catch (const pistonopt::OptimiseConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (!config.has_pareto) {
+    std::cerr << "error: " << args.config
+              << ": no [pareto] table (it names the second figure of the front; see "
+                 "configs/pareto.toml)\n";
+    return kExitBadInput;
+  }
+  if (!args.method.empty()) config.pareto.method = args.method;
+  if (args.jobs > 0) config.pareto.jobs = args.jobs;
+
+  const fs::path dir(args.out);
+  pistonopt::OptimiseRunOptions run;
+  if (!args.out.empty()) run.history = dir / "evaluations.csv";
+  run.resume = args.resume;
+  if (args.resume) {
+    std::error_code ec;
+    if (!fs::is_regular_file(run.history, ec)) {
+      std::cerr << "error: --resume: no " << run.history.string()
+                << " to continue (run without --resume first)\n";
+      return kExitBadInput;
+    }
+    std::vector<std::string> keys;
+    for (const auto& v : config.variables) keys.push_back(v.key);
+    try {
+      (void)pistonopt::read_history(run.history, keys);
+    } catch (const pistonopt::HistoryError& e) {
+      std::cerr << "error: --resume: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  std::atomic<int> simulations{0};
+  if (!args.json) {
+    const pistonopt::ParetoOptions& p = config.pareto;
+    std::cerr << "pareto " << args.config << ": " << config.variables.size() << " variables, "
+              << config.objective << " (min) against " << p.figure << " ("
+              << (p.maximise ? "max" : "min") << "), " << p.method;
+    if (p.method == "epsilon") {
+      std::cerr << " (" << p.points << " levels, " << config.driver.algorithm << ")";
+    } else {
+      std::cerr << " (" << p.population << " x " << p.generations << " generations, seed "
+                << p.seed << ")";
+    }
+    std::cerr << ", " << p.jobs << " job" << (p.jobs > 1 ? "s" : "") << "\n";
+  }
+  run.progress = [&simulations](const pistonopt::Evaluation&) { ++simulations; };
+  run.note = [&args](const std::string& text) {
+    if (!args.json) std::cerr << "note: " << text << "\n";
+  };
+  run.stop = [] { return g_interrupted.load(); };
+  const auto lines = [&](const std::string& text) {
+    if (args.json) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "[%s, %d simulations] %s\n", seconds_text(elapsed).c_str(),
+                 simulations.load(), text.c_str());
+  };
+
+  g_interrupted = false;
+  std::signal(SIGINT, on_interrupt);
+  pistonopt::ParetoOutcome outcome;
+  try {
+    outcome = pistonopt::run_pareto(config, run, lines);
+  } catch (...) {
+    std::signal(SIGINT, SIG_DFL);
+    throw;
+  }
+  std::signal(SIGINT, SIG_DFL);
+
+  if (args.json) {
+    std::cout << pistonopt::pareto_json(config, outcome) << std::flush;
+  } else {
+    std::cout << pistonopt::pareto_table_text(config, outcome) << "\n"
+              << pistonopt::pareto_summary_text(config, outcome) << std::flush;
+  }
+  if (!args.out.empty()) {
+    for (const auto& file : pistonopt::write_pareto_results(dir, config, outcome)) {
+      if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+    }
+    if (!args.json) std::cerr << "wrote " << run.history.string() << "\n";
+    if (args.plot) {
+      const pistonopt::PlotReport plot = pistonopt::write_pareto_plot(dir, config, outcome);
+      if (!plot.ok) std::cerr << "warning: " << plot.message << "\n";
+      for (const auto& file : plot.files) {
+        if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+      }
+    }
+  }
+  if (outcome.front.front.empty()) {
+    std::cerr << "pistonopt: the front is empty (no feasible design was found"
+              << (outcome.front.note.empty() ? "" : ": " + outcome.front.note) << ")\n";
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"pistonopt: piston lubrication simulator of a hermetic compressor"};
   app.require_subcommand(1);
+  // Command-line errors read like every other bad input: "error: ...".
+  app.failure_message([](const CLI::App* command, const CLI::Error& e) {
+    return "error: " + CLI::FailureMessage::simple(command, e);
+  });
 
   SimulateArgs args;
   CLI::App* simulate =
@@ -536,6 +683,39 @@ int main(int argc, char** argv) {
                      "draw the convergence history and the films of the optimum against the "
                      "baseline with gnuplot into the --out DIR");
 
+  ParetoArgs pareto_args;
+  CLI::App* pareto = app.add_subcommand(
+      "pareto", "trace the Pareto front of the objective against a second figure ([pareto])");
+  pareto
+      ->add_option("config", pareto_args.config,
+                   "TOML optimisation file with a [pareto] table (see configs/pareto.toml)")
+      ->required();
+  pareto
+      ->add_option("--set", pareto_args.sets,
+                   "override a config key in every evaluation, after the file's own set "
+                   "(repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  pareto->add_option("--out", pareto_args.out,
+                     "write evaluations.csv (as it goes), pareto.csv, pareto.json and pareto.md "
+                     "into DIR");
+  pareto->add_option("--method", pareto_args.method, "epsilon or nsga2 (default: [pareto] method)")
+      ->check(CLI::IsMember({"epsilon", "nsga2"}))
+      ->type_name("METHOD");
+  pareto
+      ->add_option("--jobs", pareto_args.jobs,
+                   "solves (epsilon) or evaluations (nsga2) at the same time (default: [pareto] "
+                   "jobs)")
+      ->check(CLI::Range(1, 4096))
+      ->type_name("N");
+  pareto->add_flag("--resume", pareto_args.resume,
+                   "continue from DIR/evaluations.csv (needs --out): its designs are not "
+                   "simulated again");
+  pareto->add_flag("--plot", pareto_args.plot,
+                   "draw the front (pareto.png) with gnuplot into the --out DIR");
+  pareto->add_flag("--json", pareto_args.json,
+                   "print the result as one JSON object on stdout (and no progress on stderr)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -547,6 +727,7 @@ int main(int argc, char** argv) {
     if (simulate->parsed()) return run_simulate(args);
     if (study->parsed()) return run_study(study_args);
     if (optimise->parsed()) return run_optimise(optimise_args);
+    if (pareto->parsed()) return run_pareto(pareto_args);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitError;

@@ -1,0 +1,576 @@
+#include "optim/pareto_front.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <pagmo/algorithms/nsga2.hpp>
+#include <pagmo/bfe.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/utils/hypervolume.hpp>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+
+#include "optim/output.h"
+#include "optim/pareto.h"
+
+namespace pistonopt {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string short_number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g", value);
+  return buffer;
+}
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The second figure of an evaluation, if it has a finite one.
+std::optional<double> second_figure(const ParetoOptions& options, const Evaluation& e) {
+  const auto it = e.result.figures.find(options.figure);
+  if (!e.result.ok || it == e.result.figures.end() || !std::isfinite(it->second)) {
+    return std::nullopt;
+  }
+  return it->second;
+}
+
+// Runs task(i) for i in [0, n) on up to `jobs` threads; the results do not
+// depend on which thread runs which task.
+void parallel_for(int n, int jobs, const std::function<void(int)>& task) {
+  const int threads = std::max(1, std::min(jobs, n));
+  if (threads == 1) {
+    for (int i = 0; i < n; ++i) task(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (int i = next++; i < n; i = next++) {
+        try {
+          task(i);
+        } catch (...) {
+          const std::lock_guard lock(error_mutex);
+          if (!error) error = std::current_exception();
+        }
+      }
+    });
+  }
+  for (auto& thread : pool) thread.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// The name of the derived figure the least-second anchor minimises.
+constexpr const char* kSecondMinimised = "pareto:second_minimised";
+
+// A problem evaluating through `parent` (its cache, observer and history) with
+// its own objective and constraints.
+DesignProblem child_problem(DesignProblem& parent, const ParetoOptions& options,
+                            std::string objective, std::vector<FigureConstraint> constraints) {
+  std::vector<FigureConstraint> all = parent.figure_constraints();
+  all.insert(all.end(), constraints.begin(), constraints.end());
+  const double sign = options.maximise ? -1.0 : 1.0;
+  const std::string figure = options.figure;
+  return DesignProblem(
+      parent.variables(), std::move(objective), std::move(all), parent.linear_constraints(),
+      [&parent, figure, sign](const std::vector<double>& x) {
+        EvaluatorResult r = parent.evaluate(x).result;
+        const auto it = r.figures.find(figure);
+        if (it != r.figures.end()) r.figures[kSecondMinimised] = sign * it->second;
+        return r;
+      },
+      parent.feasibility_tolerance());
+}
+
+EpsilonSolve run_solve(DesignProblem& sub, const DriverOptions& driver,
+                       const std::vector<double>& start, const std::function<bool()>& stop,
+                       EpsilonSolve solve, bool multistart) {
+  const auto begin = Clock::now();
+  try {
+    OptimiserResult r;
+    if (multistart) {
+      r = run_multistart(sub, driver, stop);
+    } else {
+      r = run_driver(sub, driver, start, stop);
+    }
+    solve.status = r.status;
+    solve.message = r.message;
+    solve.best = r.best;
+    solve.evaluations = r.evaluations;
+    solve.simulations = r.simulations;
+    if (!r.best && solve.status == "converged") solve.status = "no_feasible_point";
+  } catch (const std::exception& e) {
+    solve.status = "failed";
+    solve.message = e.what();
+  }
+  solve.wall_time_s = seconds_since(begin);
+  return solve;
+}
+
+// ---- NSGA-II through pagmo ----
+
+// Penalised objectives: a feasible design keeps its two objectives; any other
+// gets kInfeasible * (1 + total violation) in both, so every feasible design
+// dominates every infeasible one and less violation dominates more (a failed
+// simulation counts 1000 limits' worth).
+constexpr double kInfeasible = 1e20;
+constexpr double kFailedViolation = 1e3;
+
+std::vector<double> penalised(const ParetoOptions& options, const Evaluation& e, double tolerance) {
+  const std::optional<double> second = second_figure(options, e);
+  if (e.feasible && second) {
+    return {e.objective, options.maximise ? -*second : *second};
+  }
+  double violation = (e.result.ok && second) ? 0.0 : kFailedViolation;
+  for (const double c : e.constraints) {
+    if (c > tolerance && std::isfinite(c)) violation += c;
+  }
+  const double f = kInfeasible * (1.0 + violation);
+  return {f, f};
+}
+
+struct NsgaProblem {
+  DesignProblem* problem = nullptr;
+  const ParetoOptions* options = nullptr;
+
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    return penalised(*options, problem->evaluate(x), problem->feasibility_tolerance());
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {problem->lower(), problem->upper()};
+  }
+  pagmo::vector_double::size_type get_nobj() const { return 2; }
+  std::string get_name() const { return "pistonopt design problem"; }
+};
+
+// Batch evaluation on `jobs` threads of our own (not TBB's pool), so --jobs
+// means what it says; the values do not depend on the thread that computes them.
+struct JobsBfe {
+  int jobs = 1;
+  pagmo::vector_double operator()(const pagmo::problem& p, const pagmo::vector_double& dvs) const {
+    const NsgaProblem* udp = p.extract<NsgaProblem>();
+    if (udp == nullptr) throw std::invalid_argument("JobsBfe: not a pistonopt problem");
+    const std::size_t dim = p.get_nx();
+    const int n = static_cast<int>(dvs.size() / dim);
+    pagmo::vector_double out(static_cast<std::size_t>(n) * 2);
+    parallel_for(n, jobs, [&](int i) {
+      const auto first = dvs.begin() + static_cast<std::ptrdiff_t>(i * dim);
+      const pagmo::vector_double f =
+          udp->fitness(pagmo::vector_double(first, first + static_cast<std::ptrdiff_t>(dim)));
+      out[static_cast<std::size_t>(2 * i)] = f[0];
+      out[static_cast<std::size_t>(2 * i + 1)] = f[1];
+    });
+    return out;
+  }
+  std::string get_name() const { return "pistonopt threads"; }
+};
+
+// The members of a population as the problem's (cached) evaluations.
+std::vector<Evaluation> population_designs(DesignProblem& problem,
+                                           const pagmo::population& population) {
+  std::vector<Evaluation> designs;
+  for (const auto& x : population.get_x()) designs.push_back(problem.evaluate(x));
+  return designs;
+}
+
+void run_nsga2(DesignProblem& problem, const ParetoOptions& options, const ParetoRunHooks& hooks,
+               ParetoFront& out) {
+  NsgaProblem udp;
+  udp.problem = &problem;
+  udp.options = &options;
+  const pagmo::problem prob{udp};
+  const pagmo::bfe batch{JobsBfe{options.jobs}};
+  const double dim = static_cast<double>(problem.dimension());
+  // Deb's usual settings: crossover 0.9 with index 20, one mutated variable per
+  // design on average with index 20.
+  pagmo::nsga2 algorithm(1u, 0.9, 20.0, 1.0 / dim, 20.0, options.seed);
+  algorithm.set_bfe(batch);
+  pagmo::population population(
+      prob, batch, static_cast<pagmo::population::size_type>(options.population), options.seed);
+  // The baseline design replaces the first random one, so the front is at least
+  // as good as the starting design.
+  const std::vector<double> initial = problem.initial();
+  population.set_xf(0, initial, udp.fitness(initial));
+  out.candidates = population_designs(problem, population);
+  for (int g = 0; g < options.generations; ++g) {
+    if (hooks.stop && hooks.stop()) {
+      out.stopped = true;
+      break;
+    }
+    population = algorithm.evolve(population);
+    out.generations = g + 1;
+    out.candidates = population_designs(problem, population);
+    if (hooks.progress) {
+      const auto front = feasible_front(out.candidates, options);
+      hooks.progress("generation " + std::to_string(g + 1) + "/" +
+                     std::to_string(options.generations) + ": " +
+                     std::to_string(problem.simulations()) + " simulations, " +
+                     std::to_string(front.size()) + " non-dominated feasible designs");
+    }
+  }
+}
+
+// ---- epsilon-constraint ----
+
+void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const DriverOptions& local,
+                 const ParetoRunHooks& hooks, ParetoFront& out) {
+  const double sign = options.maximise ? -1.0 : 1.0;
+  const std::string& first = problem.objective_figure();
+  DriverOptions single = local;
+  single.starts = 1;
+  single.jobs = 1;
+
+  // Round 0: the two anchors, in parallel. What they evaluated (not the whole
+  // problem's cache, which a resumed run preloads with later designs) decides
+  // the lower end of the ladder, so a resumed run retraces the same solves.
+  EpsilonSolve least_first, least_second;
+  std::vector<Evaluation> anchor_designs;
+  {
+    DesignProblem first_problem = child_problem(problem, options, first, {});
+    DesignProblem second_problem = child_problem(problem, options, kSecondMinimised, {});
+    EpsilonSolve a;
+    a.name = "least " + first;
+    a.epsilon = std::numeric_limits<double>::quiet_NaN();
+    EpsilonSolve b;
+    b.name = std::string(options.maximise ? "most " : "least ") + options.figure;
+    b.epsilon = std::numeric_limits<double>::quiet_NaN();
+    parallel_for(2, options.jobs, [&](int i) {
+      if (i == 0) {
+        DriverOptions d = local;
+        d.jobs = 1;
+        least_first = run_solve(first_problem, d, problem.initial(), hooks.stop, a, true);
+      } else {
+        least_second = run_solve(second_problem, single, problem.initial(), hooks.stop, b, false);
+      }
+    });
+    for (DesignProblem* p : {&first_problem, &second_problem}) {
+      for (const auto& e : p->evaluations()) anchor_designs.push_back(problem.evaluate(e.x));
+    }
+  }
+  out.solves.push_back(least_first);
+  out.solves.push_back(least_second);
+  if (hooks.progress) {
+    for (const auto& s : out.solves) {
+      hooks.progress(s.name + ": " + s.status + ", " + std::to_string(s.simulations) +
+                     " simulations");
+    }
+  }
+  if (!least_first.best) {
+    out.note = "the least-" + first + " solve found no feasible design (" + least_first.status +
+               (least_first.message.empty() ? "" : ": " + least_first.message) + ")";
+    return;
+  }
+  const std::optional<double> top = second_figure(options, *least_first.best);
+  if (!top) {
+    out.note = "the least-" + first + " design has no " + options.figure;
+    return;
+  }
+  const double upper = sign * *top;  // minimised form
+
+  // The least second value over every feasible design seen, and the least first
+  // value among its ties: the start of the tightest level.
+  double lower = upper;
+  std::vector<double> tight_start = least_first.best->x;
+  double tight_first = least_first.best->objective;
+  for (const auto& e : anchor_designs) {
+    if (!e.feasible) continue;
+    const std::optional<double> s = second_figure(options, e);
+    if (!s) continue;
+    const double g = sign * *s;
+    if (g < lower || (g == lower && e.objective < tight_first)) {
+      lower = g;
+      tight_first = e.objective;
+      tight_start = e.x;
+    }
+  }
+  if (!(lower < upper)) {
+    out.note = "degenerate front: the least-" + first + " design also has the " +
+               (options.maximise ? "most " : "least ") + options.figure +
+               " found, so nothing is traded in this design space";
+    return;
+  }
+  double floor = 0.0;
+  if (lower >= 0.0 && upper > 0.0) {
+    floor = options.floor > 0.0 ? options.floor : 1e-4 * upper;
+    if (!(floor < upper) || floor <= lower) floor = 0.0;  // not needed / not usable
+  }
+  const std::vector<double> levels =
+      epsilon_ladder(upper, lower, options.points, floor, options.spacing);
+  const int n = static_cast<int>(levels.size());
+
+  std::vector<EpsilonSolve> solved(static_cast<std::size_t>(n) + 1);
+  std::vector<bool> done(static_cast<std::size_t>(n) + 1, false);
+  auto solve_level = [&](int k, const std::vector<double>& start, int round) {
+    const double eps = levels[static_cast<std::size_t>(k - 1)];
+    FigureConstraint c;
+    c.figure = options.figure;
+    c.upper = !options.maximise;
+    c.limit = sign * eps;
+    // One level's worth: |eps|, or for a zero level the floor (else a ladder step).
+    c.scale = eps != 0.0 ? std::abs(eps) : (floor > 0.0 ? floor : (upper - lower) / n);
+    c.reason = "epsilon level " + std::to_string(k);
+    DesignProblem sub = child_problem(problem, options, first, {c});
+    EpsilonSolve s;
+    s.name = "eps " + std::to_string(k) + ": " + options.figure +
+             (options.maximise ? " >= " : " <= ") + short_number(sign * eps);
+    s.epsilon = sign * eps;
+    s.round = round;
+    return run_solve(sub, single, start, hooks.stop, s, false);
+  };
+  // The start of level k: the optimum of the nearest solved tighter level
+  // (feasible for level k), else the tightest design seen.
+  auto start_for = [&](int k) {
+    for (int j = k + 1; j <= n; ++j) {
+      if (done[static_cast<std::size_t>(j)] && solved[static_cast<std::size_t>(j)].best) {
+        return solved[static_cast<std::size_t>(j)].best->x;
+      }
+    }
+    return tight_start;
+  };
+  auto report = [&](const EpsilonSolve& s) {
+    if (!hooks.progress) return;
+    std::string line = s.name + ": " + s.status;
+    if (!s.message.empty() && !s.best) line += " (" + s.message + ")";
+    if (s.best) {
+      line += ", " + first + " " + short_number(s.best->objective);
+      if (const auto v = second_figure(options, *s.best)) {
+        line += ", " + options.figure + " " + short_number(*v);
+      }
+    }
+    hooks.progress(line + ", " + std::to_string(s.simulations) + " simulations");
+  };
+
+  // Round 1: the tightest level, from the tightest design seen.
+  solved[static_cast<std::size_t>(n)] = solve_level(n, tight_start, 1);
+  done[static_cast<std::size_t>(n)] = true;
+  report(solved[static_cast<std::size_t>(n)]);
+  // Then the bisection rounds of levels 1 .. n-1.
+  int round = 2;
+  for (const std::vector<int>& levels_of_round : bisection_rounds(n)) {
+    if (hooks.stop && hooks.stop()) {
+      out.stopped = true;
+      break;
+    }
+    std::vector<std::vector<double>> starts;
+    for (const int k : levels_of_round) starts.push_back(start_for(k));
+    const int m = static_cast<int>(levels_of_round.size());
+    parallel_for(m, options.jobs, [&](int i) {
+      const int k = levels_of_round[static_cast<std::size_t>(i)];
+      solved[static_cast<std::size_t>(k)] =
+          solve_level(k, starts[static_cast<std::size_t>(i)], round);
+    });
+    for (const int k : levels_of_round) {
+      done[static_cast<std::size_t>(k)] = true;
+      report(solved[static_cast<std::size_t>(k)]);
+    }
+    ++round;
+  }
+  for (int k = 1; k <= n; ++k) {
+    if (done[static_cast<std::size_t>(k)])
+      out.solves.push_back(solved[static_cast<std::size_t>(k)]);
+  }
+  if (hooks.stop && hooks.stop()) out.stopped = true;
+}
+
+}  // namespace
+
+void ParetoOptions::validate() const {
+  if (figure.empty()) throw std::invalid_argument("figure must name a summary figure");
+  if (method != "epsilon" && method != "nsga2") {
+    throw std::invalid_argument("method \"" + method + "\" is not known; one of: epsilon, nsga2");
+  }
+  if (spacing != "auto" && spacing != "log" && spacing != "linear") {
+    throw std::invalid_argument("spacing \"" + spacing +
+                                "\" is not known; one of: auto, log, linear");
+  }
+  if (points < 1 || points > 1000) {
+    throw std::invalid_argument("points = " + std::to_string(points) + " must be in [1, 1000]");
+  }
+  if (!(floor >= 0.0) || !std::isfinite(floor)) {
+    throw std::invalid_argument("floor = " + shortest(floor) + " must be a finite number >= 0");
+  }
+  if (population < 8 || population % 4 != 0 || population > 100000) {
+    throw std::invalid_argument("population = " + std::to_string(population) +
+                                " must be a multiple of 4 in [8, 100000] (NSGA-II pairs parents "
+                                "by tournaments of 4)");
+  }
+  if (generations < 1 || generations > 100000) {
+    throw std::invalid_argument("generations = " + std::to_string(generations) +
+                                " must be in [1, 100000]");
+  }
+  if (jobs < 1 || jobs > 4096) {
+    throw std::invalid_argument("jobs = " + std::to_string(jobs) + " must be in [1, 4096]");
+  }
+  if (!reference.empty()) {
+    if (reference.size() != 2) {
+      throw std::invalid_argument("reference must have 2 values (first and second figure), not " +
+                                  std::to_string(reference.size()));
+    }
+    for (const double r : reference) {
+      if (!std::isfinite(r)) throw std::invalid_argument("reference values must be finite");
+    }
+  }
+}
+
+double second_objective(const ParetoOptions& options, const Evaluation& e) {
+  const std::optional<double> s = second_figure(options, e);
+  if (!s) return std::numeric_limits<double>::infinity();
+  return options.maximise ? -*s : *s;
+}
+
+std::vector<Evaluation> feasible_front(const std::vector<Evaluation>& evaluations,
+                                       const ParetoOptions& options) {
+  std::vector<Evaluation> candidates;
+  std::vector<std::vector<double>> points;
+  std::map<std::pair<double, double>, bool> seen;
+  for (const auto& e : evaluations) {
+    if (!e.feasible || !std::isfinite(e.objective)) continue;
+    const std::optional<double> s = second_figure(options, e);
+    if (!s) continue;
+    const double g = options.maximise ? -*s : *s;
+    if (!seen.emplace(std::make_pair(e.objective, g), true).second) continue;  // a duplicate
+    candidates.push_back(e);
+    points.push_back({e.objective, g});
+  }
+  std::vector<Evaluation> front;
+  for (const std::size_t i : non_dominated(points)) front.push_back(candidates[i]);
+  std::stable_sort(front.begin(), front.end(), [](const Evaluation& a, const Evaluation& b) {
+    return a.objective < b.objective;
+  });
+  return front;
+}
+
+double hypervolume_2d(const std::vector<std::vector<double>>& points,
+                      const std::vector<double>& ref) {
+  if (ref.size() != 2) throw std::invalid_argument("hypervolume_2d: the reference needs 2 values");
+  std::vector<pagmo::vector_double> inside;
+  for (const auto& p : points) {
+    if (p.size() != 2) throw std::invalid_argument("hypervolume_2d: points need 2 values");
+    if (p[0] < ref[0] && p[1] < ref[1]) inside.push_back(p);
+  }
+  if (inside.empty()) return 0.0;
+  const pagmo::hypervolume hv(inside, true);
+  return hv.compute(ref);
+}
+
+std::vector<double> default_reference(const std::vector<std::vector<double>>& points) {
+  std::vector<double> ref(2, 0.0);
+  for (int j = 0; j < 2; ++j) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (const auto& p : points) {
+      lo = std::min(lo, p[static_cast<std::size_t>(j)]);
+      hi = std::max(hi, p[static_cast<std::size_t>(j)]);
+    }
+    if (points.empty()) {
+      lo = hi = 0.0;
+    }
+    double margin = 0.1 * (hi - lo);
+    if (!(margin > 0.0)) margin = hi != 0.0 ? 0.1 * std::abs(hi) : 1.0;
+    ref[static_cast<std::size_t>(j)] = hi + margin;
+  }
+  return ref;
+}
+
+std::vector<double> epsilon_ladder(double upper, double lower, int points, double floor,
+                                   const std::string& spacing) {
+  if (!(lower < upper) || points < 1 || !std::isfinite(upper) || !std::isfinite(lower)) {
+    throw std::invalid_argument("epsilon_ladder: needs lower < upper (finite) and points >= 1");
+  }
+  std::vector<double> levels;
+  const bool linear = spacing == "linear";
+  const bool log_to_floor =
+      !linear && lower >= 0.0 && floor > lower && floor < upper && upper > 0.0 && points >= 2;
+  const bool log_to_lower = !linear && lower > 0.0 && (spacing == "log" || upper / lower >= 10.0);
+  if (log_to_floor) {
+    // upper -> floor in points - 1 geometric steps, then the lower end itself.
+    for (int k = 1; k < points; ++k) {
+      levels.push_back(upper * std::pow(floor / upper, static_cast<double>(k) / (points - 1)));
+    }
+    levels.back() = floor;
+    levels.push_back(lower);
+  } else if (log_to_lower) {
+    for (int k = 1; k <= points; ++k) {
+      levels.push_back(upper * std::pow(lower / upper, static_cast<double>(k) / points));
+    }
+    levels.back() = lower;
+  } else {
+    for (int k = 1; k <= points; ++k) {
+      levels.push_back(upper + (lower - upper) * static_cast<double>(k) / points);
+    }
+    levels.back() = lower;
+  }
+  return levels;
+}
+
+std::vector<std::vector<int>> bisection_rounds(int n) {
+  std::vector<std::vector<int>> rounds;
+  std::vector<std::pair<int, int>> gaps{{0, n}};  // solved ends, exclusive interiors
+  while (!gaps.empty()) {
+    std::vector<int> round;
+    std::vector<std::pair<int, int>> next;
+    for (const auto& [a, b] : gaps) {
+      if (b - a < 2) continue;
+      const int mid = (a + b) / 2;
+      round.push_back(mid);
+      next.emplace_back(a, mid);
+      next.emplace_back(mid, b);
+    }
+    if (round.empty()) break;
+    rounds.push_back(round);
+    gaps = next;
+  }
+  return rounds;
+}
+
+ParetoFront compute_pareto_front(DesignProblem& problem, const ParetoOptions& options,
+                                 const DriverOptions& local, const ParetoRunHooks& hooks) {
+  options.validate();
+  local.validate();
+  ParetoFront out;
+  out.method = options.method;
+  if (options.method == "nsga2") {
+    run_nsga2(problem, options, hooks, out);
+  } else {
+    run_epsilon(problem, options, local, hooks, out);
+    // As the problem sees them (a solve's own objective may be another figure).
+    // The least-second anchor only locates the lower end: the tightest level's
+    // optimum replaces it (the anchor is no better in the second figure beyond
+    // the feasibility tolerance, and worse in the first), unless that solve failed.
+    const bool tightest_solved = out.solves.size() > 2 && out.solves.back().best;
+    for (std::size_t i = 0; i < out.solves.size(); ++i) {
+      if (i == 1 && tightest_solved) continue;
+      if (out.solves[i].best) out.candidates.push_back(problem.evaluate(out.solves[i].best->x));
+    }
+  }
+  out.front = feasible_front(out.candidates, options);
+  std::vector<std::vector<double>> points;
+  for (const auto& e : out.front) {
+    out.first.push_back(e.objective);
+    out.second.push_back(*second_figure(options, e));
+    points.push_back({e.objective, second_objective(options, e)});
+  }
+  if (!points.empty()) out.knee = knee_point(points);
+  if (!options.reference.empty()) {
+    out.reference = {options.reference[0],
+                     options.maximise ? -options.reference[1] : options.reference[1]};
+  } else {
+    out.reference = default_reference(points);
+  }
+  out.hypervolume = hypervolume_2d(points, out.reference);
+  return out;
+}
+
+}  // namespace pistonopt

@@ -1,0 +1,128 @@
+// The Pareto front of two figures of a design problem (issue 5): the problem's
+// own objective (minimised) against a second summary figure (minimised or
+// maximised), under the problem's constraints, by
+//  - the epsilon-constraint method on the local driver (optim/drivers.h):
+//    minimise the first figure subject to second <= eps_k for a ladder of eps_k
+//    between the two anchors (the least-first design and the least-second one),
+//    log-spaced when the ladder spans a decade or more of positive values; each
+//    solve starts from the optimum of its neighbour on the tighter side (a
+//    feasible point), the levels are solved in bisection rounds so that the
+//    solves of one round are independent and run in parallel, and the result is
+//    the same for any number of jobs;
+//  - NSGA-II (pagmo2) with a penalty that puts every infeasible design behind
+//    every feasible one (pagmo's multi-objective algorithms take no
+//    constraints), evaluated in batches on `jobs` threads, seeded.
+// Both evaluate through the problem (its cache, observer and history). The
+// front is the non-dominated set of the method's answers: the solves' optima
+// (epsilon) or the feasible members of the final population (NSGA-II); the
+// other designs evaluated on the way are only recorded. The hypervolume is
+// pagmo's.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optim/design_problem.h"
+#include "optim/drivers.h"
+
+namespace pistonopt {
+
+struct ParetoOptions {
+  std::string figure = "wear_rate_m3_per_s";  // the second objective (a summary figure)
+  bool maximise = false;                      // the second figure is maximised (e.g. min_film_um)
+  std::string method = "epsilon";             // "epsilon" or "nsga2"
+  // epsilon: levels of the ladder strictly below the least-first design's value
+  // (the last is the least value found). The front has at most points + 1
+  // designs (the least-first design and one per level).
+  int points = 8;
+  // epsilon: "auto" (log-spaced when the ladder spans a decade or more of positive
+  // values or ends at zero, else linear), "log" or "linear".
+  std::string spacing = "auto";
+  // epsilon: the smallest positive level of a log ladder whose lower end is zero
+  // (designs with exactly zero wear) or below it; 0: 1e-4 of the upper end (the
+  // least-first design's value), four decades.
+  double floor = 0.0;
+  int population = 32;   // nsga2: a multiple of 4, >= 8
+  int generations = 30;  // nsga2
+  unsigned seed = 1;     // nsga2: its random numbers; epsilon: unused
+  int jobs = 1;          // parallel solves (epsilon) or evaluations (nsga2)
+  // Hypervolume reference point (first, second figure in their units); empty:
+  // the front's worst values plus 10 % of its ranges.
+  std::vector<double> reference;
+  // Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+// The second objective in minimised form: the figure, negated when maximised.
+double second_objective(const ParetoOptions& options, const Evaluation& e);
+
+// One epsilon-constraint solve.
+struct EpsilonSolve {
+  std::string name;      // "least power_total_W", "eps 3: wear_rate_m3_per_s <= 1e-19", ...
+  double epsilon = 0.0;  // the bound on the second figure (its unit; NaN for the anchor)
+  int round = 0;         // bisection round it ran in (0: anchors)
+  std::string status;    // the driver's status, or "failed" with the reason in message
+  std::string message;
+  std::optional<Evaluation> best;  // its optimum (feasible), if any
+  int evaluations = 0;
+  int simulations = 0;
+  double wall_time_s = 0.0;
+};
+
+struct ParetoFront {
+  std::string method;
+  std::vector<Evaluation> candidates;  // the method's answers (solve optima / final population)
+  std::vector<Evaluation>
+      front;  // their non-dominated feasible designs, by increasing first figure
+  std::vector<double> first, second;  // their objectives (second in its figure's sign)
+  std::size_t knee = 0;               // index into front (when not empty)
+  double hypervolume = 0.0;           // of (first, minimised second) against reference
+  std::vector<double> reference;      // the reference point used (figure units, minimised form)
+  std::vector<EpsilonSolve> solves;   // epsilon only
+  int generations = 0;                // nsga2 only: generations evolved
+  bool stopped = false;               // the stop callback ended the run early
+  std::string note;                   // e.g. why the front is degenerate
+};
+
+struct ParetoRunHooks {
+  std::function<bool()> stop;                        // polled between evaluations/solves
+  std::function<void(const std::string&)> progress;  // one line per solve / generation
+};
+
+// The front of problem.objective_figure() against options.figure. The problem's
+// evaluator must give options.figure. `local` is the driver of every epsilon
+// solve and of the first anchor (its starts > 1 applies to the first anchor only).
+ParetoFront compute_pareto_front(DesignProblem& problem, const ParetoOptions& options,
+                                 const DriverOptions& local, const ParetoRunHooks& hooks = {});
+
+// The non-dominated feasible designs of `evaluations` in (objective, second
+// objective), duplicates (equal objective pairs) kept once (the first), sorted by
+// the first objective.
+std::vector<Evaluation> feasible_front(const std::vector<Evaluation>& evaluations,
+                                       const ParetoOptions& options);
+
+// pagmo's hypervolume of bi-objective points (both minimised) against ref; points
+// not strictly better than ref in both objectives are left out. 0 when none is.
+double hypervolume_2d(const std::vector<std::vector<double>>& points,
+                      const std::vector<double>& ref);
+
+// The default reference point of a front: its worst values plus 10 % of its
+// ranges (a range of zero: 10 % of the magnitude, or 1 for a zero value).
+std::vector<double> default_reference(const std::vector<std::vector<double>>& points);
+
+// The epsilon ladder: `points` levels strictly below `upper`, down to `lower`
+// (lower < upper), decreasing. spacing "auto": when 0 <= lower < floor < upper,
+// log-spaced from upper to floor with a last level `lower`; else log-spaced when
+// lower > 0 and upper / lower >= 10; else linear. "log" needs lower > 0 or a
+// usable floor (else it is linear too); "linear" is linear.
+std::vector<double> epsilon_ladder(double upper, double lower, int points, double floor,
+                                   const std::string& spacing = "auto");
+
+// The order epsilon levels 1..n are solved in, as rounds: each round holds the
+// midpoints of the gaps left by the levels solved before (level 0 and level n
+// are solved first, as anchors). Independent of the number of jobs.
+std::vector<std::vector<int>> bisection_rounds(int n);
+
+}  // namespace pistonopt

@@ -1,0 +1,385 @@
+#include "optim/pareto_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "optim/history.h"
+#include "optim/optimise_report.h"
+
+namespace pistonopt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string labelled(const std::string& name) { return with_unit(name, unit_of(name)); }
+
+std::string goal_word(const ParetoOptions& p) { return p.maximise ? "maximise" : "minimise"; }
+
+// The figures a front row shows: the two objectives, then the film, wear and
+// power figures a designer reads next to them (each once).
+std::vector<std::string> table_figures(const OptimiseConfig& config) {
+  std::vector<std::string> figures = {config.objective, config.pareto.figure};
+  for (const char* extra : {"power_hydrodynamic_W", "power_boundary_W", "min_film_um",
+                            "wear_rate_m3_per_s", "head_land_flow_mm3_per_s"}) {
+    if (std::find(figures.begin(), figures.end(), extra) == figures.end()) {
+      figures.emplace_back(extra);
+    }
+  }
+  return figures;
+}
+
+// Aligned text: the first column left, the others right.
+std::string aligned(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width;
+  for (const auto& row : rows) {
+    width.resize(std::max(width.size(), row.size()), 0);
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      width[k] = std::max(width[k], display_width(row[k]));
+    }
+  }
+  std::string out;
+  for (const auto& row : rows) {
+    std::string line;
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      const std::string pad(width[k] - display_width(row[k]), ' ');
+      if (k > 0) line += "  ";
+      line += k == 0 ? row[k] + pad : pad + row[k];
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out += line + "\n";
+  }
+  return out;
+}
+
+// The rows of the front table: header, baseline, then the front.
+std::vector<std::vector<std::string>> front_rows(const OptimiseConfig& config,
+                                                 const ParetoOutcome& outcome) {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> header = {"design", "eval"};
+  for (const auto& v : config.variables) header.push_back(labelled(v.key));
+  for (const auto& f : table_figures(config)) header.push_back(labelled(f));
+  header.emplace_back("note");
+  rows.push_back(header);
+  const auto row = [&](const std::string& name, const Evaluation& e, const std::string& note) {
+    std::vector<std::string> r = {name, std::to_string(e.index)};
+    for (std::size_t i = 0; i < config.variables.size(); ++i) {
+      r.push_back(format_number("%.4g", i < e.x.size() ? e.x[i] : NAN));
+    }
+    for (const auto& f : table_figures(config)) r.push_back(format_number("%.4g", figure_of(e, f)));
+    r.push_back(note);
+    return r;
+  };
+  rows.push_back(
+      row("baseline", outcome.baseline,
+          outcome.baseline.feasible ? "" : "infeasible: " + outcome.baseline.result.status));
+  const ParetoFront& f = outcome.front;
+  for (std::size_t i = 0; i < f.front.size(); ++i) {
+    std::string note;
+    if (!f.front.empty() && i == f.knee) note = "knee";
+    if (std::find(outcome.dominating.begin(), outcome.dominating.end(), i) !=
+        outcome.dominating.end()) {
+      note += note.empty() ? "dominates baseline" : ", dominates baseline";
+    }
+    rows.push_back(row(std::to_string(i + 1), f.front[i], note));
+  }
+  return rows;
+}
+
+std::string design_text(const OptimiseConfig& config, const Evaluation& e) {
+  std::string out;
+  for (std::size_t i = 0; i < config.variables.size() && i < e.x.size(); ++i) {
+    if (i > 0) out += ", ";
+    out += config.variables[i].key + " = " + format_number("%.4g", e.x[i]) +
+           (config.variables[i].unit.empty() ? "" : " " + unit_of(config.variables[i].key));
+  }
+  return out;
+}
+
+std::string figure_value(const std::string& figure, double value) {
+  const std::string unit = unit_of(figure);
+  return format_number("%.4g", value) + (unit.empty() ? "" : " " + unit);
+}
+
+}  // namespace
+
+bool pareto_log_axis(const std::vector<double>& values) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = 0.0;
+  for (const double v : values) {
+    if (v > 0.0 && std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  return std::isfinite(lo) && hi / lo >= 100.0;
+}
+
+std::string pareto_csv(const OptimiseConfig& config, const ParetoOutcome& outcome) {
+  const HistoryLayout layout = history_layout(config.variables);
+  std::string out = layout.header();
+  for (const auto& e : outcome.front.front) out += layout.row(e);
+  return out;
+}
+
+std::string pareto_table_text(const OptimiseConfig& config, const ParetoOutcome& outcome) {
+  std::string out = aligned(front_rows(config, outcome));
+  const ParetoFront& f = outcome.front;
+  if (!f.front.empty()) {
+    const Evaluation& knee = f.front[f.knee];
+    out += "knee point: design " + std::to_string(f.knee + 1) + " (" + design_text(config, knee) +
+           "): " + figure_value(config.objective, knee.objective) + ", " +
+           figure_value(config.pareto.figure, figure_of(knee, config.pareto.figure)) + "\n";
+  }
+  if (!outcome.baseline.feasible) {
+    out += "the baseline is infeasible (" + outcome.baseline.result.status + "): every front " +
+           "design is an improvement on it\n";
+  } else if (outcome.dominating.empty()) {
+    out += "no front design dominates the baseline (it is on or near the front)\n";
+  } else {
+    out += "dominating the baseline (better in both): design";
+    out += outcome.dominating.size() > 1 ? "s " : " ";
+    for (std::size_t k = 0; k < outcome.dominating.size(); ++k) {
+      out += (k == 0 ? "" : ", ") + std::to_string(outcome.dominating[k] + 1);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string pareto_summary_text(const OptimiseConfig& config, const ParetoOutcome& outcome) {
+  const ParetoFront& f = outcome.front;
+  const ParetoOptions& p = config.pareto;
+  std::ostringstream out;
+  out << "front of " << config.objective << " (minimise) against " << p.figure << " ("
+      << goal_word(p) << "), method " << f.method << ": " << f.front.size() << " points\n";
+  if (f.reference.size() == 2) {
+    const double ref2 = p.maximise ? -f.reference[1] : f.reference[1];
+    out << "hypervolume " << format_number("%.6g", f.hypervolume) << " ["
+        << unit_of(config.objective) << " x " << unit_of(p.figure)
+        << "] against the reference point (" << figure_value(config.objective, f.reference[0])
+        << ", " << figure_value(p.figure, ref2) << ")"
+        << (p.reference.empty() ? " (the front's worst values + 10 % of its ranges)" : "") << "\n";
+  }
+  if (f.method == "epsilon") {
+    int failed = 0;
+    for (const auto& s : f.solves) failed += s.best ? 0 : 1;
+    out << f.solves.size() << " solves (2 anchors + "
+        << (f.solves.size() >= 2 ? f.solves.size() - 2 : 0) << " epsilon levels)";
+    if (failed > 0) out << ", " << failed << " without a feasible optimum";
+    out << "\n";
+  } else {
+    out << f.generations << " generations of " << p.population << " (seed " << p.seed << ")\n";
+  }
+  out << outcome.evaluations.size() << " designs, " << outcome.simulations << " simulations";
+  if (outcome.preloaded > 0) out << " (" << outcome.preloaded << " from evaluations.csv)";
+  out << ", " << format_number("%.1f", outcome.wall_time_s) << " s\n";
+  if (f.stopped) out << "stopped early (interrupted): the front is what was found so far\n";
+  if (!f.note.empty()) out << "note: " << f.note << "\n";
+  return out.str();
+}
+
+std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outcome) {
+  const ParetoFront& f = outcome.front;
+  const ParetoOptions& p = config.pareto;
+  std::string out = "{\n";
+  out += "  \"method\": " + json_quote(f.method) + ",\n";
+  out +=
+      "  \"objectives\": [" + json_quote(config.objective) + ", " + json_quote(p.figure) + "],\n";
+  out += "  \"goals\": [\"min\", " + json_quote(p.maximise ? "max" : "min") + "],\n";
+  out += "  \"points\": " + std::to_string(f.front.size()) + ",\n";
+  out += "  \"hypervolume\": " + json_number(f.hypervolume) + ",\n";
+  out += "  \"reference\": [";
+  if (f.reference.size() == 2) {
+    out += json_number(f.reference[0]) + ", " +
+           json_number(p.maximise ? -f.reference[1] : f.reference[1]);
+  }
+  out += "],\n";
+  out +=
+      "  \"knee\": " + (f.front.empty() ? std::string("null") : std::to_string(f.knee + 1)) + ",\n";
+  out += "  \"dominating_baseline\": [";
+  for (std::size_t k = 0; k < outcome.dominating.size(); ++k) {
+    out += (k == 0 ? "" : ", ") + std::to_string(outcome.dominating[k] + 1);
+  }
+  out += "],\n";
+  out += "  \"evaluations\": " + std::to_string(outcome.evaluations.size()) + ",\n";
+  out += "  \"simulations\": " + std::to_string(outcome.simulations) + ",\n";
+  out += "  \"preloaded\": " + std::to_string(outcome.preloaded) + ",\n";
+  out += "  \"wall_time_s\": " + json_number(outcome.wall_time_s) + ",\n";
+  out += "  \"generations\": " + std::to_string(f.generations) + ",\n";
+  out += "  \"stopped\": " + std::string(f.stopped ? "true" : "false") + ",\n";
+  out += "  \"note\": " + json_quote(f.note) + ",\n";
+  out += "  \"solves\": [";
+  for (std::size_t k = 0; k < f.solves.size(); ++k) {
+    const EpsilonSolve& s = f.solves[k];
+    out += std::string(k == 0 ? "\n" : ",\n") + "    {\"name\": " + json_quote(s.name) +
+           ", \"epsilon\": " + json_number(s.epsilon) + ", \"round\": " + std::to_string(s.round) +
+           ", \"status\": " + json_quote(s.status) +
+           ", \"message\": " + json_quote(one_line(s.message)) +
+           ", \"best\": " + (s.best ? std::to_string(s.best->index) : std::string("null")) +
+           ", \"evaluations\": " + std::to_string(s.evaluations) +
+           ", \"simulations\": " + std::to_string(s.simulations) +
+           ", \"wall_time_s\": " + json_number(s.wall_time_s) + "}";
+  }
+  out += f.solves.empty() ? "],\n" : "\n  ],\n";
+  out += "  \"baseline\": " + evaluation_json(config, outcome.baseline, "  ") + ",\n";
+  out += "  \"front\": [";
+  for (std::size_t k = 0; k < f.front.size(); ++k) {
+    out += std::string(k == 0 ? "\n    " : ",\n    ") + evaluation_json(config, f.front[k], "    ");
+  }
+  out += f.front.empty() ? "]\n" : "\n  ]\n";
+  return out + "}\n";
+}
+
+std::string pareto_markdown(const OptimiseConfig& config, const ParetoOutcome& outcome) {
+  std::ostringstream out;
+  out << "# Pareto front: " << config.objective << " against " << config.pareto.figure << "\n\n"
+      << "Optimisation file: `" << config.source << "`; base config `" << config.base_config
+      << "`.\n\n```\n"
+      << pareto_summary_text(config, outcome) << "```\n\n## Front\n\n";
+  const auto rows = front_rows(config, outcome);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    out << "|";
+    for (const auto& cell : rows[r]) out << " " << markdown_cell(cell) << " |";
+    out << "\n";
+    if (r == 0) {
+      out << "|";
+      for (std::size_t k = 0; k < rows[r].size(); ++k) out << (k == 0 ? " --- |" : " ---: |");
+      out << "\n";
+    }
+  }
+  const std::string table = pareto_table_text(config, outcome);
+  out << "\n" << table.substr(aligned(rows).size()) << "\n";
+  if (!outcome.front.solves.empty()) {
+    out << "## Solves\n\n| solve | round | status | optimum (eval) | simulations | time [s] |\n"
+        << "| --- | ---: | --- | ---: | ---: | ---: |\n";
+    for (const auto& s : outcome.front.solves) {
+      out << "| " << markdown_cell(s.name) << " | " << s.round << " | "
+          << markdown_cell(s.status + (s.message.empty() ? "" : ": " + s.message)) << " | "
+          << (s.best ? std::to_string(s.best->index) : "–") << " | " << s.simulations << " | "
+          << format_number("%.1f", s.wall_time_s) << " |\n";
+    }
+  }
+  return out.str();
+}
+
+std::vector<fs::path> write_pareto_results(const fs::path& dir, const OptimiseConfig& config,
+                                           const ParetoOutcome& outcome) {
+  fs::create_directories(dir);
+  std::vector<fs::path> written;
+  const auto write = [&](const char* name, const std::string& text) {
+    write_file_atomic(dir / name, text);
+    written.push_back(dir / name);
+  };
+  write("pareto.csv", pareto_csv(config, outcome));
+  write("pareto.json", pareto_json(config, outcome));
+  write("pareto.md", pareto_markdown(config, outcome));
+  return written;
+}
+
+PlotReport write_pareto_plot(const fs::path& dir, const OptimiseConfig& config,
+                             const ParetoOutcome& outcome) {
+  PlotReport report;
+  std::error_code ignored;
+  fs::remove(dir / "pareto.png", ignored);
+  fs::create_directories(dir);
+  const ParetoOptions& p = config.pareto;
+  const ParetoFront& f = outcome.front;
+
+  // pareto_points.csv: every feasible evaluation, kind 0 = dominated, 1 = front,
+  // 2 = baseline (also in its own kind when it is on the front).
+  std::vector<double> seconds;
+  for (const auto& e : outcome.evaluations) {
+    if (e.feasible) seconds.push_back(figure_of(e, p.figure));
+  }
+  const bool log_axis = pareto_log_axis(seconds);
+  double floor_value = std::numeric_limits<double>::infinity();
+  for (const double v : seconds) {
+    if (v > 0.0) floor_value = std::min(floor_value, v);
+  }
+  floor_value = std::isfinite(floor_value) ? floor_value / 3.0 : 1.0;
+  bool zeros = false;
+  const auto y = [&](double v) {
+    if (log_axis && v <= 0.0) {
+      zeros = true;
+      return floor_value;
+    }
+    return v;
+  };
+  std::string csv = "index,first,second,kind,zero\n";
+  std::vector<int> front_index;
+  for (const auto& e : f.front) front_index.push_back(e.index);
+  for (const auto& e : outcome.evaluations) {
+    if (!e.feasible) continue;
+    const double s = figure_of(e, p.figure);
+    if (!std::isfinite(s)) continue;
+    const bool on_front =
+        std::find(front_index.begin(), front_index.end(), e.index) != front_index.end();
+    csv += std::to_string(e.index) + "," + shortest(e.objective) + "," + shortest(y(s)) + "," +
+           (on_front ? "1" : "0") + "," + (s <= 0.0 && log_axis ? "1" : "0") + "\n";
+  }
+  // The front again in order, for the line through it.
+  csv += "\n\n";
+  for (const auto& e : f.front) {
+    csv += std::to_string(e.index) + "," + shortest(e.objective) + "," +
+           shortest(y(figure_of(e, p.figure))) + ",1,0\n";
+  }
+  write_file_atomic(dir / "pareto_points.csv", csv);
+
+  if (!gnuplot_available()) {
+    report.message = "gnuplot not found (install gnuplot-nox); pareto.png skipped";
+    return report;
+  }
+  const auto quote = [](const std::string& text) {
+    return gnuplot_quote(gnuplot_enhanced_escape(text));
+  };
+  std::ostringstream gp;
+  gp << "# Drawn by pistonopt pareto; redraw with: gnuplot pareto_plot.gp\n"
+     << "set encoding utf8\nset datafile separator ','\nset grid\n"
+     << png_terminal(1200, 800) << "set output " << gnuplot_quote(gnuplot_part_name("pareto.png"))
+     << "\n"
+     << "set title "
+     << quote("Pareto front (" + f.method + "): " + std::to_string(f.front.size()) +
+              " designs of " + std::to_string(outcome.evaluations.size()) + " evaluated")
+     << "\n"
+     << "set xlabel " << quote(labelled(config.objective)) << "\n"
+     << "set ylabel " << quote(labelled(p.figure) + (p.maximise ? " (maximised)" : "")) << "\n"
+     << "set key outside right top vertical Left reverse\n"
+     << "set lmargin at screen 0.11\nset rmargin at screen 0.70\n";
+  if (log_axis) gp << "set logscale y\nset format y '10^{%L}'\n";
+  if (!f.front.empty()) {
+    const Evaluation& knee = f.front[f.knee];
+    gp << "set label 1 " << quote(" knee (design " + std::to_string(f.knee + 1) + ")") << " at "
+       << shortest(knee.objective) << "," << shortest(y(figure_of(knee, p.figure)))
+       << " left offset 1,1 front\n";
+  }
+  gp << "plot 'pareto_points.csv' index 0 skip 1 using 2:($4 == 0 ? $3 : 1/0) with points pt 7 "
+        "ps 0.8 lc 'gray70' title 'dominated designs', \\\n"
+     << "     'pareto_points.csv' index 1 using 2:3 with linespoints pt 7 ps 1.4 lw 2 "
+        "lc 'web-blue' title 'front', \\\n";
+  if (zeros) {
+    gp << "     'pareto_points.csv' index 0 skip 1 using 2:($5 == 1 ? $3 : 1/0) with points pt 9 "
+          "ps 1.6 lc 'dark-green' title "
+       << quote("zero " + p.figure + " (drawn at the axis floor)") << ", \\\n";
+  }
+  const double base_second = figure_of(outcome.baseline, p.figure);
+  if (outcome.baseline.feasible && std::isfinite(base_second)) {
+    gp << "     '+' using (" << shortest(outcome.baseline.objective) << "):("
+       << shortest(y(base_second)) << ") every ::0::0 with points pt 5 ps 2 lc 'red' title "
+       << quote("baseline (evaluation " + std::to_string(outcome.baseline.index) + ")");
+  } else {
+    gp << "     1/0 notitle";
+  }
+  if (!f.front.empty()) {
+    const Evaluation& knee = f.front[f.knee];
+    gp << ", \\\n     '+' using (" << shortest(knee.objective) << "):("
+       << shortest(y(figure_of(knee, p.figure)))
+       << ") every ::0::0 with points pt 6 ps 3 lw 2 lc 'black' title 'knee point'";
+  }
+  gp << "\nset output\n";
+  return run_gnuplot(dir, "pareto_plot.gp", gp.str(), {"pareto.png"});
+}
+
+}  // namespace pistonopt

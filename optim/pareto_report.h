@@ -1,0 +1,48 @@
+// Results of `pistonopt pareto` for people and for programs:
+//  - pareto.csv: the front, one row per non-dominated design, by increasing
+//    first figure, with the columns of evaluations.csv (index, the design
+//    variables, every numeric summary figure, objective, ok, feasible, status,
+//    reason, evaluation_time_s), so one reader takes both;
+//  - the front as an aligned table (baseline first) naming the knee point and
+//    the designs that dominate the baseline, and a summary (points,
+//    hypervolume and its reference point, evaluations, simulations, wall time,
+//    the epsilon solves or the generations);
+//  - pareto.json (--json prints the same) and pareto.md;
+//  - with --plot, pareto.png: the front against the dominated feasible
+//    evaluations (grey), the baseline and the knee labelled, the second figure
+//    on a log axis when its positive values span two decades or more (zeros
+//    drawn at the axis floor).
+// Files are written atomically.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "optim/optimise_config.h"
+#include "optim/output.h"
+#include "optim/pareto_run.h"
+
+namespace pistonopt {
+
+std::string pareto_csv(const OptimiseConfig& config, const ParetoOutcome& outcome);
+std::string pareto_table_text(const OptimiseConfig& config, const ParetoOutcome& outcome);
+std::string pareto_summary_text(const OptimiseConfig& config, const ParetoOutcome& outcome);
+std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outcome);
+std::string pareto_markdown(const OptimiseConfig& config, const ParetoOutcome& outcome);
+
+// Writes pareto.csv, pareto.json and pareto.md into dir (created if missing).
+std::vector<std::filesystem::path> write_pareto_results(const std::filesystem::path& dir,
+                                                        const OptimiseConfig& config,
+                                                        const ParetoOutcome& outcome);
+
+// Writes pareto_points.csv and pareto_plot.gp and draws pareto.png; problems (no
+// gnuplot, ...) are reported, never thrown.
+PlotReport write_pareto_plot(const std::filesystem::path& dir, const OptimiseConfig& config,
+                             const ParetoOutcome& outcome);
+
+// Whether the plot puts the second figure on a log axis: its positive values
+// over the front and the feasible evaluations span a factor 100 or more.
+bool pareto_log_axis(const std::vector<double>& values);
+
+}  // namespace pistonopt

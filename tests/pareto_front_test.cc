@@ -1,0 +1,389 @@
+// The Pareto-front methods on problems whose front is known exactly:
+//  - two convex quadratics f1 = |x - a|^2, f2 = |x - b|^2: the Pareto set is the
+//    segment ab and the front the curve sqrt(f1) + sqrt(f2) = |a - b|; with
+//    D = |a - b|^2 and a reference point (r1, r2), r1, r2 >= D, the hypervolume is
+//    r2 D - D^2 / 6 + (r1 - D) r2;
+//  - the same with a flat zero region of f2 (a disc around b, like the zero wear
+//    of a full film), a constraint cutting the front, and a degenerate pair;
+// plus the ladder, the bisection rounds and pagmo's hypervolume on exact cases.
+#include "optim/pareto_front.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "optim/design_problem.h"
+
+namespace pistonopt {
+namespace {
+
+using V = std::vector<double>;
+
+DesignVariable variable(const std::string& key, double lower, double upper, double initial) {
+  DesignVariable v;
+  v.key = key;
+  v.lower = lower;
+  v.upper = upper;
+  v.initial = initial;
+  return v;
+}
+
+// f1 = |x - a|^2, f2 = max(0, |x - b|^2 - r0^2) on [-1, 2]^2, a = (0, 0), b = (1, 1).
+DesignEvaluator quadratics(double r0 = 0.0, std::atomic<int>* calls = nullptr) {
+  return [r0, calls](const V& x) {
+    if (calls != nullptr) ++*calls;
+    EvaluatorResult r;
+    r.ok = true;
+    r.status = "converged";
+    const double d1 = x[0] * x[0] + x[1] * x[1];
+    const double d2 = (x[0] - 1) * (x[0] - 1) + (x[1] - 1) * (x[1] - 1);
+    r.figures = {{"f1", d1}, {"f2", std::max(0.0, d2 - r0 * r0)}, {"g", -d2}};
+    return r;
+  };
+}
+
+DesignProblem quadratic_problem(double r0 = 0.0, std::vector<FigureConstraint> constraints = {},
+                                std::atomic<int>* calls = nullptr) {
+  return DesignProblem({variable("x", -1, 2, 0.5), variable("y", -1, 2, -0.5)}, "f1",
+                       std::move(constraints), {}, quadratics(r0, calls));
+}
+
+ParetoOptions options_for(const std::string& method) {
+  ParetoOptions o;
+  o.figure = "f2";
+  o.method = method;
+  o.points = 8;
+  o.population = 40;
+  o.generations = 40;
+  o.seed = 3;
+  o.spacing = "linear";
+  o.reference = {2.0, 2.0};
+  return o;
+}
+
+DriverOptions local_driver() {
+  DriverOptions d;
+  d.xtol_rel = 1e-6;
+  d.ftol_rel = 1e-9;
+  d.max_evaluations = 300;
+  return d;
+}
+
+constexpr double kD = 2.0;  // |a - b|^2
+
+// Euclidean distance of a point (f1, f2) from the front (t^2 D, (1 - t)^2 D),
+// t in [0, 1], by sampling t finely (to 1e-4 D).
+double front_distance(double f1, double f2) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 20000; ++k) {
+    const double t = k / 20000.0;
+    best = std::min(best, std::hypot(f1 - t * t * kD, f2 - (1 - t) * (1 - t) * kD));
+  }
+  return best;
+}
+
+double exact_hypervolume(double r1, double r2) { return r2 * kD - kD * kD / 6 + (r1 - kD) * r2; }
+
+TEST(ParetoFront, HypervolumeExactCases) {
+  EXPECT_DOUBLE_EQ(hypervolume_2d({V{1, 1}}, V{3, 4}), 6.0);
+  // A staircase of two: 2x1 + 1x3 ... the union of [1,3]x[2,4] and [2,3]x[1,4].
+  EXPECT_DOUBLE_EQ(hypervolume_2d({V{1, 2}, V{2, 1}}, V{3, 4}), 2.0 * 2.0 + 1.0 * 1.0);
+  // A dominated point and a duplicate change nothing; a point beyond the reference is left out.
+  EXPECT_DOUBLE_EQ(hypervolume_2d({V{1, 2}, V{2, 1}, V{2, 2}, V{1, 2}, V{5, 0}}, V{3, 4}), 5.0);
+  EXPECT_DOUBLE_EQ(hypervolume_2d({}, V{1, 1}), 0.0);
+  EXPECT_THROW((void)hypervolume_2d({V{1, 2}}, V{1}), std::invalid_argument);
+  const V ref = default_reference({V{1, 10}, V{3, 0}});
+  EXPECT_DOUBLE_EQ(ref[0], 3.2);
+  EXPECT_DOUBLE_EQ(ref[1], 11.0);
+}
+
+TEST(ParetoFront, EpsilonLadder) {
+  // Log-spaced over four decades, ending at the lower end.
+  const V log = epsilon_ladder(1e-16, 1e-20, 4, 0.0);
+  ASSERT_EQ(log.size(), 4u);
+  EXPECT_NEAR(log[0], 1e-17, 1e-30);
+  EXPECT_NEAR(log[2], 1e-19, 1e-32);
+  EXPECT_EQ(log[3], 1e-20);
+  // Zero lower end: log to the floor, then zero.
+  const V zero = epsilon_ladder(1e-16, 0.0, 5, 1e-20);
+  ASSERT_EQ(zero.size(), 5u);
+  EXPECT_NEAR(zero[0], 1e-17, 1e-30);
+  EXPECT_EQ(zero[3], 1e-20);
+  EXPECT_EQ(zero[4], 0.0);
+  // Less than a decade, or negative (a maximised figure): linear.
+  EXPECT_EQ(epsilon_ladder(4.0, 2.0, 4, 0.0), (V{3.5, 3.0, 2.5, 2.0}));
+  EXPECT_EQ(epsilon_ladder(-1.0, -3.0, 2, 0.0), (V{-2.0, -3.0}));
+  EXPECT_EQ(epsilon_ladder(4.0, 2.0, 1, 0.0), (V{2.0}));
+  for (const V& ladder : {log, zero}) {
+    EXPECT_TRUE(std::is_sorted(ladder.rbegin(), ladder.rend()));
+  }
+  EXPECT_THROW((void)epsilon_ladder(1.0, 1.0, 3, 0.0), std::invalid_argument);
+}
+
+TEST(ParetoFront, BisectionRounds) {
+  using R = std::vector<std::vector<int>>;
+  EXPECT_EQ(bisection_rounds(1), R{});
+  EXPECT_EQ(bisection_rounds(2), (R{{1}}));
+  EXPECT_EQ(bisection_rounds(8), (R{{4}, {2, 6}, {1, 3, 5, 7}}));
+  // Every level 1..n-1 exactly once.
+  for (int n = 1; n <= 40; ++n) {
+    std::vector<int> all;
+    for (const auto& round : bisection_rounds(n)) all.insert(all.end(), round.begin(), round.end());
+    std::sort(all.begin(), all.end());
+    std::vector<int> expected;
+    for (int k = 1; k < n; ++k) expected.push_back(k);
+    EXPECT_EQ(all, expected) << n;
+  }
+}
+
+TEST(ParetoFront, OptionsValidate) {
+  ParetoOptions o;
+  EXPECT_NO_THROW(o.validate());
+  auto bad = [](auto change) {
+    ParetoOptions p;
+    change(p);
+    EXPECT_THROW(p.validate(), std::invalid_argument);
+  };
+  bad([](ParetoOptions& p) { p.method = "moead"; });
+  bad([](ParetoOptions& p) { p.points = 0; });
+  bad([](ParetoOptions& p) { p.population = 30; });
+  bad([](ParetoOptions& p) { p.population = 4; });
+  bad([](ParetoOptions& p) { p.generations = 0; });
+  bad([](ParetoOptions& p) { p.jobs = 0; });
+  bad([](ParetoOptions& p) { p.floor = -1; });
+  bad([](ParetoOptions& p) { p.reference = {1.0}; });
+  bad([](ParetoOptions& p) { p.reference = {1.0, NAN}; });
+  bad([](ParetoOptions& p) { p.figure.clear(); });
+}
+
+// Both methods reach the known front: every front point within `distance` of
+// the curve (the objectives span [0, 2]), the ends reached, and the
+// hypervolume within a stated fraction of the exact one (the front is a finite
+// set of points, so its hypervolume is below the exact value).
+void expect_on_front(const ParetoFront& front, double distance, double hv_fraction,
+                     std::size_t min_points) {
+  ASSERT_GE(front.front.size(), min_points) << front.note;
+  for (std::size_t i = 0; i < front.front.size(); ++i) {
+    EXPECT_LT(front_distance(front.first[i], front.second[i]), distance)
+        << "point " << i << ": f1 " << front.first[i] << " f2 " << front.second[i];
+    if (i > 0) {
+      EXPECT_LT(front.first[i - 1], front.first[i]);
+      EXPECT_GT(front.second[i - 1], front.second[i]);  // monotone: a trade-off
+    }
+  }
+  EXPECT_LT(front.first.front(), 1e-3);  // the least-f1 end
+  EXPECT_LT(front.second.back(), 1e-3);  // the least-f2 end
+  const double exact = exact_hypervolume(2.0, 2.0);
+  EXPECT_LE(front.hypervolume, exact * (1 + 1e-9));
+  EXPECT_GE(front.hypervolume, hv_fraction * exact)
+      << "hypervolume " << front.hypervolume << " of exact " << exact;
+  EXPECT_EQ(front.reference, (V{2.0, 2.0}));
+  EXPECT_LT(front.knee, front.front.size());
+}
+
+TEST(ParetoFront, EpsilonConstraintReachesTheQuadraticFront) {
+  DesignProblem problem = quadratic_problem();
+  const ParetoFront front = compute_pareto_front(problem, options_for("epsilon"), local_driver());
+  EXPECT_TRUE(front.note.empty()) << front.note;
+  // Two anchors and 8 levels, every one solved.
+  ASSERT_EQ(front.solves.size(), 10u);
+  for (const auto& s : front.solves) {
+    EXPECT_TRUE(s.best.has_value()) << s.name << ": " << s.status << " " << s.message;
+  }
+  // The least-f2 anchor and the tightest level are the same design: 9 points.
+  expect_on_front(front, 1e-4, 0.90, 9);
+  // Against the exact front points at the same f2 levels, the hypervolume is
+  // exact (every solve found its level's optimum); the finite ladder itself
+  // covers 90 % of the exact hypervolume (checked in expect_on_front).
+  std::vector<V> exact_points;
+  for (const double f2 : front.second) {
+    const double t = 1 - std::sqrt(f2 / kD);
+    exact_points.push_back(V{t * t * kD, f2});
+  }
+  EXPECT_NEAR(front.hypervolume, hypervolume_2d(exact_points, V{2.0, 2.0}), 1e-4);
+  // Each level's optimum sits on its bound (the trade-off is active) and on the curve.
+  for (std::size_t i = 2; i < front.solves.size(); ++i) {
+    const auto& s = front.solves[i];
+    const double f2 = s.best->result.figures.at("f2");
+    EXPECT_LE(f2, s.epsilon * (1 + 1e-5) + 1e-12) << s.name;
+    EXPECT_NEAR(f2, s.epsilon, 1e-3 * std::max(s.epsilon, 1e-3)) << s.name;
+    EXPECT_LT(front_distance(s.best->objective, f2), 1e-4) << s.name;
+  }
+}
+
+TEST(ParetoFront, Nsga2ReachesTheQuadraticFront) {
+  DesignProblem problem = quadratic_problem();
+  const ParetoFront front = compute_pareto_front(problem, options_for("nsga2"), local_driver());
+  EXPECT_EQ(front.generations, 40);
+  // 40 x 40 evaluations: the final population is spread along the front but not
+  // every member is on it (measured: within 0.039, 2 % of the range, hypervolume
+  // 98.1 % of the exact one).
+  expect_on_front(front, 0.06, 0.97, 20);
+}
+
+TEST(ParetoFront, Nsga2IsReproducibleForAnyJobs) {
+  auto run = [](int jobs) {
+    DesignProblem problem = quadratic_problem();
+    ParetoOptions o = options_for("nsga2");
+    o.generations = 10;
+    o.jobs = jobs;
+    const ParetoFront f = compute_pareto_front(problem, o, local_driver());
+    std::vector<V> xs;
+    for (const auto& e : f.front) xs.push_back(e.x);
+    return std::make_pair(xs, f.hypervolume);
+  };
+  const auto one = run(1);
+  EXPECT_EQ(run(1), one);  // bitwise, run to run
+  EXPECT_EQ(run(2), one);  // and with two threads
+}
+
+TEST(ParetoFront, EpsilonIsReproducibleForAnyJobs) {
+  auto run = [](int jobs) {
+    DesignProblem problem = quadratic_problem();
+    ParetoOptions o = options_for("epsilon");
+    o.points = 5;
+    o.jobs = jobs;
+    const ParetoFront f = compute_pareto_front(problem, o, local_driver());
+    std::vector<V> xs;
+    for (const auto& e : f.front) xs.push_back(e.x);
+    return xs;
+  };
+  const auto one = run(1);
+  EXPECT_EQ(run(3), one);
+}
+
+// A zero region of f2 (a disc of radius 0.5 around b): the front is
+// f1 = (sqrt 2 - s)^2, f2 = s^2 - 1/4 for s in [1/2, sqrt 2] (s = |x - b|); its
+// least-f2 end is the point of the disc nearest a, f1 = (sqrt 2 - 1/2)^2,
+// f2 = 0, which the zero level of the ladder reaches (to the feasibility
+// tolerance), and the default log ladder ends at zero.
+double zero_region_distance(double f1, double f2) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 20000; ++k) {
+    const double s = 0.5 + (std::sqrt(2.0) - 0.5) * k / 20000.0;
+    best = std::min(best, std::hypot(f1 - std::pow(std::sqrt(2.0) - s, 2), f2 - (s * s - 0.25)));
+  }
+  return best;
+}
+
+TEST(ParetoFront, ZeroRegionOfTheSecondFigure) {
+  for (const std::string method : {"epsilon", "nsga2"}) {
+    DesignProblem problem = quadratic_problem(0.5);
+    ParetoOptions o = options_for(method);
+    o.spacing = "auto";
+    const ParetoFront front = compute_pareto_front(problem, o, local_driver());
+    ASSERT_FALSE(front.front.empty()) << method;
+    const double zero_end = std::pow(std::sqrt(2.0) - 0.5, 2);
+    EXPECT_LE(front.second.back(), 1e-6) << method;
+    EXPECT_NEAR(front.first.back(), zero_end, method == "epsilon" ? 1e-4 : 2e-2) << method;
+    for (std::size_t i = 0; i < front.front.size(); ++i) {
+      EXPECT_LT(zero_region_distance(front.first[i], front.second[i]),
+                method == "epsilon" ? 1e-4 : 0.06)
+          << method << " point " << i;
+    }
+    if (method == "epsilon") {
+      EXPECT_EQ(front.solves.back().epsilon, 0.0);
+      ASSERT_TRUE(front.solves.back().best.has_value());
+      // Log-spaced: each level a constant factor below the previous one.
+      const double r1 = front.solves[3].epsilon / front.solves[2].epsilon;
+      const double r2 = front.solves[4].epsilon / front.solves[3].epsilon;
+      EXPECT_NEAR(r1, r2, 1e-9 * r1);
+      EXPECT_LT(r1, 0.5);
+    }
+  }
+}
+
+// A constraint f1 <= 1 cuts the front: no front point violates it, and NSGA-II
+// (penalty) and epsilon both still find the constrained end f1 = 1.
+TEST(ParetoFront, ConstraintsCutTheFront) {
+  FigureConstraint c;
+  c.figure = "f1";
+  c.upper = true;
+  c.limit = 1.0;
+  c.reason = "test";
+  for (const std::string method : {"epsilon", "nsga2"}) {
+    DesignProblem problem = quadratic_problem(0.0, {c});
+    const ParetoFront front = compute_pareto_front(problem, options_for(method), local_driver());
+    ASSERT_FALSE(front.front.empty()) << method;
+    for (const double f1 : front.first) EXPECT_LE(f1, 1.0 + 1e-6) << method;
+    // The constrained least-f2 end: f1 = 1 on the segment, f2 = (sqrt 2 - 1)^2.
+    EXPECT_NEAR(front.second.back(), std::pow(std::sqrt(2.0) - 1.0, 2),
+                method == "epsilon" ? 1e-4 : 1e-2)
+        << method;
+  }
+}
+
+// The second figure maximised: g = -|x - b|^2 maximised is f2 minimised, so the
+// front is the same curve.
+TEST(ParetoFront, MaximisedSecondFigure) {
+  DesignProblem problem = quadratic_problem();
+  ParetoOptions o = options_for("epsilon");
+  o.figure = "g";
+  o.maximise = true;
+  o.reference = {2.0, -2.0};  // in the figure's own sign
+  const ParetoFront front = compute_pareto_front(problem, o, local_driver());
+  ASSERT_GE(front.front.size(), 5u);
+  for (std::size_t i = 0; i < front.front.size(); ++i) {
+    EXPECT_LT(front_distance(front.first[i], -front.second[i]), 1e-4);
+  }
+  EXPECT_EQ(front.reference, (V{2.0, 2.0}));                         // minimised form
+  EXPECT_GE(front.hypervolume, 0.90 * exact_hypervolume(2.0, 2.0));  // as the minimised case
+}
+
+// Same figure twice: no trade-off, a one-point front and a note saying why.
+TEST(ParetoFront, DegenerateFront) {
+  DesignProblem problem = quadratic_problem();
+  ParetoOptions o = options_for("epsilon");
+  o.figure = "f1";
+  const ParetoFront front = compute_pareto_front(problem, o, local_driver());
+  EXPECT_NE(front.note.find("degenerate"), std::string::npos) << front.note;
+  ASSERT_EQ(front.front.size(), 1u);
+  EXPECT_LT(front.first[0], 1e-6);
+}
+
+// Failed designs (half of the space fails to simulate) are recorded and the run
+// goes on; no front point is a failed design.
+TEST(ParetoFront, FailedDesignsAreNotFatal) {
+  for (const std::string method : {"epsilon", "nsga2"}) {
+    DesignProblem problem({variable("x", -1, 2, 0.5), variable("y", -1, 2, -0.5)}, "f1", {}, {},
+                          [](const V& x) {
+                            EvaluatorResult r = quadratics()(x);
+                            if (x[0] + x[1] > 1.6) {
+                              r.ok = false;
+                              r.status = "not_converged";
+                              r.reason = "test: x + y > 1.6";
+                            }
+                            return r;
+                          });
+    const ParetoFront front = compute_pareto_front(problem, options_for(method), local_driver());
+    ASSERT_FALSE(front.front.empty()) << method;
+    int failed = 0;
+    for (const auto& e : problem.evaluations()) failed += e.result.ok ? 0 : 1;
+    EXPECT_GT(failed, 0) << method;
+    for (const auto& e : front.front) {
+      EXPECT_TRUE(e.result.ok) << method;
+      EXPECT_LE(e.x[0] + e.x[1], 1.6) << method;
+    }
+  }
+}
+
+// The stop callback ends the run early with what it has.
+TEST(ParetoFront, StopEndsTheRun) {
+  DesignProblem problem = quadratic_problem();
+  ParetoRunHooks hooks;
+  std::atomic<int> polls{0};
+  hooks.stop = [&polls] { return ++polls > 3; };
+  const ParetoFront front =
+      compute_pareto_front(problem, options_for("nsga2"), local_driver(), hooks);
+  EXPECT_TRUE(front.stopped);
+  EXPECT_LT(front.generations, 40);
+}
+
+}  // namespace
+}  // namespace pistonopt

@@ -1,0 +1,214 @@
+// The Pareto front on the piston, on a coarse grid (9 x 5 nodes, 2 degree
+// steps) with the rough surfaces of configs/pareto.toml and two variables (the
+// wristpin and the oil viscosity): the front is non-dominated and monotone, it
+// contains the optimiser's single-objective optimum, both methods agree on it,
+// a resumed run re-simulates nothing, the thread count changes nothing, and the
+// `pistonopt pareto` command writes its files and rejects bad input.
+#include "optim/pareto_run.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cli_fixture.h"
+#include "mini_json.h"
+#include "optim/history.h"
+#include "optim/optimise.h"
+#include "optim/optimise_config.h"
+#include "optim/output.h"
+#include "optim/pareto.h"
+#include "optim/pareto_report.h"
+
+namespace pistonopt {
+namespace {
+
+namespace fs = std::filesystem;
+using pistonopt_test::CliFixture;
+using pistonopt_test::quote;
+
+const fs::path kConfigDir = fs::path(PISTONOPT_SOURCE_DIR) / "configs";
+
+std::string coarse_text(const std::string& method, int jobs = 1) {
+  return "base = " + json_quote((kConfigDir / "base.toml").string()) +
+         "\n"
+         "set = [\"numerics.axial_nodes = 9\", \"numerics.circumferential_nodes = 5\",\n"
+         "       \"numerics.step_deg = 2\", \"surface.roughness_um = 0.6\",\n"
+         "       \"surface.piston_roughness_um = 0.4242640687\",\n"
+         "       \"surface.bore_roughness_um = 0.4242640687\"]\n"
+         "[[variable]]\nkey = \"piston.wristpin_from_skirt_mm\"\nlower = 3.0\nupper = 13.0\n"
+         "[[variable]]\nkey = \"lubricant.viscosity_Pa_s\"\nlower = 0.0005\nupper = 0.003\n"
+         "[objective]\nfigure = \"power_total_W\"\n"
+         "[driver]\nalgorithm = \"LN_COBYLA\"\nxtol_rel = 1e-3\nftol_rel = 1e-5\n"
+         "max_evaluations = 60\n"
+         "[pareto]\nfigure = \"wear_rate_m3_per_s\"\nmethod = \"" +
+         method + "\"\npoints = 4\npopulation = 16\ngenerations = 8\nseed = 2\njobs = " +
+         std::to_string(jobs) + "\n";
+}
+
+OptimiseConfig coarse(const std::string& method, int jobs = 1) {
+  return load_optimise_config_string(coarse_text(method, jobs), kConfigDir.string(), {},
+                                     "coarse_pareto.toml");
+}
+
+std::vector<std::vector<double>> objectives(const ParetoOutcome& outcome) {
+  std::vector<std::vector<double>> points;
+  for (std::size_t i = 0; i < outcome.front.front.size(); ++i) {
+    points.push_back({outcome.front.first[i], outcome.front.second[i]});
+  }
+  return points;
+}
+
+class ParetoRun : public CliFixture {};
+
+// The front is non-dominated (no point of it dominates another, nor does any
+// feasible evaluation dominate a front point by more than the solver
+// tolerance), monotone (less wear costs more power), and its least-power end is
+// the single-objective optimum of `pistonopt optimise` on the same problem.
+TEST_F(ParetoRun, EpsilonFrontIsMonotoneAndContainsTheOptimum) {
+  const OptimiseConfig config = coarse("epsilon");
+  OptimiseRunOptions run;
+  run.history = dir_ / "evaluations.csv";
+  const ParetoOutcome outcome = run_pareto(config, run);
+  const auto points = objectives(outcome);
+  ASSERT_GE(points.size(), 3u) << outcome.front.note;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      EXPECT_FALSE(dominates(points[i], points[j])) << i << " " << j;
+    }
+    if (i > 0) {
+      EXPECT_GT(points[i][0], points[i - 1][0]);  // more power ...
+      EXPECT_LT(points[i][1], points[i - 1][1]);  // ... for less wear
+    }
+  }
+  for (const auto& e : outcome.evaluations) {
+    if (!e.feasible) continue;
+    const std::vector<double> p = {e.objective, e.result.figures.at("wear_rate_m3_per_s")};
+    for (const auto& q : points) {
+      // No evaluation beats a front point by more than 1 % in both figures.
+      EXPECT_FALSE(p[0] < 0.99 * q[0] && p[1] < 0.99 * q[1]) << "evaluation " << e.index;
+    }
+  }
+  // Every front design is a row of evaluations.csv, which holds every design.
+  const HistoryContents history =
+      read_history(dir_ / "evaluations.csv", {config.variables[0].key, config.variables[1].key});
+  EXPECT_EQ(history.evaluations.size(), outcome.evaluations.size());
+  EXPECT_EQ(history.evaluations.front().x, outcome.baseline.x);
+
+  // The optimiser on the same file.
+  const OptimiseOutcome optimum = run_optimise(config, {});
+  ASSERT_TRUE(optimum.result.best);
+  EXPECT_NEAR(points.front()[0], optimum.result.best->objective,
+              5e-3 * optimum.result.best->objective);
+  // The ends: the least-wear design costs more power than the least-power one.
+  EXPECT_GT(points.back()[0], 1.05 * points.front()[0]);
+  // The knee is inside the front.
+  EXPECT_LT(outcome.front.knee, points.size());
+  EXPECT_GT(outcome.front.hypervolume, 0.0);
+}
+
+// NSGA-II on the same problem reaches the same front: each of its points within
+// 2 % in power of the epsilon front interpolated at its wear (or beyond the
+// epsilon front's wear range), and its least-power design within 2 % of the
+// optimum.
+TEST_F(ParetoRun, Nsga2AgreesWithEpsilon) {
+  const ParetoOutcome eps = run_pareto(coarse("epsilon"), {});
+  const ParetoOutcome nsga = run_pareto(coarse("nsga2"), {});
+  const auto e = objectives(eps);
+  const auto n = objectives(nsga);
+  ASSERT_GE(e.size(), 3u);
+  ASSERT_GE(n.size(), 3u);
+  EXPECT_NEAR(n.front()[0], e.front()[0], 0.02 * e.front()[0]);
+  for (const auto& p : n) {
+    // The epsilon front's power at this wear (piecewise linear in wear).
+    for (std::size_t i = 1; i < e.size(); ++i) {
+      if (p[1] <= e[i - 1][1] && p[1] >= e[i][1]) {
+        const double t = (p[1] - e[i - 1][1]) / (e[i][1] - e[i - 1][1]);
+        const double power = e[i - 1][0] + t * (e[i][0] - e[i - 1][0]);
+        EXPECT_GT(p[0], 0.98 * power) << "nsga2 point power " << p[0] << " wear " << p[1];
+      }
+    }
+  }
+}
+
+TEST_F(ParetoRun, ResumeSimulatesNothingAndJobsChangeNothing) {
+  OptimiseRunOptions run;
+  run.history = dir_ / "evaluations.csv";
+  const ParetoOutcome first = run_pareto(coarse("epsilon", 1), run);
+  run.resume = true;
+  const ParetoOutcome resumed = run_pareto(coarse("epsilon", 1), run);
+  EXPECT_EQ(resumed.simulations, 0);
+  EXPECT_EQ(resumed.preloaded, static_cast<int>(first.evaluations.size()));
+  EXPECT_EQ(objectives(resumed), objectives(first));
+  const ParetoOutcome two_jobs = run_pareto(coarse("epsilon", 2), {});
+  EXPECT_EQ(objectives(two_jobs), objectives(first));  // bitwise
+  const ParetoOutcome nsga1 = run_pareto(coarse("nsga2", 1), {});
+  const ParetoOutcome nsga2 = run_pareto(coarse("nsga2", 2), {});
+  EXPECT_EQ(objectives(nsga1), objectives(nsga2));
+}
+
+TEST_F(ParetoRun, CommandWritesTheFrontAndRejectsBadInput) {
+  const fs::path config = dir_ / "pareto.toml";
+  std::ofstream(config) << coarse_text("epsilon");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run("pareto " + quote(config.string()) + " --out " + quote(out.string()) +
+                " --plot --json --jobs 2"),
+            0)
+      << stderr_;
+  for (const char* name : {"pareto.csv", "pareto.json", "pareto.md", "evaluations.csv"}) {
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  }
+  if (gnuplot_available()) {
+    EXPECT_TRUE(fs::exists(out / "pareto.png")) << stderr_;
+  }
+  const mini_json::Value doc = mini_json::parse(stdout_);
+  EXPECT_EQ(doc.at("method").string, "epsilon");
+  EXPECT_GE(doc.at("points").number, 3);
+  EXPECT_GT(doc.at("hypervolume").number, 0);
+  EXPECT_EQ(doc.at("front").array.size(), static_cast<std::size_t>(doc.at("points").number));
+  // pareto.csv: a header and one row per front design, the columns of evaluations.csv.
+  const std::string csv = pistonopt_test::read(out / "pareto.csv");
+  const std::string history = pistonopt_test::read(out / "evaluations.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), history.substr(0, history.find('\n')));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'),
+            static_cast<long>(doc.at("points").number) + 1);
+  EXPECT_NE(csv.find("power_total_W"), std::string::npos);
+
+  // Text output: the table with the knee named, the summary.
+  ASSERT_EQ(run("pareto " + quote(config.string()) + " --method nsga2"), 0) << stderr_;
+  EXPECT_NE(stdout_.find("knee point: design "), std::string::npos) << stdout_;
+  EXPECT_NE(stdout_.find("hypervolume "), std::string::npos) << stdout_;
+  EXPECT_NE(stderr_.find("generation 8/8"), std::string::npos) << stderr_;
+
+  // Bad input: exit 2, nothing written.
+  const fs::path bad_out = dir_ / "bad_out";
+  const auto bad = [&](const std::string& text, const std::string& args, const std::string& what) {
+    const fs::path path = dir_ / "bad.toml";
+    std::ofstream(path) << text;
+    EXPECT_EQ(
+        run("pareto " + quote(path.string()) + " --out " + quote(bad_out.string()) + " " + args), 2)
+        << what;
+    EXPECT_NE(stderr_.find(what), std::string::npos) << stderr_;
+    EXPECT_FALSE(fs::exists(bad_out)) << what;
+  };
+  std::string no_pareto = coarse_text("epsilon");
+  no_pareto = no_pareto.substr(0, no_pareto.find("[pareto]"));
+  bad(no_pareto, "", "no [pareto] table");
+  bad(coarse_text("moead"), "", "method = \"moead\" is not known");
+  bad(coarse_text("epsilon") + "colour = 1\n", "", "unknown key colour");
+  std::string same = coarse_text("epsilon");
+  same.replace(same.find("wear_rate_m3_per_s"), 18, "power_total_W");
+  bad(same, "", "is the [objective] figure already");
+  std::string odd = coarse_text("nsga2");
+  odd.replace(odd.find("population = 16"), 15, "population = 18");
+  bad(odd, "", "population");
+  bad(coarse_text("epsilon") + "reference = [1.0]\n", "", "reference must be an array of 2");
+  bad(coarse_text("epsilon"), "--method bogus", "--method");
+  bad(coarse_text("epsilon"), "--resume", "--resume");
+}
+
+}  // namespace
+}  // namespace pistonopt
