@@ -312,14 +312,19 @@ void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const Dri
 
   std::vector<EpsilonSolve> solved(static_cast<std::size_t>(n) + 1);
   std::vector<bool> done(static_cast<std::size_t>(n) + 1, false);
+  // One level's worth of violation: |eps|, or for a zero level the floor (else
+  // a ladder step).
+  auto level_scale = [&](int k) {
+    const double eps = levels[static_cast<std::size_t>(k - 1)];
+    return eps != 0.0 ? std::abs(eps) : (floor > 0.0 ? floor : (upper - lower) / n);
+  };
   auto solve_level = [&](int k, const std::vector<double>& start, int round) {
     const double eps = levels[static_cast<std::size_t>(k - 1)];
     FigureConstraint c;
     c.figure = options.figure;
     c.upper = !options.maximise;
     c.limit = sign * eps;
-    // One level's worth: |eps|, or for a zero level the floor (else a ladder step).
-    c.scale = eps != 0.0 ? std::abs(eps) : (floor > 0.0 ? floor : (upper - lower) / n);
+    c.scale = level_scale(k);
     c.reason = "epsilon level " + std::to_string(k);
     DesignProblem sub = child_problem(problem, options, first, {c});
     EpsilonSolve s;
@@ -377,11 +382,76 @@ void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const Dri
     }
     ++round;
   }
+
+  // Repair rounds: a local solve can stop in a poorer basin than another
+  // solve's optimum that also meets its bound (the feasible set of a level is
+  // not convex in general). Such a level is solved again from the best of those
+  // optima; at most two rounds, each depending only on the solves' results.
+  // (The least-second anchor's own objective is the second figure: compare it as
+  // the problem sees it.)
+  std::optional<Evaluation> second_anchor;
+  if (least_second.best) second_anchor = problem.evaluate(least_second.best->x);
+  for (int repair = 0; repair < 2 && !(hooks.stop && hooks.stop()); ++repair) {
+    std::vector<int> redo;
+    std::vector<std::vector<double>> starts;
+    for (int k = 1; k <= n; ++k) {
+      const EpsilonSolve& mine = solved[static_cast<std::size_t>(k)];
+      if (!done[static_cast<std::size_t>(k)]) continue;
+      const double own = mine.best ? mine.best->objective : std::numeric_limits<double>::infinity();
+      const Evaluation* better = nullptr;
+      const auto consider = [&](const std::optional<Evaluation>& other) {
+        if (!other) return;
+        const std::optional<double> v = second_figure(options, *other);
+        if (!v) return;
+        const double c = (sign * *v - levels[static_cast<std::size_t>(k - 1)]) / level_scale(k);
+        if (c > problem.feasibility_tolerance()) return;
+        if (other->objective < own - 1e-9 * std::abs(own) &&
+            (better == nullptr || other->objective < better->objective)) {
+          better = &*other;
+        }
+      };
+      for (int j = 1; j <= n; ++j) {
+        if (j != k && done[static_cast<std::size_t>(j)])
+          consider(solved[static_cast<std::size_t>(j)].best);
+      }
+      consider(second_anchor);
+      if (better != nullptr) {
+        redo.push_back(k);
+        starts.push_back(better->x);
+      }
+    }
+    if (redo.empty()) break;
+    std::vector<EpsilonSolve> again(redo.size());
+    parallel_for(static_cast<int>(redo.size()), options.jobs, [&](int i) {
+      again[static_cast<std::size_t>(i)] = solve_level(redo[static_cast<std::size_t>(i)],
+                                                       starts[static_cast<std::size_t>(i)], round);
+    });
+    for (std::size_t i = 0; i < redo.size(); ++i) {
+      EpsilonSolve& old_solve = solved[static_cast<std::size_t>(redo[i])];
+      EpsilonSolve& new_solve = again[i];
+      new_solve.name += " (restarted)";
+      new_solve.evaluations += old_solve.evaluations;
+      new_solve.simulations += old_solve.simulations;
+      new_solve.wall_time_s += old_solve.wall_time_s;
+      new_solve.restarts = old_solve.restarts + 1;
+      old_solve = new_solve;
+      report(old_solve);
+    }
+    ++round;
+  }
   for (int k = 1; k <= n; ++k) {
     if (done[static_cast<std::size_t>(k)])
       out.solves.push_back(solved[static_cast<std::size_t>(k)]);
   }
   if (hooks.stop && hooks.stop()) out.stopped = true;
+}
+
+// A solve's optimum as the problem sees it: its objective is the first figure,
+// its index the problem's (a solve's own objective may be another figure).
+void as_problem_sees_it(DesignProblem& problem, std::vector<EpsilonSolve>& solves) {
+  for (auto& s : solves) {
+    if (s.best) s.best = problem.evaluate(s.best->x);
+  }
 }
 
 }  // namespace
@@ -545,14 +615,14 @@ ParetoFront compute_pareto_front(DesignProblem& problem, const ParetoOptions& op
     run_nsga2(problem, options, hooks, out);
   } else {
     run_epsilon(problem, options, local, hooks, out);
-    // As the problem sees them (a solve's own objective may be another figure).
+    as_problem_sees_it(problem, out.solves);
     // The least-second anchor only locates the lower end: the tightest level's
     // optimum replaces it (the anchor is no better in the second figure beyond
     // the feasibility tolerance, and worse in the first), unless that solve failed.
     const bool tightest_solved = out.solves.size() > 2 && out.solves.back().best;
     for (std::size_t i = 0; i < out.solves.size(); ++i) {
       if (i == 1 && tightest_solved) continue;
-      if (out.solves[i].best) out.candidates.push_back(problem.evaluate(out.solves[i].best->x));
+      if (out.solves[i].best) out.candidates.push_back(*out.solves[i].best);
     }
   }
   out.front = feasible_front(out.candidates, options);

@@ -8,7 +8,9 @@
 //    solve starts from the optimum of its neighbour on the tighter side (a
 //    feasible point), the levels are solved in bisection rounds so that the
 //    solves of one round are independent and run in parallel, and the result is
-//    the same for any number of jobs;
+//    the same for any number of jobs; a level whose optimum is beaten by another
+//    solve's optimum that also meets its bound (a local solver stopping in a
+//    poorer basin) is solved again from that optimum (up to two repair rounds);
 //  - NSGA-II (pagmo2) with a penalty that puts every infeasible design behind
 //    every feasible one (pagmo's multi-objective algorithms take no
 //    constraints), evaluated in batches on `jobs` threads, seeded.
@@ -62,10 +64,13 @@ double second_objective(const ParetoOptions& options, const Evaluation& e);
 struct EpsilonSolve {
   std::string name;      // "least power_total_W", "eps 3: wear_rate_m3_per_s <= 1e-19", ...
   double epsilon = 0.0;  // the bound on the second figure (its unit; NaN for the anchor)
-  int round = 0;         // bisection round it ran in (0: anchors)
+  int round = 0;         // bisection round it ran in (0: anchors), or its last restart's
+  int restarts = 0;      // restarts from another solve's better optimum (repair rounds)
   std::string status;    // the driver's status, or "failed" with the reason in message
   std::string message;
-  std::optional<Evaluation> best;  // its optimum (feasible), if any
+  // Its optimum (feasible for the solve's bound), if any, as the problem sees
+  // it: objective = the first figure, index = the problem's evaluation index.
+  std::optional<Evaluation> best;
   int evaluations = 0;
   int simulations = 0;
   double wall_time_s = 0.0;

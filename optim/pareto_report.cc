@@ -216,6 +216,7 @@ std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outco
     const EpsilonSolve& s = f.solves[k];
     out += std::string(k == 0 ? "\n" : ",\n") + "    {\"name\": " + json_quote(s.name) +
            ", \"epsilon\": " + json_number(s.epsilon) + ", \"round\": " + std::to_string(s.round) +
+           ", \"restarts\": " + std::to_string(s.restarts) +
            ", \"status\": " + json_quote(s.status) +
            ", \"message\": " + json_quote(one_line(s.message)) +
            ", \"best\": " + (s.best ? std::to_string(s.best->index) : std::string("null")) +

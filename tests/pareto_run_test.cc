@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -90,6 +91,19 @@ TEST_F(ParetoRun, EpsilonFrontIsMonotoneAndContainsTheOptimum) {
     for (const auto& q : points) {
       // No evaluation beats a front point by more than 1 % in both figures.
       EXPECT_FALSE(p[0] < 0.99 * q[0] && p[1] < 0.99 * q[1]) << "evaluation " << e.index;
+    }
+  }
+  // The ladder is consistent after the repair rounds: no solve's optimum meets
+  // another level's bound with less power than that level's optimum.
+  for (const auto& level : outcome.front.solves) {
+    if (!level.best || !std::isfinite(level.epsilon)) continue;
+    for (const auto& other : outcome.front.solves) {
+      if (!other.best) continue;
+      const double wear = other.best->result.figures.at("wear_rate_m3_per_s");
+      if (wear <= level.epsilon * (1 - 1e-6)) {
+        EXPECT_GE(other.best->objective, level.best->objective * (1 - 1e-9))
+            << other.name << " beats " << level.name;
+      }
     }
   }
   // Every front design is a row of evaluations.csv, which holds every design.
