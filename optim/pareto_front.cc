@@ -247,12 +247,12 @@ void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const Dri
     b.name = std::string(options.maximise ? "most " : "least ") + options.figure;
     b.epsilon = std::numeric_limits<double>::quiet_NaN();
     parallel_for(2, options.jobs, [&](int i) {
+      DriverOptions d = local;
+      d.jobs = 1;
       if (i == 0) {
-        DriverOptions d = local;
-        d.jobs = 1;
         least_first = run_solve(first_problem, d, problem.initial(), hooks.stop, a, true);
       } else {
-        least_second = run_solve(second_problem, single, problem.initial(), hooks.stop, b, false);
+        least_second = run_solve(second_problem, d, problem.initial(), hooks.stop, b, true);
       }
     });
     for (DesignProblem* p : {&first_problem, &second_problem}) {
@@ -357,29 +357,65 @@ void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const Dri
     hooks.progress(line + ", " + std::to_string(s.simulations) + " simulations");
   };
 
-  // Round 1: the tightest level, from the tightest design seen.
-  solved[static_cast<std::size_t>(n)] = solve_level(n, tight_start, 1);
-  done[static_cast<std::size_t>(n)] = true;
-  report(solved[static_cast<std::size_t>(n)]);
-  // Then the bisection rounds of levels 1 .. n-1.
+  // The looser neighbour of level k: the optimum of the nearest solved looser
+  // level, else the least-first design (level 0).
+  auto looser_start = [&](int k) {
+    for (int j = k - 1; j >= 1; --j) {
+      if (done[static_cast<std::size_t>(j)] && solved[static_cast<std::size_t>(j)].best) {
+        return solved[static_cast<std::size_t>(j)].best->x;
+      }
+    }
+    return least_first.best->x;
+  };
+  // Solves the levels ks, each from both its solved neighbours -- the tighter
+  // one's optimum (feasible for it) and the looser one's (often in another
+  // basin) -- keeping the better optimum (the tighter start on a tie); every
+  // solve of the round in parallel.
+  auto solve_levels = [&](const std::vector<int>& ks, int round_number) {
+    std::vector<std::pair<int, std::vector<double>>> tasks;
+    for (const int k : ks) {
+      tasks.emplace_back(k, start_for(k));
+      std::vector<double> other = looser_start(k);
+      if (other != tasks.back().second) tasks.emplace_back(k, std::move(other));
+    }
+    std::vector<EpsilonSolve> results(tasks.size());
+    parallel_for(static_cast<int>(tasks.size()), options.jobs, [&](int i) {
+      const auto& [k, start] = tasks[static_cast<std::size_t>(i)];
+      results[static_cast<std::size_t>(i)] = solve_level(k, start, round_number);
+    });
+    for (const int k : ks) {
+      EpsilonSolve merged;
+      bool first_one = true;
+      int evaluations = 0, simulations = 0;
+      double wall = 0.0;
+      for (std::size_t i = 0; i < tasks.size(); ++i) {
+        if (tasks[i].first != k) continue;
+        const EpsilonSolve& r = results[i];
+        evaluations += r.evaluations;
+        simulations += r.simulations;
+        wall += r.wall_time_s;
+        const bool better = r.best && (!merged.best || r.best->objective < merged.best->objective);
+        if (first_one || better) merged = r;
+        first_one = false;
+      }
+      merged.evaluations = evaluations;
+      merged.simulations = simulations;
+      merged.wall_time_s = wall;
+      solved[static_cast<std::size_t>(k)] = merged;
+      done[static_cast<std::size_t>(k)] = true;
+      report(merged);
+    }
+  };
+
+  // Round 1: the tightest level; then the bisection rounds of levels 1 .. n-1.
+  solve_levels({n}, 1);
   int round = 2;
   for (const std::vector<int>& levels_of_round : bisection_rounds(n)) {
     if (hooks.stop && hooks.stop()) {
       out.stopped = true;
       break;
     }
-    std::vector<std::vector<double>> starts;
-    for (const int k : levels_of_round) starts.push_back(start_for(k));
-    const int m = static_cast<int>(levels_of_round.size());
-    parallel_for(m, options.jobs, [&](int i) {
-      const int k = levels_of_round[static_cast<std::size_t>(i)];
-      solved[static_cast<std::size_t>(k)] =
-          solve_level(k, starts[static_cast<std::size_t>(i)], round);
-    });
-    for (const int k : levels_of_round) {
-      done[static_cast<std::size_t>(k)] = true;
-      report(solved[static_cast<std::size_t>(k)]);
-    }
+    solve_levels(levels_of_round, round);
     ++round;
   }
 
@@ -633,6 +669,11 @@ ParetoFront compute_pareto_front(DesignProblem& problem, const ParetoOptions& op
     points.push_back({e.objective, second_objective(options, e)});
   }
   if (!points.empty()) out.knee = knee_point(points);
+  if (points.size() == 1 && out.note.empty()) {
+    out.note =
+        "the front is a single design, the best in both figures within this design "
+        "space: nothing is traded";
+  }
   if (!options.reference.empty()) {
     out.reference = {options.reference[0],
                      options.maximise ? -options.reference[1] : options.reference[1]};

@@ -5,8 +5,9 @@
 //    minimise the first figure subject to second <= eps_k for a ladder of eps_k
 //    between the two anchors (the least-first design and the least-second one),
 //    log-spaced when the ladder spans a decade or more of positive values; each
-//    solve starts from the optimum of its neighbour on the tighter side (a
-//    feasible point), the levels are solved in bisection rounds so that the
+//    level is solved from the optima of its two solved neighbours (the tighter
+//    one's is feasible for it, the looser one's is often in another basin) and
+//    keeps the better, the levels are solved in bisection rounds so that the
 //    solves of one round are independent and run in parallel, and the result is
 //    the same for any number of jobs; a level whose optimum is beaten by another
 //    solve's optimum that also meets its bound (a local solver stopping in a
@@ -98,7 +99,8 @@ struct ParetoRunHooks {
 
 // The front of problem.objective_figure() against options.figure. The problem's
 // evaluator must give options.figure. `local` is the driver of every epsilon
-// solve and of the first anchor (its starts > 1 applies to the first anchor only).
+// solve and of the two anchors (its starts > 1, a seeded multi-start, applies to
+// the anchors only).
 ParetoFront compute_pareto_front(DesignProblem& problem, const ParetoOptions& options,
                                  const DriverOptions& local, const ParetoRunHooks& hooks = {});
 

@@ -350,6 +350,27 @@ PlotReport write_pareto_plot(const fs::path& dir, const OptimiseConfig& config,
      << "set key outside right top vertical Left reverse\n"
      << "set lmargin at screen 0.11\nset rmargin at screen 0.70\n";
   if (log_axis) gp << "set logscale y\nset format y '10^{%L}'\n";
+  // The second axis frames the front and the baseline (dominated designs far
+  // above are clipped): a factor 3 (log) or 10 % of the span (linear) around them.
+  {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    const auto include = [&](double v) {
+      if (!std::isfinite(v)) return;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    };
+    for (const auto& e : f.front) include(y(figure_of(e, p.figure)));
+    if (outcome.baseline.feasible) include(y(figure_of(outcome.baseline, p.figure)));
+    if (std::isfinite(lo) && hi > lo) {
+      if (log_axis && lo > 0.0) {
+        gp << "set yrange [" << shortest(lo / 3.0) << ":" << shortest(hi * 3.0) << "]\n";
+      } else if (!log_axis) {
+        const double margin = 0.1 * (hi - lo);
+        gp << "set yrange [" << shortest(lo - margin) << ":" << shortest(hi + margin) << "]\n";
+      }
+    }
+  }
   if (!f.front.empty()) {
     const Evaluation& knee = f.front[f.knee];
     gp << "set label 1 " << quote(" knee (design " + std::to_string(f.knee + 1) + ")") << " at "
