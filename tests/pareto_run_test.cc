@@ -1,9 +1,10 @@
 // The Pareto front on the piston, on a coarse grid (9 x 5 nodes, 2 degree
 // steps) with the rough surfaces of configs/pareto.toml and two variables (the
-// wristpin and the oil viscosity): the front is non-dominated and monotone, it
-// contains the optimiser's single-objective optimum, both methods agree on it,
-// a resumed run re-simulates nothing, the thread count changes nothing, and the
-// `pistonopt pareto` command writes its files and rejects bad input.
+// groove width and the oil viscosity: a wider groove and thinner oil cut the
+// power and thin the film, so wear rises over two decades): the front is non-dominated and
+// monotone, it contains the optimiser's single-objective optimum, both methods agree on it, a
+// resumed run re-simulates nothing, the thread count changes nothing, and the `pistonopt pareto`
+// command writes its files and rejects bad input.
 #include "optim/pareto_run.h"
 
 #include <gtest/gtest.h>
@@ -40,13 +41,13 @@ std::string coarse_text(const std::string& method, int jobs = 1) {
          "       \"numerics.step_deg = 2\", \"surface.roughness_um = 0.6\",\n"
          "       \"surface.piston_roughness_um = 0.4242640687\",\n"
          "       \"surface.bore_roughness_um = 0.4242640687\"]\n"
-         "[[variable]]\nkey = \"piston.wristpin_from_skirt_mm\"\nlower = 3.0\nupper = 13.0\n"
+         "[[variable]]\nkey = \"groove.width_mm\"\nlower = 1.0\nupper = 8.0\n"
          "[[variable]]\nkey = \"lubricant.viscosity_Pa_s\"\nlower = 0.0005\nupper = 0.003\n"
          "[objective]\nfigure = \"power_total_W\"\n"
          "[driver]\nalgorithm = \"LN_COBYLA\"\nxtol_rel = 1e-3\nftol_rel = 1e-5\n"
          "max_evaluations = 60\n"
          "[pareto]\nfigure = \"wear_rate_m3_per_s\"\nmethod = \"" +
-         method + "\"\npoints = 4\npopulation = 16\ngenerations = 8\nseed = 2\njobs = " +
+         method + "\"\npoints = 4\npopulation = 24\ngenerations = 15\nseed = 2\njobs = " +
          std::to_string(jobs) + "\n";
 }
 
@@ -117,17 +118,18 @@ TEST_F(ParetoRun, EpsilonFrontIsMonotoneAndContainsTheOptimum) {
   ASSERT_TRUE(optimum.result.best);
   EXPECT_NEAR(points.front()[0], optimum.result.best->objective,
               5e-3 * optimum.result.best->objective);
-  // The ends: the least-wear design costs more power than the least-power one.
-  EXPECT_GT(points.back()[0], 1.05 * points.front()[0]);
+  // The ends: the least-wear design costs more power than the least-power one
+  // and wears far less (measured: two decades for 4 % more power).
+  EXPECT_GT(points.back()[0], points.front()[0]);
+  EXPECT_LT(points.back()[1], 0.1 * points.front()[1]);
   // The knee is inside the front.
   EXPECT_LT(outcome.front.knee, points.size());
   EXPECT_GT(outcome.front.hypervolume, 0.0);
 }
 
-// NSGA-II on the same problem reaches the same front: each of its points within
-// 2 % in power of the epsilon front interpolated at its wear (or beyond the
-// epsilon front's wear range), and its least-power design within 2 % of the
-// optimum.
+// NSGA-II on the same problem reaches the same front: no point of either front
+// dominates a point of the other by more than 1 % in power at no more wear (both
+// approximate one front), and the least-power ends agree within 1 %.
 TEST_F(ParetoRun, Nsga2AgreesWithEpsilon) {
   const ParetoOutcome eps = run_pareto(coarse("epsilon"), {});
   const ParetoOutcome nsga = run_pareto(coarse("nsga2"), {});
@@ -135,15 +137,16 @@ TEST_F(ParetoRun, Nsga2AgreesWithEpsilon) {
   const auto n = objectives(nsga);
   ASSERT_GE(e.size(), 3u);
   ASSERT_GE(n.size(), 3u);
-  EXPECT_NEAR(n.front()[0], e.front()[0], 0.02 * e.front()[0]);
+  EXPECT_NEAR(n.front()[0], e.front()[0], 0.01 * e.front()[0]);
+  const auto beats = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a[1] <= b[1] && a[0] < 0.99 * b[0];
+  };
   for (const auto& p : n) {
-    // The epsilon front's power at this wear (piecewise linear in wear).
-    for (std::size_t i = 1; i < e.size(); ++i) {
-      if (p[1] <= e[i - 1][1] && p[1] >= e[i][1]) {
-        const double t = (p[1] - e[i - 1][1]) / (e[i][1] - e[i - 1][1]);
-        const double power = e[i - 1][0] + t * (e[i][0] - e[i - 1][0]);
-        EXPECT_GT(p[0], 0.98 * power) << "nsga2 point power " << p[0] << " wear " << p[1];
-      }
+    for (const auto& q : e) {
+      EXPECT_FALSE(beats(p, q)) << "nsga2 (" << p[0] << " W, " << p[1] << ") beats epsilon ("
+                                << q[0] << " W, " << q[1] << ")";
+      EXPECT_FALSE(beats(q, p)) << "epsilon (" << q[0] << " W, " << q[1] << ") beats nsga2 ("
+                                << p[0] << " W, " << p[1] << ")";
     }
   }
 }
@@ -195,7 +198,7 @@ TEST_F(ParetoRun, CommandWritesTheFrontAndRejectsBadInput) {
   ASSERT_EQ(run("pareto " + quote(config.string()) + " --method nsga2"), 0) << stderr_;
   EXPECT_NE(stdout_.find("knee point: design "), std::string::npos) << stdout_;
   EXPECT_NE(stdout_.find("hypervolume "), std::string::npos) << stdout_;
-  EXPECT_NE(stderr_.find("generation 8/8"), std::string::npos) << stderr_;
+  EXPECT_NE(stderr_.find("generation 15/15"), std::string::npos) << stderr_;
 
   // Bad input: exit 2, nothing written.
   const fs::path bad_out = dir_ / "bad_out";
@@ -217,7 +220,7 @@ TEST_F(ParetoRun, CommandWritesTheFrontAndRejectsBadInput) {
   same.replace(same.find("wear_rate_m3_per_s"), 18, "power_total_W");
   bad(same, "", "is the [objective] figure already");
   std::string odd = coarse_text("nsga2");
-  odd.replace(odd.find("population = 16"), 15, "population = 18");
+  odd.replace(odd.find("population = 24"), 15, "population = 18");
   bad(odd, "", "population");
   bad(coarse_text("epsilon") + "reference = [1.0]\n", "", "reference must be an array of 2");
   bad(coarse_text("epsilon"), "--method bogus", "--method");
