@@ -17,6 +17,7 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
   ro.cavitation = options.model.cavitation;
   ro.viscosity_Pa_s = options.lubricant.viscosity_Pa_s;
   ro.film_floor_m = options.numerics.film_floor_fraction * options.piston.clearance_m;
+  ro.linear_solver = options.numerics.linear_solver;
   reynolds_ = std::make_unique<ReynoldsSolver>(*mesh_, factors_, ro);
   const int n = mesh_->node_count();
   direction_.resize(n, 2);
@@ -60,6 +61,8 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
     }
   }
   poiseuille_coef_.setZero(n);
+  weights_.setZero(n, 2);
+  functional_.setZero(2, 4);
   h_.setZero(n);
   hdot_.setZero(n);
   pc_.setZero(n);
@@ -88,6 +91,7 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   FilmLoad& out = load_;
   out = FilmLoad{};
   out.ok = reynolds_->solve(h_, hdot_, U, p_head);
+  ++evaluations_;
   const Eigen::VectorXd& p = reynolds_->pressure();
   const Eigen::VectorXd& h_eff = reynolds_->effective_films();
   const Eigen::VectorXd& h_eff_d = reynolds_->effective_film_derivatives();
@@ -102,6 +106,7 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   Eigen::Vector2d dmf_dq = Eigen::Vector2d::Zero();
   double mf = 0.0, fh = 0.0, fb = 0.0, ph = 0.0, pb = 0.0, wc = 0.0;
   const bool poiseuille = options_.model.poiseuille_shear;
+  const bool standard = factors_.model() == ReynoldsModel::standard;
   for (int k = 0; k < n; ++k) {
     const auto ks = static_cast<size_t>(k);
     const double a = 2.0 * area[ks];  // both halves
@@ -117,16 +122,16 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
       dpc_[k] = pcv.derivative_Pa_per_m;
       g_h += a * p[k] * d;
       g_c += a * pc_[k] * d;
-      if (jacobian) dgc += a * dpc_[k] * d * d.transpose();
+      dgc += a * dpc_[k] * d * d.transpose();
       const double he = h_eff[k];
       const double hed = h_eff_d[k];
-      const FactorValue phif = factors_.shear_sliding(he);
+      const FactorValue phif = standard ? FactorValue{1.0, 0.0} : factors_.shear_sliding(he);
       const double tau_h = -mu * U * phif.value / he;
       const double dtau_h = -mu * U * (phif.derivative * hed / he - phif.value * hed / (he * he));
       const double tau_b = -f * pc_[k] * sgnU;
       const double dtau_b = -f * dpc_[k] * sgnU;
       mf += -R * cs[ks] * (tau_h + tau_b) * a;
-      if (jacobian) dmf_dq += -R * cs[ks] * (dtau_h + dtau_b) * a * d;
+      dmf_dq += -R * cs[ks] * (dtau_h + dtau_b) * a * d;
       double tau_p = 0.0;
       if (poiseuille) {
         // Poiseuille part -phi_fp (h/2) dp/dxi of the shear on the piston.
@@ -137,11 +142,9 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
         const FactorValue fp = factors_.shear_pressure(he);
         tau_p = -fp.value * 0.5 * he * grad;
         mf += -R * cs[ks] * tau_p * a;
-        if (jacobian) {
-          const double dtau = -(fp.derivative * 0.5 * he + 0.5 * fp.value) * hed * grad;
-          dmf_dq += -R * cs[ks] * dtau * a * d;
-          poiseuille_coef_[k] = -R * cs[ks] * a * (-fp.value * 0.5 * he);
-        }
+        const double dtau = -(fp.derivative * 0.5 * he + 0.5 * fp.value) * hed * grad;
+        dmf_dq += -R * cs[ks] * dtau * a * d;
+        poiseuille_coef_[k] = -R * cs[ks] * a * (-fp.value * 0.5 * he);
       }
       fh += (tau_h + tau_p) * a;
       fb += tau_b * a;
@@ -154,7 +157,7 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
       const double hed = h_eff_d[k];
       const double tau = -mu * U / he;
       mf += -R * cs[ks] * tau * ag;
-      if (jacobian) dmf_dq += -R * cs[ks] * (mu * U * hed / (he * he)) * ag * d;
+      dmf_dq += -R * cs[ks] * (mu * U * hed / (he * he)) * ag * d;
       fh += tau * ag;
       ph += std::abs(tau * U) * ag;
     }
@@ -195,38 +198,44 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
     out.head_land_flow_m3_s = -2.0 * q_xi;
   }
 
-  if (jacobian) {
-    reynolds_->derivatives(direction_, direction_, dp_);
-    Eigen::Matrix<double, 2, 4> g = Eigen::Matrix<double, 2, 4>::Zero();
-    for (int k = 0; k < n; ++k) {
-      const double a = 2.0 * area[static_cast<size_t>(k)];
-      if (a <= 0.0) continue;
-      const double d0 = a * direction_(k, 0), d1 = a * direction_(k, 1);
-      for (int col = 0; col < 4; ++col) {
-        g(0, col) += d0 * dp_(k, col);
-        g(1, col) += d1 * dp_(k, col);
-      }
-    }
-    if (poiseuille) {  // friction moment through dp/dxi
-      for (int k = 0; k < n; ++k) {
-        const double weight = poiseuille_coef_[k];
-        if (weight == 0.0) continue;
-        const Gradient& gr = gradient_[static_cast<size_t>(k)];
-        for (int col = 0; col < 4; ++col) {
-          double dgrad = gr.w_self * dp_(k, col);
-          if (gr.lo >= 0) dgrad += gr.w_lo * dp_(gr.lo, col);
-          if (gr.hi >= 0) dgrad += gr.w_hi * dp_(gr.hi, col);
-          g(1, col) += weight * dgrad;
-        }
-      }
-    }
-    Eigen::Matrix2d gq = g.leftCols<2>(), gv = g.rightCols<2>();
-    gq += dgc;
-    gq.row(1) += dmf_dq.transpose();
-    out.d_pose = gq;
-    out.d_rate = gv;
-  }
+  dgc_ = dgc;
+  dmf_dq_ = dmf_dq;
+  jacobian_ready_ = false;
+  if (jacobian) add_jacobian();
   return out;
+}
+
+const FilmLoad& PistonFilm::add_jacobian() {
+  if (jacobian_ready_) return load_;
+  const PistonMesh& m = *mesh_;
+  const int n = m.node_count();
+  const auto& area = m.land_area();
+  // Functionals of dp: the film force and moment, plus the Poiseuille friction
+  // moment through dp/dxi (its nodal weights spread over the gradient stencil).
+  for (int k = 0; k < n; ++k) {
+    const double a = 2.0 * area[static_cast<size_t>(k)];
+    weights_(k, 0) = a > 0.0 ? a * direction_(k, 0) : 0.0;
+    weights_(k, 1) = a > 0.0 ? a * direction_(k, 1) : 0.0;
+  }
+  if (options_.model.poiseuille_shear) {
+    for (int k = 0; k < n; ++k) {
+      const double weight = poiseuille_coef_[k];
+      if (weight == 0.0 || !(area[static_cast<size_t>(k)] > 0.0)) continue;
+      const Gradient& gr = gradient_[static_cast<size_t>(k)];
+      weights_(k, 1) += weight * gr.w_self;
+      if (gr.lo >= 0) weights_(gr.lo, 1) += weight * gr.w_lo;
+      if (gr.hi >= 0) weights_(gr.hi, 1) += weight * gr.w_hi;
+    }
+  }
+  reynolds_->derivative_functionals(weights_, direction_, direction_, functional_);
+  Eigen::Matrix2d gq = functional_.leftCols<2>(), gv = functional_.rightCols<2>();
+  gq += dgc_;
+  gq.row(1) += dmf_dq_.transpose();
+  load_.d_pose = gq;
+  load_.d_rate = gv;
+  jacobian_ready_ = true;
+  ++jacobians_;
+  return load_;
 }
 
 }  // namespace pistonopt

@@ -11,8 +11,9 @@
 // ModelOptions::poiseuille_shear; standard Reynolds: phi_f = phi_fp = 1,
 // phi_fs = 0; Patir & Cheng 1979), -mu U / (h_eff + depth) in the groove, and
 // -f p_c sign(U) (boundary friction, Greenwood & Tripp contact p_c). The Jacobians dG/d(x_cm, phi)
-// and dG/d(x_cm', phi') come from the linear Reynolds system: dp = A^-1 (df - dA p), four
-// back-substitutions with the pose's single factorisation.
+// and dG/d(x_cm', phi') come from the linear Reynolds system: dG = W^T dp with
+// dp = A^-1 (df - dA p), by the adjoint (two back-substitutions, for the force and
+// the moment weights W, with the pose's single factorisation).
 #pragma once
 
 #include <Eigen/Core>
@@ -58,7 +59,14 @@ class PistonFilm {
   // pressure p_head [Pa]. Jacobians only when `jacobian` is true.
   const FilmLoad& evaluate(const Pose& q, const Pose& rate, double U, double p_head, bool jacobian);
 
+  // Adds the Jacobians d_pose, d_rate to the last evaluation (a no-op if it has
+  // them): two adjoint back-substitutions with the factorisation of that pose.
+  const FilmLoad& add_jacobian();
+
   const FilmLoad& last_load() const { return load_; }
+  // Film evaluations (Reynolds solves) and Jacobians computed since construction.
+  long evaluations() const { return evaluations_; }
+  long jacobians() const { return jacobians_; }
   const PistonMesh& mesh() const { return *mesh_; }
   const ReynoldsSolver& reynolds() const { return *reynolds_; }
   // Film at the pose at axial position xi and angle theta [m].
@@ -72,14 +80,20 @@ class PistonFilm {
   std::unique_ptr<ReynoldsSolver> reynolds_;
   Eigen::MatrixXd direction_;  // nodes x 2: dh/d(x_cm, phi) = dhdot/d(x_cm', phi')
   Eigen::VectorXd h_, hdot_, pc_, dpc_;
-  Eigen::MatrixXd dp_;  // pressure derivatives, nodes x 4
-  struct Gradient {     // dp/dxi at a node = w_lo p_lo + w_self p + w_hi p_hi [1/m]
+  Eigen::MatrixXd weights_;     // nodes x 2: (F, M_h) weights of the nodal pressure, both halves
+  Eigen::MatrixXd functional_;  // 2 x 4: d(F_h, M_h + M_f,poiseuille)/d(pose, rate)
+  struct Gradient {             // dp/dxi at a node = w_lo p_lo + w_self p + w_hi p_hi [1/m]
     int lo = -1, hi = -1;
     double w_lo = 0.0, w_self = 0.0, w_hi = 0.0;
   };
   std::vector<Gradient> gradient_;
   Eigen::VectorXd poiseuille_coef_;  // moment weight of dp/dxi per node (Jacobian)
   FilmLoad load_;
+  // Parts of the Jacobian gathered during evaluate(): contact and friction.
+  Eigen::Matrix2d dgc_ = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d dmf_dq_ = Eigen::Vector2d::Zero();
+  bool jacobian_ready_ = false;
+  long evaluations_ = 0, jacobians_ = 0;
 };
 
 }  // namespace pistonopt

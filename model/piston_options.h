@@ -66,6 +66,25 @@ struct ModelOptions {
   bool poiseuille_shear = false;
 };
 
+// Direct solver of the Reynolds system (both factorise each pose once and reuse
+// the factorisation for every right-hand side; same solution to round-off):
+//  - banded_ldlt: dense-band LDL^T, unknowns numbered patch by patch along the
+//    shorter grid direction (model/banded_ldlt.h), the faster one at the grids
+//    of the benchmarks (bench/reynolds_linear_solver_benchmark.cc);
+//  - simplicial_ldlt: Eigen's sparse SimplicialLDLT, unknowns in AMD order.
+enum class LinearSolverKind { banded_ldlt, simplicial_ldlt };
+// Time integrator of the secondary dynamics: BDF2 (second order, L-stable;
+// backward Euler for the first step from rest) or backward Euler throughout.
+enum class IntegratorKind { bdf2, backward_euler };
+// Film Jacobians for the step Newton and the monodromy: from the linear
+// Reynolds system (adjoint) or by central differences of the film loads.
+enum class JacobianKind { analytic, finite_difference };
+// Route to the periodic state: shooting with the monodromy propagated along the
+// cycle from the step Jacobians, shooting with the monodromy from finite
+// differences of the cycle map (8 more cycles per iteration), or plain cycle
+// repetition until the periodic residual is met.
+enum class PeriodicMethod { shooting, shooting_fd_monodromy, plain };
+
 struct NumericsOptions {
   int axial_nodes = 33;            // nodes along the whole length, groove edges included
   int circumferential_nodes = 21;  // nodes per patch (half domain)
@@ -75,6 +94,20 @@ struct NumericsOptions {
   int max_shooting_iterations = 30;   // Newton iterations on the periodicity map
   double film_floor_fraction = 0.01;  // smooth floor of the film in Reynolds and shear, x c [-]
   int skirt_land_intervals = 0;       // axial intervals on the skirt land; 0 = proportional
+  LinearSolverKind linear_solver = LinearSolverKind::banded_ldlt;  // Reynolds system
+  // Cold starts: the start-up and the first shooting iterations run at this
+  // multiple of step_rad (to periodic_tolerance x 10), and their orbit, moved to
+  // the fine step, starts the shooting at step_rad. Only when the multiple
+  // divides the steps per cycle and the coarse step is <= 2 deg; 1 = off (the
+  // default: it saves about a quarter of the base case's time but costs more
+  // cycles for the no-groove design, see the README's Performance section).
+  int coarse_start_factor = 1;
+  IntegratorKind integrator = IntegratorKind::bdf2;
+  JacobianKind jacobian = JacobianKind::analytic;
+  PeriodicMethod periodic_method = PeriodicMethod::shooting;
+  // Accept a crank step's first Newton update without another film evaluation
+  // when it is provably small (StepNewtonOptions::accept_small_update).
+  bool accept_small_newton_update = true;
 };
 
 enum class PressureSource { ideal, table };

@@ -48,6 +48,37 @@ double pose_residual(const DynamicsState& r_scaled) {
   return std::max(std::abs(r_scaled[2]), std::abs(r_scaled[3]));
 }
 
+// The multistep state at the start of a cycle of `fine_steps` steps from the
+// recorded periodic orbit of a coarser step (a whole multiple): (x, phi) and
+// rates at the end of the cycle; one fine step before it, the pose by cubic
+// Hermite interpolation between the last two coarse steps and the rates by the
+// quadratic through the last three.
+DynamicsState fine_state_from_coarse(const std::vector<StepRecord>& coarse, int fine_steps,
+                                     double speed_rad_s) {
+  const int nc = static_cast<int>(coarse.size());
+  const StepRecord& s2 = coarse[static_cast<size_t>(nc - 3)];
+  const StepRecord& s1 = coarse[static_cast<size_t>(nc - 2)];
+  const StepRecord& s0 = coarse[static_cast<size_t>(nc - 1)];
+  const double big = 2.0 * std::numbers::pi / nc / speed_rad_s;  // coarse step [s]
+  const double small = 2.0 * std::numbers::pi / fine_steps / speed_rad_s;
+  const double u = 1.0 - small / big;  // position between s1 (0) and s0 (1)
+  const double h00 = (1.0 + 2.0 * u) * (1.0 - u) * (1.0 - u), h10 = u * (1.0 - u) * (1.0 - u);
+  const double h01 = u * u * (3.0 - 2.0 * u), h11 = u * u * (u - 1.0);
+  auto hermite = [&](double a0, double da0, double a1, double da1) {
+    return h00 * a0 + h10 * big * da0 + h01 * a1 + h11 * big * da1;
+  };
+  // Lagrange weights at t = -small of the nodes -2 big, -big, 0.
+  const double t = -small / big;  // in coarse steps
+  const double w2 = t * (t + 1.0) / 2.0, w1 = -t * (t + 2.0), w0 = (t + 1.0) * (t + 2.0) / 2.0;
+  DynamicsState y;
+  y << hermite(s1.x_cm_m, s1.x_cm_rate_m_s, s0.x_cm_m, s0.x_cm_rate_m_s),
+      hermite(s1.tilt_rad, s1.tilt_rate_rad_s, s0.tilt_rad, s0.tilt_rate_rad_s), s0.x_cm_m,
+      s0.tilt_rad, w2 * s2.x_cm_rate_m_s + w1 * s1.x_cm_rate_m_s + w0 * s0.x_cm_rate_m_s,
+      w2 * s2.tilt_rate_rad_s + w1 * s1.tilt_rate_rad_s + w0 * s0.tilt_rate_rad_s, s0.x_cm_rate_m_s,
+      s0.tilt_rate_rad_s;
+  return y;
+}
+
 }  // namespace
 
 SimulationResult simulate(const PistonModelOptions& options, const SimulationRequest& request) {
@@ -78,6 +109,7 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
   auto report = [&](const char* phase, double res) {
     if (request.progress) request.progress({sum.cycles, res, phase});
   };
+  long coarse_evaluations = 0, coarse_jacobians = 0;
   auto finish = [&](SimulationStatus status, const std::string& message, CycleResult* last,
                     double residual) -> SimulationResult {
     sum.status = status;
@@ -99,12 +131,15 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
       result.steps = std::move(last->steps);
       result.snapshots = std::move(last->snapshots);
     }
+    sum.film_evaluations = dyn.film().evaluations() + coarse_evaluations;
+    sum.film_jacobians = dyn.film().jacobians() + coarse_jacobians;
     sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return std::move(result);
   };
 
+  const PeriodicMethod method = options.numerics.periodic_method;
   auto evaluate = [&](const DynamicsState& start) {
-    CycleResult c = dyn.integrate_cycle(start, false, true, true);
+    CycleResult c = dyn.integrate_cycle(start, false, true, method == PeriodicMethod::shooting);
     ++sum.cycles;
     sum.newton_iterations += c.newton_iterations;
     return c;
@@ -123,6 +158,35 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
   if (warm) {
     current = evaluate(y);
     warm = current.ok;  // else: cold start below
+  }
+  const int coarsening = options.numerics.coarse_start_factor;
+  if (!warm && coarsening > 1 && N % coarsening == 0 && N / coarsening >= 3 &&
+      options.numerics.step_rad * coarsening <= 2.0 * std::numbers::pi / 180.0 * (1.0 + 1e-12)) {
+    // Coarse start: the periodic orbit at the coarse step, to 10 x the
+    // tolerance, then the shooting at the fine step from it.
+    PistonModelOptions coarse = options;
+    coarse.numerics.step_rad = options.numerics.step_rad * coarsening;
+    coarse.numerics.coarse_start_factor = 1;
+    coarse.numerics.periodic_tolerance = 10.0 * tol;
+    SimulationRequest coarse_request;
+    coarse_request.initial_x_cm_m = request.initial_x_cm_m;
+    coarse_request.initial_tilt_rad = request.initial_tilt_rad;
+    const SimulationResult c = simulate(coarse, coarse_request);
+    sum.cycles += c.summary.cycles;
+    sum.coarse_cycles = c.summary.cycles;
+    sum.coarse_steps_per_cycle = c.summary.steps_per_cycle;
+    sum.shooting_iterations += c.summary.shooting_iterations;
+    sum.newton_iterations += c.summary.newton_iterations;
+    coarse_evaluations = c.summary.film_evaluations;
+    coarse_jacobians = c.summary.film_jacobians;
+    if (c.summary.converged() && static_cast<int>(c.steps.size()) >= 3) {
+      y = fine_state_from_coarse(c.steps, N, options.crank.speed_rad_s);
+      if (y.allFinite()) {
+        current = evaluate(y);
+        warm = current.ok;
+      }
+    }
+    report("coarse", c.summary.periodic_residual);
   }
   if (!warm) {
     y = DynamicsState::Zero();
@@ -155,6 +219,42 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
   // residual (switched evolution relaxation, doubled), is kept while it grows
   // mildly and shrinks otherwise; a step that triples the residual or fails is
   // rejected and tau cut by 4.
+  if (method == PeriodicMethod::plain) {
+    // Plain repetition: the cycle map iterated until the periodic residual is met.
+    while (res > tol) {
+      if (sum.cycles >= options.numerics.max_cycles) {
+        std::ostringstream msg;
+        msg << "plain repetition: residual " << res << " > tolerance " << tol << " after "
+            << sum.cycles << " cycles";
+        return finish(SimulationStatus::not_converged, msg.str(), &current, res);
+      }
+      y = current.end;
+      current = evaluate(y);
+      if (!current.ok) {
+        return finish(SimulationStatus::numerical_failure, current.message, nullptr, NAN);
+      }
+      r = scaled_residual(current, y);
+      res = pose_residual(r);
+      report("plain", res);
+    }
+    result.periodic_state.assign(y.data(), y.data() + 8);
+    return finish(SimulationStatus::converged, "plain repetition", &current, res);
+  }
+  // Monodromy by forward differences of the cycle map (8 cycles from y; steps
+  // 1e-6 of the state scales), for PeriodicMethod::shooting_fd_monodromy.
+  auto fd_monodromy = [&](const DynamicsState& start, const DynamicsState& end) {
+    Monodromy M;
+    for (int j = 0; j < 8; ++j) {
+      DynamicsState yp = start;
+      const double h = 1e-6 * scale[j];
+      yp[j] += h;
+      const CycleResult c = dyn.integrate_cycle(yp, false, false, false);
+      ++sum.cycles;
+      sum.newton_iterations += c.newton_iterations;
+      M.col(j) = c.ok ? DynamicsState((c.end - end) / h) : DynamicsState::Constant(NAN);
+    }
+    return M;
+  };
   bool newton_mode = true;
   double tau = 10.0;
   int ptc_steps = 0, plain_steps = 0;
@@ -167,7 +267,10 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
       return finish(SimulationStatus::not_converged, msg.str(), &current, res);
     }
     ++sum.shooting_iterations;
-    const Monodromy A = S_inv * current.monodromy * S - Monodromy::Identity();
+    const Monodromy M = method == PeriodicMethod::shooting_fd_monodromy
+                            ? fd_monodromy(y, current.end)
+                            : current.monodromy;
+    const Monodromy A = S_inv * M * S - Monodromy::Identity();
     DynamicsState d;
     if (newton_mode) {
       d = A.partialPivLu().solve(-r);

@@ -63,11 +63,15 @@ struct SimulationSummary {
   double contact_fraction = 0.0;         // fraction of the cycle with h_min < 3 sigma
   double head_land_flow_m3_per_s = 0.0;  // cycle mean, towards the groove positive
   int cycles = 0;                        // cycles integrated (shooting and plain)
+  int coarse_cycles = 0;                 // of which at the coarse start step
+  int coarse_steps_per_cycle = 0;        // 0: no coarse start
   int shooting_iterations = 0;
   double periodic_residual = 0.0;  // max(|dx|/c, |dphi| L/c) over one cycle [-]
   double wall_time_s = 0.0;
   int steps_per_cycle = 0;
   int newton_iterations = 0;  // total over all cycles
+  long film_evaluations = 0;  // Reynolds solves (film load evaluations), all cycles
+  long film_jacobians = 0;    // of which with the pose/rate Jacobian
 
   bool converged() const { return status == SimulationStatus::converged; }
   std::string brief() const;  // one-line report

@@ -1,7 +1,9 @@
 #include "model/reynolds_solver.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace pistonopt {
@@ -19,7 +21,11 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   }
   const int nu = unknowns();
   if (nu == 0) throw std::invalid_argument("ReynoldsSolver: the mesh has no unknowns");
-  renumber_fill_reducing();
+  if (options_.linear_solver == LinearSolverKind::banded_ldlt) {
+    renumber_banded();
+  } else {
+    renumber_fill_reducing();
+  }
   wedge_geometry_.assign(static_cast<size_t>(nu), 0.0);
   faces_of_unknown_.assign(static_cast<size_t>(nu), {});
 
@@ -86,7 +92,11 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
       f.ba = offset(f.ub, f.ua);
     }
   }
-  ldlt_.analyzePattern(matrix_);
+  if (options_.linear_solver == LinearSolverKind::banded_ldlt) {
+    band_.analyze_pattern(matrix_);
+  } else {
+    ldlt_.analyzePattern(matrix_);
+  }
   full_values_.assign(static_cast<size_t>(matrix_.nonZeros()), 0.0);
 
   rhs_.setZero(nu);
@@ -95,6 +105,15 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   full_rhs_.setZero(nu);
   x_.setZero(nu);
   p_.setZero(n);
+  p_system_.setZero(n);
+  margin_.setConstant(n, std::numeric_limits<double>::max());
+  face_wedge_a_.assign(faces_.size(), 0.0);
+  face_wedge_b_.assign(faces_.size(), 0.0);
+  for (size_t k = 0; k < faces_.size(); ++k) {
+    const Face& f = faces_[k];
+    if (f.ua >= 0) face_wedge_a_[k] = wedge_geometry_[static_cast<size_t>(f.ua)];
+    if (f.ub >= 0) face_wedge_b_[k] = wedge_geometry_[static_cast<size_t>(f.ub)];
+  }
   face_h_.setZero(static_cast<Eigen::Index>(faces_.size()));
   face_k_.setZero(static_cast<Eigen::Index>(faces_.size()));
   face_dk_.setZero(static_cast<Eigen::Index>(faces_.size()));
@@ -144,6 +163,104 @@ void ReynoldsSolver::renumber_fill_reducing() {
     unknown_of_[static_cast<size_t>(free_nodes_[static_cast<size_t>(k)])] = k;
 }
 
+void ReynoldsSolver::renumber_banded() {
+  // Connected blocks of unknowns (patch x land), each numbered line by line
+  // along its shorter grid direction: the half bandwidth is the number of
+  // unknowns on that side, and no coupling crosses a block.
+  const int nu = unknowns();
+  const int nx = mesh_.axial_count();
+  struct Key {
+    int p = 0, i = 0, j = 0, block = -1;
+  };
+  std::vector<Key> key(static_cast<size_t>(nu));
+  std::vector<std::vector<int>> neighbours(static_cast<size_t>(nu));
+  for (int p = 0; p < static_cast<int>(mesh_.patches().size()); ++p) {
+    const int nt = mesh_.patches()[static_cast<size_t>(p)].n_theta;
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < nt; ++j) {
+        const int u = unknown_of_[static_cast<size_t>(mesh_.node(p, i, j))];
+        if (u < 0) continue;
+        key[static_cast<size_t>(u)] = {p, i, j, -1};
+        auto link = [&](int other_node) {
+          const int v = unknown_of_[static_cast<size_t>(other_node)];
+          if (v < 0) return;
+          neighbours[static_cast<size_t>(u)].push_back(v);
+          neighbours[static_cast<size_t>(v)].push_back(u);
+        };
+        if (i + 1 < nx) link(mesh_.node(p, i + 1, j));
+        if (j + 1 < nt) link(mesh_.node(p, i, j + 1));
+      }
+    }
+  }
+  int blocks = 0;
+  std::vector<int> stack;
+  for (int s = 0; s < nu; ++s) {
+    if (key[static_cast<size_t>(s)].block >= 0) continue;
+    key[static_cast<size_t>(s)].block = blocks;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      for (int v : neighbours[static_cast<size_t>(u)]) {
+        if (key[static_cast<size_t>(v)].block < 0) {
+          key[static_cast<size_t>(v)].block = blocks;
+          stack.push_back(v);
+        }
+      }
+    }
+    ++blocks;
+  }
+  // Extent of each block in i and j: number along the shorter one.
+  std::vector<int> imin(static_cast<size_t>(blocks), 1 << 30),
+      imax(static_cast<size_t>(blocks), -1), jmin = imin, jmax = imax;
+  for (const Key& k : key) {
+    const auto b = static_cast<size_t>(k.block);
+    imin[b] = std::min(imin[b], k.i);
+    imax[b] = std::max(imax[b], k.i);
+    jmin[b] = std::min(jmin[b], k.j);
+    jmax[b] = std::max(jmax[b], k.j);
+  }
+  std::vector<int> order(static_cast<size_t>(nu));
+  for (int u = 0; u < nu; ++u) order[static_cast<size_t>(u)] = u;
+  auto sort_key = [&](int u) {
+    const Key& k = key[static_cast<size_t>(u)];
+    const auto b = static_cast<size_t>(k.block);
+    const bool theta_fastest = jmax[b] - jmin[b] <= imax[b] - imin[b];
+    return std::array<int, 3>{k.block, theta_fastest ? k.i : k.j, theta_fastest ? k.j : k.i};
+  };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return sort_key(a) < sort_key(b); });
+  std::vector<int> renumbered(static_cast<size_t>(nu));
+  for (int k = 0; k < nu; ++k) {
+    renumbered[static_cast<size_t>(k)] =
+        free_nodes_[static_cast<size_t>(order[static_cast<size_t>(k)])];
+  }
+  free_nodes_ = renumbered;
+  for (int k = 0; k < nu; ++k)
+    unknown_of_[static_cast<size_t>(free_nodes_[static_cast<size_t>(k)])] = k;
+}
+
+bool ReynoldsSolver::factorize_matrix() {
+  if (options_.linear_solver == LinearSolverKind::banded_ldlt) return band_.factorize(matrix_);
+  ldlt_.factorize(matrix_);
+  return ldlt_.info() == Eigen::Success;
+}
+
+void ReynoldsSolver::solve_in_place(Eigen::VectorXd& x) const {
+  if (options_.linear_solver == LinearSolverKind::banded_ldlt) {
+    band_.solve_in_place(x);
+  } else {
+    x = ldlt_.solve(x);
+  }
+}
+
+void ReynoldsSolver::solve_in_place(Eigen::MatrixXd& x) const {
+  if (options_.linear_solver == LinearSolverKind::banded_ldlt) {
+    band_.solve_in_place(x);
+  } else {
+    x = ldlt_.solve(x);
+  }
+}
+
 double ReynoldsSolver::effective_film(double h) const {
   const double d = options_.film_floor_m;
   return 0.5 * (h + std::sqrt(h * h + d * d));
@@ -165,11 +282,15 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
   const auto& frac = mesh_.dirichlet_fraction();
   std::fill(full_values_.begin(), full_values_.end(), 0.0);
   full_rhs_.setZero();
+  // Standard Reynolds: every factor at its smooth-surface value (FilmFactorModel),
+  // without the calls.
+  const bool standard = factors_.model() == ReynoldsModel::standard;
   for (size_t k = 0; k < faces_.size(); ++k) {
     const Face& f = faces_[k];
     const double hf = 0.5 * (h_eff_[f.a] + h_eff_[f.b]);
-    const FactorValue phi =
-        f.axial ? factors_.pressure_flow_xi(hf) : factors_.pressure_flow_theta(hf);
+    const FactorValue phi = standard  ? FactorValue{1.0, 0.0}
+                            : f.axial ? factors_.pressure_flow_xi(hf)
+                                      : factors_.pressure_flow_theta(hf);
     const double h3 = hf * hf * hf;
     const double kf = f.geometry * phi.value * h3;
     face_h_[static_cast<Eigen::Index>(k)] = hf;
@@ -188,7 +309,8 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
     }
     if (f.axial) {
       // -d/dxi(...) = 6 mu U d(h_T - sigma phi_s)/dxi: face values east minus west.
-      const FactorValue gap = factors_.mean_gap(hf), shear = factors_.shear_flow(hf);
+      const FactorValue gap = standard ? FactorValue{hf, 1.0} : factors_.mean_gap(hf);
+      const FactorValue shear = standard ? FactorValue{0.0, 0.0} : factors_.shear_flow(hf);
       const double g = gap.value - shear.value;
       face_wedge_d_[static_cast<Eigen::Index>(k)] = gap.derivative - shear.derivative;
       if (f.ua >= 0) full_rhs_[f.ua] += 6.0 * mu * U * wedge_geometry_[f.ua] * g;
@@ -199,7 +321,7 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
   for (int u = 0; u < unknowns(); ++u) {
     const int node = free_nodes_[static_cast<size_t>(u)];
     // d(h_T)/dt = (dh_T/dh) dh/dt, the factor taken at the floored film.
-    squeeze_factor_[u] = factors_.mean_gap(h_eff_[node]).derivative;
+    squeeze_factor_[u] = standard ? 1.0 : factors_.mean_gap(h_eff_[node]).derivative;
     squeeze_rate_[u] = hdot[node];
     full_rhs_[u] -= 12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u] * hdot[node];
   }
@@ -229,11 +351,14 @@ bool ReynoldsSolver::factorize_with_active_set() {
         }
       }
     }
-    ldlt_.factorize(matrix_);
-    if (ldlt_.info() != Eigen::Success) return false;
-    x_ = ldlt_.solve(rhs_);
+    if (!factorize_matrix()) return false;
+    x_ = rhs_;
+    solve_in_place(x_);
     last_iterations_ = it + 1;
-    if (!lcp) return true;
+    if (!lcp) {
+      for (int u = 0; u < nu; ++u) margin_[free_nodes_[static_cast<size_t>(u)]] = x_[u];
+      return true;
+    }
     double pscale = 0.0;
     for (int u = 0; u < nu; ++u) pscale = std::max(pscale, std::abs(x_[u]));
     const double ptol = 1e-13 * pscale;
@@ -242,6 +367,7 @@ bool ReynoldsSolver::factorize_with_active_set() {
       char next;
       if (!active_[static_cast<size_t>(u)]) {
         next = x_[u] < -ptol ? 1 : 0;
+        margin_[free_nodes_[static_cast<size_t>(u)]] = x_[u];
       } else {
         // Multiplier w_u = (A p - f)_u with p_u = 0.
         double w = -full_rhs_[u];
@@ -253,6 +379,7 @@ bool ReynoldsSolver::factorize_with_active_set() {
           }
         }
         next = w > -ftol ? 1 : 0;
+        margin_[free_nodes_[static_cast<size_t>(u)]] = -w;
       }
       new_active_[static_cast<size_t>(u)] = next;
       changed = changed || next != active_[static_cast<size_t>(u)];
@@ -275,11 +402,14 @@ void ReynoldsSolver::expand_solution(double p_head) {
     const int u = unknown_of_[static_cast<size_t>(k)];
     if (u < 0) {
       p_[k] = frac[static_cast<size_t>(k)] * p_head;
+      p_system_[k] = p_[k];
     } else if (active_[static_cast<size_t>(u)] || x_[u] < 0.0) {
       p_[k] = 0.0;
+      p_system_[k] = active_[static_cast<size_t>(u)] ? 0.0 : x_[u];
       cavitated_[static_cast<size_t>(k)] = 1;
     } else {
       p_[k] = x_[u];
+      p_system_[k] = x_[u];
     }
   }
 }
@@ -354,12 +484,96 @@ void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixX
     if (active_[static_cast<size_t>(u)]) work_rhs_.row(u).setZero();
   }
   work_x_.resize(nu, nc);
-  work_x_ = ldlt_.solve(work_rhs_);
+  work_x_ = work_rhs_;
+  solve_in_place(work_x_);
   dp.resize(mesh_.node_count(), nc);
   dp.setZero();
   for (int u = 0; u < nu; ++u) {
     const int node = free_nodes_[static_cast<size_t>(u)];
     if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = work_x_.row(u);
+  }
+}
+
+void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
+                                            const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot,
+                                            Eigen::MatrixXd& out) const {
+  const int nu = unknowns();
+  const int n = mesh_.node_count();
+  const Eigen::Index m = weights.cols(), ng = dh.cols(), ns = dhdot.cols();
+  const double mu = options_.viscosity_Pa_s;
+  work_rhs_.resize(nu, m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    for (int u = 0; u < nu; ++u) {
+      const int node = free_nodes_[static_cast<size_t>(u)];
+      work_rhs_(u, i) = cavitated_[static_cast<size_t>(node)] ? 0.0 : weights(node, i);
+    }
+  }
+  solve_in_place(work_rhs_);  // the adjoint fields lambda (A symmetric)
+  // lambda at the nodes: 0 at Dirichlet nodes and at eliminated (active)
+  // unknowns, whose rows carry no equation (their df - dA p is 0).
+  work_lambda_.resize(n, m);
+  work_lambda_.setZero();
+  for (Eigen::Index i = 0; i < m; ++i) {
+    for (int u = 0; u < nu; ++u) {
+      if (!active_[static_cast<size_t>(u)]) {
+        work_lambda_(free_nodes_[static_cast<size_t>(u)], i) = work_rhs_(u, i);
+      }
+    }
+  }
+  // Film directions: the face terms of derivatives() contracted with lambda,
+  //   lambda_a (-dk dpa + w_a dw) + lambda_b (dk dpa - w_b dw),  dk, dw linear in
+  // the face film dhf = (h'_a dh_a + h'_b dh_b) / 2, gathered into nodal weights.
+  work_node_.resize(n, m);
+  work_node_.setZero();
+  const double six_mu_U = 6.0 * mu * U_;
+  auto gather = [&](Eigen::Index i0, Eigen::Index count) {
+    // count = 1 or 2 adjoint fields per pass over the faces.
+    const double* lam0 = work_lambda_.col(i0).data();
+    const double* lam1 = count > 1 ? work_lambda_.col(i0 + 1).data() : lam0;
+    double* gamma0 = work_node_.col(i0).data();
+    double* gamma1 = count > 1 ? work_node_.col(i0 + 1).data() : nullptr;
+    for (size_t k = 0; k < faces_.size(); ++k) {
+      const Face& f = faces_[k];
+      const auto ki = static_cast<Eigen::Index>(k);
+      const double kd = face_dk_[ki] * (p_system_[f.a] - p_system_[f.b]);
+      const double wd = f.axial ? six_mu_U * face_wedge_d_[ki] : 0.0;
+      const double wa = wd * face_wedge_a_[k], wb = wd * face_wedge_b_[k];
+      const double ha = 0.5 * h_eff_d_[f.a], hb = 0.5 * h_eff_d_[f.b];
+      const double beta0 = kd * (lam0[f.b] - lam0[f.a]) + wa * lam0[f.a] - wb * lam0[f.b];
+      gamma0[f.a] += ha * beta0;
+      gamma0[f.b] += hb * beta0;
+      if (gamma1 != nullptr) {
+        const double beta1 = kd * (lam1[f.b] - lam1[f.a]) + wa * lam1[f.a] - wb * lam1[f.b];
+        gamma1[f.a] += ha * beta1;
+        gamma1[f.b] += hb * beta1;
+      }
+    }
+  };
+  for (Eigen::Index i = 0; i < m; i += 2) gather(i, std::min<Eigen::Index>(2, m - i));
+  const auto& area = mesh_.land_area();
+  if (factors_.model() == ReynoldsModel::average) {
+    for (int u = 0; u < nu; ++u) {
+      const int node = free_nodes_[static_cast<size_t>(u)];
+      const double g = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_rate_[u] *
+                       factors_.mean_gap_curvature(h_eff_[node]) * h_eff_d_[node];
+      for (Eigen::Index i = 0; i < m; ++i) work_node_(node, i) += g * work_lambda_(node, i);
+    }
+  }
+  out.resize(m, ng + ns);
+  for (Eigen::Index c = 0; c < ng; ++c) {
+    for (Eigen::Index i = 0; i < m; ++i) out(i, c) = work_node_.col(i).dot(dh.col(c));
+  }
+  for (Eigen::Index c = 0; c < ns; ++c) {
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double* lam = work_lambda_.col(i).data();
+      double sum = 0.0;
+      for (int u = 0; u < nu; ++u) {
+        const int node = free_nodes_[static_cast<size_t>(u)];
+        sum += -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u] * dhdot(node, c) *
+               lam[node];
+      }
+      out(i, ng + c) = sum;
+    }
   }
 }
 

@@ -11,8 +11,11 @@
 // difference of face films, analytic squeeze rate at the node. After eliminating
 // the Dirichlet nodes the matrix is symmetric positive definite and depends only
 // on h: its sparsity pattern is analysed once, each pose is factorised
-// numerically once (simplicial LDL^T, AMD ordering) and the factorisation serves
-// the pressure and every derivative right-hand side.
+// numerically once and the factorisation serves the pressure and every
+// derivative right-hand side. Factorisation (ReynoldsOptions::linear_solver):
+// dense-band LDL^T with the unknowns numbered block by block along the shorter
+// grid side (default, model/banded_ldlt.h), or Eigen's simplicial LDL^T in AMD
+// order.
 //
 // The film entering conductance, wedge and the film factors is floored smoothly,
 // h_eff = (h + sqrt(h^2 + delta^2)) / 2, so contact (h <= 0) keeps the matrix SPD.
@@ -28,7 +31,9 @@
 // Derivatives: for a perturbation of the node films dh or of the squeeze rates
 // dhdot the pressure perturbation at a fixed active set is
 //   dp = A^-1 (df - dA p),
-// one back-substitution per direction with the current factorisation.
+// one back-substitution per direction with the current factorisation; linear
+// functionals w^T dp of it (the film force and moment) need one per functional
+// by the adjoint, lambda = A^-1 w, w^T dp = lambda^T (df - dA p).
 #pragma once
 
 #include <Eigen/Core>
@@ -37,6 +42,7 @@
 #include <Eigen/SparseCore>
 #include <vector>
 
+#include "model/banded_ldlt.h"
 #include "model/film_factors.h"
 #include "model/piston_mesh.h"
 
@@ -47,6 +53,7 @@ struct ReynoldsOptions {
   double viscosity_Pa_s = 0.002;  // mu [Pa s]
   double film_floor_m = 3e-8;     // delta of the smooth film floor [m]
   int max_active_set_iterations = 60;
+  LinearSolverKind linear_solver = LinearSolverKind::banded_ldlt;
 };
 
 class ReynoldsSolver {
@@ -64,6 +71,12 @@ class ReynoldsSolver {
   // Nodes held at p = 0 by cavitation (all nodes; false at Dirichlet nodes).
   const std::vector<char>& cavitated() const { return cavitated_; }
   int active_set_iterations() const { return last_iterations_; }
+  // Signed distance of every node to a change of the cavitated set at the last
+  // solve: the linear system's pressure (half-Sommerfeld; Reynolds: at nodes
+  // not held at 0) or minus the complementarity multiplier w (nodes held at 0);
+  // the largest double at Dirichlet nodes. The loads are smooth in the pose
+  // while no entry changes sign.
+  const Eigen::VectorXd& complementarity_margin() const { return margin_; }
 
   // Pressure derivatives at the last solution. Each column of dh (node films) is
   // one direction; returns dp/d(direction) at all nodes (0 at Dirichlet and
@@ -75,6 +88,16 @@ class ReynoldsSolver {
   // heap allocation once the sizes are stable.
   void derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot,
                    Eigen::MatrixXd& dp) const;
+
+  // Linear functionals of the pressure derivatives by the adjoint method: with
+  // weights W (nodes x m; cavitated and Dirichlet nodes do not count)
+  //   out(i, c) = sum_k W(k, i) dp_k/d(direction c),
+  // directions = the dh columns then the dhdot columns. Since the eliminated
+  // matrix is symmetric, lambda_i = A^-1 W_i gives out(i, c) = lambda_i^T (df - dA p)_c:
+  // m back-substitutions instead of one per direction, and no nodal dp. No heap
+  // allocation once the sizes are stable.
+  void derivative_functionals(const Eigen::MatrixXd& weights, const Eigen::MatrixXd& dh,
+                              const Eigen::MatrixXd& dhdot, Eigen::MatrixXd& out) const;
 
   // The floored film and dh_eff/dh at every node of the last solve (the shear
   // integration reuses them instead of recomputing the floor).
@@ -93,6 +116,14 @@ class ReynoldsSolver {
 
   int unknowns() const { return static_cast<int>(free_nodes_.size()); }
 
+  // The system of the last factorisation (upper triangle, unknowns in the
+  // solver's numbering, cavitated unknowns eliminated) and its right-hand side:
+  // for the linear-solver benchmarks and tests.
+  const Eigen::SparseMatrix<double>& system_matrix() const { return matrix_; }
+  const Eigen::VectorXd& system_rhs() const { return rhs_; }
+  // The node of every unknown.
+  const std::vector<int>& free_nodes() const { return free_nodes_; }
+
  private:
   struct Face {
     int a = 0, b = 0;                        // node indices
@@ -103,6 +134,10 @@ class ReynoldsSolver {
   };
 
   void renumber_fill_reducing();
+  void renumber_banded();
+  bool factorize_matrix();
+  void solve_in_place(Eigen::VectorXd& x) const;
+  void solve_in_place(Eigen::MatrixXd& x) const;
   void assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U, double p_head);
   bool factorize_with_active_set();
   void expand_solution(double p_head);
@@ -116,6 +151,8 @@ class ReynoldsSolver {
   std::vector<Face> faces_;
   std::vector<std::vector<int>> faces_of_unknown_;
   std::vector<double> wedge_geometry_;  // R dtheta_cv per unknown [m]
+  std::vector<double> face_wedge_a_,
+      face_wedge_b_;  // wedge_geometry_ of a face's unknowns, 0 at Dirichlet
 
   Eigen::SparseMatrix<double> matrix_;
   std::vector<double> full_values_;  // matrix values before cavitation elimination
@@ -124,12 +161,16 @@ class ReynoldsSolver {
   // numbering (renumber_fill_reducing).
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
       ldlt_;
+  BandedLdlt band_;
 
   // Work arrays, sized once.
+  // p_system_: the linear system's own solution at every node (unclipped for
+  // half-Sommerfeld, 0 at eliminated unknowns, the Dirichlet value elsewhere).
+  Eigen::VectorXd p_system_, margin_;
   Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, squeeze_rate_, x_, p_, face_h_, face_k_,
       face_dk_, face_wedge_d_, h_eff_, h_eff_d_;
   std::vector<char> cavitated_, active_, new_active_;
-  mutable Eigen::MatrixXd work_rhs_, work_x_;
+  mutable Eigen::MatrixXd work_rhs_, work_x_, work_node_, work_lambda_;
   double U_ = 0.0;
   int last_iterations_ = 0;
 };

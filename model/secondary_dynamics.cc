@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -51,6 +52,8 @@ SecondaryDynamics::SecondaryDynamics(const PistonModelOptions& options, const Me
     force_floor_N_ = std::max(force_floor_N_, 0.01 * std::abs(in.pin_force_N));
   }
   force_floor_N_ = std::max(force_floor_N_, 1e-6);
+  newton_.accept_small_update = options.numerics.accept_small_newton_update;
+  margin_previous_.setConstant(film_.mesh().node_count(), std::numeric_limits<double>::max());
   if (options.model.inertia) {
     mass_(0, 0) = options.piston.mass_kg;
     mass_(1, 1) = options.piston.inertia_kg_m2;
@@ -85,6 +88,36 @@ Eigen::Vector2d SecondaryDynamics::residual(int step, const Eigen::Vector2d& q,
     *jacobian = mass_ * (c[0] * c[0] / (dt_ * dt_)) - load.d_pose - load.d_rate * (c[0] / dt_);
   }
   return raw_residual(in, a, load);
+}
+
+void SecondaryDynamics::film_jacobians(const StepInput& in, const Eigen::Vector2d& q,
+                                       const Eigen::Vector2d& v, Eigen::Matrix2d& Gq,
+                                       Eigen::Matrix2d& Gv) {
+  if (options_.numerics.jacobian == JacobianKind::analytic) {
+    const FilmLoad& load = film_.add_jacobian();
+    Gq = load.d_pose;
+    Gv = load.d_rate;
+    return;
+  }
+  // Central differences, steps 1e-5 of the clearance scales (x: c, phi: c / L;
+  // rates: times omega); truncation ~1e-10, round-off ~1e-11 relative.
+  const double cl = options_.piston.clearance_m, L = options_.piston.length_m;
+  const double w = options_.crank.speed_rad_s;
+  const double hq[2] = {1e-5 * cl, 1e-5 * cl / L};
+  const double hv[2] = {hq[0] * w, hq[1] * w};
+  auto load_at = [&](const Eigen::Vector2d& qq, const Eigen::Vector2d& vv) -> Eigen::Vector2d {
+    return film_
+        .evaluate({qq[0], qq[1]}, {vv[0], vv[1]}, in.crank.velocity_m_s, in.p_head_Pa, false)
+        .load;
+  };
+  for (int j = 0; j < 2; ++j) {
+    Eigen::Vector2d e = Eigen::Vector2d::Zero();
+    e[j] = hq[j];
+    Gq.col(j) = (load_at(q + e, v) - load_at(q - e, v)) / (2.0 * hq[j]);
+    e[j] = hv[j];
+    Gv.col(j) = (load_at(q, v + e) - load_at(q, v - e)) / (2.0 * hv[j]);
+  }
+  film_.evaluate({q[0], q[1]}, {v[0], v[1]}, in.crank.velocity_m_s, in.p_head_Pa, false);
 }
 
 PressureSnapshot SecondaryDynamics::snapshot(double crank_deg) const {
@@ -125,76 +158,150 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   int contact_steps = 0;
 
   Eigen::Vector2d qpp = seg(y, 0);  // q_{n-2} for the predictor
+  // Newton matrix of the previous step and the pose it was evaluated at.
+  Eigen::Matrix2d J_previous = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d q_previous = Eigen::Vector2d::Zero();
+  // Pose of the last film evaluation, and of the previous step's (with its
+  // margins in margin_previous_).
+  Eigen::Vector2d q_evaluated = Eigen::Vector2d::Zero(), q_margin = Eigen::Vector2d::Zero();
+  Eigen::Vector2d load_margin = Eigen::Vector2d::Zero();  // its film load
+  bool have_previous = false;
   for (int k = 1; k <= steps_; ++k) {
     const StepInput& in = inputs_[static_cast<size_t>(k - 1)];
-    const bool euler = first_from_rest && k == 1;
+    const bool from_rest = first_from_rest && k == 1;
+    const bool euler = from_rest || options_.numerics.integrator == IntegratorKind::backward_euler;
     const double* c = euler ? kEuler : kBdf2;
     const Eigen::Vector2d qn = seg(y, 1), qp = seg(y, 0), vn = seg(y, 3), vp = seg(y, 2);
-    auto eval = [&](const Eigen::Vector2d& q, Eigen::Vector2d& r, Eigen::Matrix2d& J,
-                    double& norm) -> const FilmLoad& {
+    auto eval = [&](const Eigen::Vector2d& q, Eigen::Vector2d& r, double& norm,
+                    bool jacobian) -> const FilmLoad& {
       const Eigen::Vector2d v = (c[0] * q + c[1] * qn + c[2] * qp) / dt_;
       const Eigen::Vector2d a = (c[0] * v + c[1] * vn + c[2] * vp) / dt_;
       const FilmLoad& load =
-          film_.evaluate({q[0], q[1]}, {v[0], v[1]}, in.crank.velocity_m_s, in.p_head_Pa, true);
+          film_.evaluate({q[0], q[1]}, {v[0], v[1]}, in.crank.velocity_m_s, in.p_head_Pa, jacobian);
+      q_evaluated = q;
       r = raw_residual(in, a, load);
-      J = mass_ * (c[0] * c[0] / (dt_ * dt_)) - load.d_pose - load.d_rate * (c[0] / dt_);
       norm = scaled_norm(in, r, load);
       if (!load.ok || !std::isfinite(norm)) norm = std::numeric_limits<double>::infinity();
       return load;
     };
-    // Newton from the predictor (linear extrapolation of the pose); if that
-    // fails, once more from the previous pose.
-    Eigen::Vector2d q, r;
+    // Newton matrix at q, the pose of the film's last evaluation (G_v kept for
+    // the step sensitivity).
+    Eigen::Matrix2d Gv = Eigen::Matrix2d::Zero();
+    auto jacobian_at = [&](const Eigen::Vector2d& q) -> Eigen::Matrix2d {
+      const Eigen::Vector2d v = (c[0] * q + c[1] * qn + c[2] * qp) / dt_;
+      Eigen::Matrix2d Gq;
+      film_jacobians(in, q, v, Gq, Gv);
+      return mass_ * (c[0] * c[0] / (dt_ * dt_)) - Gq - Gv * (c[0] / dt_);
+    };
+    // Newton from the predictor (quadratic extrapolation of the pose); if that
+    // fails, once more from the previous pose. Trial points of the line search
+    // are evaluated without the Jacobian; it is added only where it is used.
+    Eigen::Vector2d q, r, q_jacobian = Eigen::Vector2d::Zero();
     Eigen::Matrix2d J;
     double norm = std::numeric_limits<double>::infinity();
-    const FilmLoad* load = nullptr;
-    bool converged = false;
+    bool converged = false, jacobian_current = false;
     for (int attempt = 0; attempt < 2 && !converged; ++attempt) {
-      if (attempt == 1 || euler) {
+      if (attempt == 1 || from_rest) {
         q = qn;
       } else if (k >= 3) {
         q = 3.0 * qn - 3.0 * qp + qpp;  // quadratic extrapolation
       } else {
         q = 2.0 * qn - qp;
       }
-      load = &eval(q, r, J, norm);
+      eval(q, r, norm, false);
+      J = jacobian_at(q);
+      q_jacobian = q;
+      jacobian_current = true;
       converged = norm < newton_.residual_tolerance;
       int it = 0;
       for (; !converged && it < newton_.max_iterations && std::isfinite(norm); ++it) {
         Eigen::Vector2d dq = -J.partialPivLu().solve(r);
         const double size = std::max(std::abs(dq[0]) / cl, std::abs(dq[1]) * L / cl);
         if (!std::isfinite(size)) break;
+        if (it == 0 && newton_.accept_small_update && have_previous && size < 1e-5) {
+          // Residual left by the full Newton update, <= (1/2) |dJ/dq| |dq|^2 in the
+          // scaled norms (Kantorovich), with the change of the Newton matrix
+          // since the previous step's as a bound of its derivative (that change
+          // also holds the time variation of U and p_head: conservative).
+          const Eigen::Vector2d dqs(dq[0] / cl, dq[1] * L / cl);
+          const Eigen::Vector2d moved((q[0] - q_previous[0]) / cl, (q[1] - q_previous[1]) * L / cl);
+          const double scale =
+              norm > 0.0 ? std::max(std::abs(r[0]), std::abs(r[1]) / L) / norm : 0.0;
+          Eigen::Matrix2d dJ = J - J_previous;
+          dJ.col(0) *= cl;
+          dJ.col(1) *= cl / L;
+          dJ.row(1) /= L;
+          const double curvature =
+              dJ.cwiseAbs().rowwise().sum().maxCoeff() / (scale * moved.cwiseAbs().maxCoeff());
+          // (Without the 1/2: a safety factor of 2 on the curvature bound.)
+          const double estimate = curvature * dqs.cwiseAbs().maxCoeff() * dqs.cwiseAbs().maxCoeff();
+          // The estimate assumes smooth loads: no cavitation-set change between
+          // the pose and the update, which a node's margin, extrapolated
+          // linearly from the previous step (with a safety factor 2), would show.
+          const Eigen::VectorXd& margin = film_.reynolds().complementarity_margin();
+          // The update changes the film load by -r (it cancels the residual); the
+          // margins move with the load (squeeze rates change with the pose by
+          // c0/dt): the larger of the two ratios, update over previous step, in
+          // pose and in load.
+          const double pose_ratio =
+              dqs.cwiseAbs().maxCoeff() /
+              Eigen::Vector2d((q[0] - q_margin[0]) / cl, (q[1] - q_margin[1]) * L / cl)
+                  .cwiseAbs()
+                  .maxCoeff();
+          const Eigen::Vector2d& G = film_.last_load().load;
+          const double load_ratio = std::max(std::abs(r[0]) / std::abs(G[0] - load_margin[0]),
+                                             std::abs(r[1]) / std::abs(G[1] - load_margin[1]));
+          const double ratio = std::max(pose_ratio, load_ratio);
+          bool smooth = std::isfinite(ratio);
+          for (Eigen::Index m = 0; smooth && m < margin.size(); ++m) {
+            smooth = std::abs(margin[m]) > 2.0 * ratio * std::abs(margin[m] - margin_previous_[m]);
+          }
+          if (smooth && std::isfinite(estimate) && estimate < newton_.residual_tolerance) {
+            q += dq;
+            norm = estimate;
+            converged = true;
+            ++it;
+            break;
+          }
+        }
         if (size > newton_.max_step) dq *= newton_.max_step / size;
         double lambda = 1.0;
         bool accepted = false;
         for (int ls = 0; ls < 12; ++ls, lambda *= 0.5) {
           Eigen::Vector2d rt;
-          Eigen::Matrix2d Jt;
           double nt;
           const Eigen::Vector2d qt = q + lambda * dq;
-          eval(qt, rt, Jt, nt);
+          eval(qt, rt, nt, false);
           if (nt < norm) {
             q = qt;
             r = rt;
-            J = Jt;
             norm = nt;
             accepted = true;
             break;
           }
         }
         if (!accepted) {
-          load = &eval(q, r, J, norm);  // restore the film state of the current iterate
+          // Restore the film state of the current iterate.
+          eval(q, r, norm, false);
+          J = jacobian_at(q);
+          q_jacobian = q;
+          jacobian_current = true;
           // Converged if the residual cannot be reduced and is within 100 x the
           // tolerance (the half-Sommerfeld clipping and the active set make the
           // residual piecewise smooth, which can stall the last digits).
           converged = norm < 100.0 * newton_.residual_tolerance;
           break;
         }
+        jacobian_current = false;
         converged = norm < newton_.residual_tolerance;
+        if (!converged) {
+          J = jacobian_at(q);
+          q_jacobian = q;
+          jacobian_current = true;
+        }
       }
       out.newton_iterations += it + 1;
     }
-    if (converged) load = &film_.last_load();
     if (!converged) {
       std::ostringstream msg;
       msg << "Newton did not converge at crank angle " << 360.0 * k / steps_
@@ -202,9 +309,22 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       out.message = msg.str();
       return out;
     }
+    // The step sensitivity needs the Newton matrix at the accepted pose (after an
+    // accepted small update: at the pose before it, |dq| < 1e-5 c away).
+    if (!jacobian_current && sensitivity) {
+      J = jacobian_at(q);
+      q_jacobian = q;
+    }
+    const FilmLoad* load = &film_.last_load();
+    margin_previous_ = film_.reynolds().complementarity_margin();
+    q_margin = q_evaluated;
+    load_margin = film_.last_load().load;
+    J_previous = J;
+    q_previous = q_jacobian;
+    have_previous = true;
     const Eigen::Vector2d v = (c[0] * q + c[1] * qn + c[2] * qp) / dt_;
     if (sensitivity) {
-      const Eigen::Matrix2d B = mass_ * (c[0] / dt_) - load->d_rate;
+      const Eigen::Matrix2d B = mass_ * (c[0] / dt_) - Gv;
       const Eigen::Matrix<double, 2, 8> rhs =
           B * (c[1] * s_q + c[2] * s_qp) / dt_ + mass_ * (c[1] * s_v + c[2] * s_vp) / dt_;
       const Eigen::Matrix<double, 2, 8> s_qnew = -J.partialPivLu().solve(rhs);

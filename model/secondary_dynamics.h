@@ -62,6 +62,15 @@ struct StepNewtonOptions {
   double residual_tolerance = 1e-9;  // scaled EOM residual [-]
   int max_iterations = 40;
   double max_step = 0.25;  // in clearances (x) and clearances over L (phi)
+  // Accept the first Newton update without evaluating the film at the updated
+  // pose when the residual it leaves, bounded by L |dq|^2 (L: the change of the
+  // Newton matrix since the previous step per pose change; the Kantorovich
+  // bound (1/2) L |dq|^2 with a safety factor 2), is below residual_tolerance,
+  // |dq| < 1e-5 c, and no node's cavitation margin could change sign on the way
+  // (ReynoldsSolver::complementarity_margin extrapolated from the previous
+  // step, safety factor 2). The step's loads are then those at the pose before
+  // the update (|dq| < 1e-5 c away). false: every update is evaluated.
+  bool accept_small_update = true;
 };
 
 class SecondaryDynamics {
@@ -97,6 +106,11 @@ class SecondaryDynamics {
   Eigen::Vector2d raw_residual(const StepInput& in, const Eigen::Vector2d& a,
                                const FilmLoad& load) const;
   PressureSnapshot snapshot(double crank_deg) const;
+  // Film Jacobians G_q, G_v at pose q and rates v, where the film was last
+  // evaluated: analytic (PistonFilm::add_jacobian) or by central differences
+  // (NumericsOptions::jacobian; 8 evaluations, then one at (q, v) again).
+  void film_jacobians(const StepInput& in, const Eigen::Vector2d& q, const Eigen::Vector2d& v,
+                      Eigen::Matrix2d& Gq, Eigen::Matrix2d& Gv);
   double scaled_norm(const StepInput& in, const Eigen::Vector2d& r, const FilmLoad& load) const;
 
   PistonModelOptions options_;
@@ -110,6 +124,7 @@ class SecondaryDynamics {
   StepNewtonOptions newton_;
   std::vector<int> snapshot_steps_;
   double force_floor_N_ = 0.0;
+  Eigen::VectorXd margin_previous_;  // cavitation margins of the previous step's last evaluation
 };
 
 // Cylinder pressure of the options (table or ideal cycle).

@@ -1,0 +1,160 @@
+// The interchangeable linear-algebra back-ends of the Reynolds solver
+// (model/reynolds_solver.h, model/banded_ldlt.h) give the same answers:
+//  - BandedLdlt against a dense LDL^T on SPD band matrices (bandwidths 1..40),
+//    one and several right-hand sides;
+//  - ReynoldsSolver with every LinearSolverKind, for both cavitation models, on
+//    the base-case piston at an eccentric, tilted, squeezing pose: the same
+//    pressure field, cavitated set and pressure-derivative functionals;
+//  - the adjoint derivative functionals against the direct derivatives
+//    (one back-substitution per direction) they replace.
+// Tolerances: all are direct solvers of an SPD system whose condition number is
+// below ~1e7 at these grids, so the fields agree to ~1e-16 x 1e7; 1e-9 relative
+// leaves a margin of 100.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <random>
+#include <tuple>
+
+#include "model/banded_ldlt.h"
+#include "model/film_factors.h"
+#include "model/piston_mesh.h"
+#include "model/reynolds_solver.h"
+
+namespace pistonopt {
+namespace {
+
+Eigen::SparseMatrix<double> random_band_spd(int n, int b, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = std::max(0, i - b); j < i; ++j) A(i, j) = A(j, i) = u(rng);
+  }
+  for (int i = 0; i < n; ++i) A(i, i) = 2.0 * b + 1.0 + u(rng);  // diagonally dominant
+  Eigen::SparseMatrix<double> S = A.sparseView();
+  Eigen::SparseMatrix<double> upper = S.triangularView<Eigen::Upper>();
+  upper.makeCompressed();
+  return upper;
+}
+
+class BandedLdltTest : public ::testing::TestWithParam<std::tuple<int, int>> {};
+
+TEST_P(BandedLdltTest, MatchesDenseLdlt) {
+  const auto [n, b] = GetParam();
+  const Eigen::SparseMatrix<double> upper =
+      random_band_spd(n, b, static_cast<unsigned>(n * 97 + b));
+  BandedLdlt band;
+  band.analyze_pattern(upper);
+  EXPECT_EQ(band.bandwidth(), std::min(b, n - 1));
+  ASSERT_TRUE(band.factorize(upper));
+  const Eigen::MatrixXd A = Eigen::MatrixXd(upper).selfadjointView<Eigen::Upper>();
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3);
+  const Eigen::MatrixXd exact = A.ldlt().solve(B);
+  Eigen::MatrixXd X = B;
+  band.solve_in_place(X);
+  EXPECT_LT((X - exact).norm(), 1e-12 * exact.norm());
+  Eigen::VectorXd x = B.col(0);
+  band.solve_in_place(x);
+  EXPECT_LT((x - exact.col(0)).norm(), 1e-12 * exact.col(0).norm());
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, BandedLdltTest,
+                         ::testing::Values(std::tuple{1, 0}, std::tuple{5, 1}, std::tuple{40, 3},
+                                           std::tuple{200, 10}, std::tuple{300, 31},
+                                           std::tuple{300, 33}, std::tuple{120, 40}));
+
+TEST(BandedLdlt, RejectsAnIndefiniteMatrix) {
+  Eigen::SparseMatrix<double> upper = random_band_spd(20, 2, 7);
+  upper.coeffRef(10, 10) = -1.0;
+  BandedLdlt band;
+  band.analyze_pattern(upper);
+  EXPECT_FALSE(band.factorize(upper));
+}
+
+// The base-case piston (double patch, groove) at the thesis grid or the default.
+struct Piston {
+  PistonGeometry piston;
+  GrooveGeometry groove;
+  ModelOptions model;
+  SurfaceOptions surface;
+  std::unique_ptr<PistonMesh> mesh;
+  std::unique_ptr<FilmFactorModel> factors;
+  Eigen::VectorXd h, hdot;
+  Eigen::MatrixXd direction;
+
+  Piston(int axial, int circ, ReynoldsModel reynolds) {
+    model.reynolds = reynolds;
+    mesh = std::make_unique<PistonMesh>(piston, groove, model, MeshOptions{axial, circ, 0});
+    factors = std::make_unique<FilmFactorModel>(reynolds, surface);
+    const int n = mesh->node_count();
+    h.resize(n);
+    hdot.resize(n);
+    direction.resize(n, 2);
+    // x_cm = 1.2 um towards thrust, phi = 0.15 mrad, squeezing towards thrust.
+    for (int k = 0; k < n; ++k) {
+      const double c = mesh->cos_theta()[static_cast<size_t>(k)];
+      const double arm = mesh->node_xi()[static_cast<size_t>(k)] - piston.cm_from_skirt_m;
+      direction(k, 0) = -c;
+      direction(k, 1) = -arm * c;
+      h[k] = piston.clearance_m - (1.2e-6 + arm * 1.5e-4) * c;
+      hdot[k] = -(3e-4 + arm * -0.05) * c;
+    }
+  }
+};
+
+ReynoldsOptions solver_options(CavitationModel cav, LinearSolverKind kind) {
+  ReynoldsOptions o;
+  o.cavitation = cav;
+  o.linear_solver = kind;
+  return o;
+}
+
+using SolverCase = std::tuple<LinearSolverKind, CavitationModel, ReynoldsModel>;
+class ReynoldsLinearSolverTest : public ::testing::TestWithParam<SolverCase> {};
+
+TEST_P(ReynoldsLinearSolverTest, SamePressureAndDerivativesAsTheDefault) {
+  const auto [kind, cav, reynolds] = GetParam();
+  for (auto [axial, circ] : {std::pair{17, 11}, std::pair{33, 21}}) {
+    Piston p(axial, circ, reynolds);
+    ReynoldsSolver reference(*p.mesh, *p.factors,
+                             solver_options(cav, LinearSolverKind::banded_ldlt));
+    ReynoldsSolver variant(*p.mesh, *p.factors, solver_options(cav, kind));
+    const double U = 2.5, p_head = 4e5;
+    ASSERT_TRUE(reference.solve(p.h, p.hdot, U, p_head));
+    ASSERT_TRUE(variant.solve(p.h, p.hdot, U, p_head));
+    const Eigen::VectorXd& pr = reference.pressure();
+    const Eigen::VectorXd& pv = variant.pressure();
+    EXPECT_LT((pv - pr).norm(), 1e-9 * pr.norm()) << axial << "x" << circ;
+    EXPECT_EQ(variant.cavitated(), reference.cavitated());
+    EXPECT_GT(pr.maxCoeff(), 1e5);  // a loaded film, not a trivial field
+    // Weights: force and moment of the film (nodal land areas), as PistonFilm.
+    Eigen::MatrixXd w(p.mesh->node_count(), 2);
+    for (int k = 0; k < p.mesh->node_count(); ++k) {
+      const double a = 2.0 * p.mesh->land_area()[static_cast<size_t>(k)];
+      w(k, 0) = a * p.direction(k, 0);
+      w(k, 1) = a * p.direction(k, 1);
+    }
+    Eigen::MatrixXd gr, gv;
+    reference.derivative_functionals(w, p.direction, p.direction, gr);
+    variant.derivative_functionals(w, p.direction, p.direction, gv);
+    EXPECT_LT((gv - gr).norm(), 1e-9 * gr.norm());
+    // The adjoint functionals equal the direct derivatives contracted with W.
+    Eigen::MatrixXd dp;
+    variant.derivatives(p.direction, p.direction, dp);
+    const Eigen::MatrixXd direct = w.transpose() * dp;
+    EXPECT_LT((gv - direct).norm(), 1e-9 * direct.norm()) << "adjoint vs direct";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, ReynoldsLinearSolverTest,
+                         ::testing::Combine(::testing::Values(LinearSolverKind::banded_ldlt,
+                                                              LinearSolverKind::simplicial_ldlt),
+                                            ::testing::Values(CavitationModel::half_sommerfeld,
+                                                              CavitationModel::reynolds),
+                                            ::testing::Values(ReynoldsModel::standard,
+                                                              ReynoldsModel::average)));
+
+}  // namespace
+}  // namespace pistonopt
