@@ -22,8 +22,15 @@ RecordedProblem::RecordedProblem(const OptimiseConfig& config, const OptimiseRun
   }
 
   DesignEvaluator evaluator = options.evaluator;
-  if (!evaluator)
-    evaluator = PistonEvaluator(config.base_config, config.overrides, config.variables);
+  if (!evaluator) {
+    PistonEvaluator piston(config.base_config, config.overrides, config.variables);
+    if (config.warm_start) {
+      std::vector<double> initial;
+      for (const auto& v : config.variables) initial.push_back(v.initial);
+      piston.set_warm_start_anchor(initial);
+    }
+    evaluator = piston;
+  }
   problem_ = std::make_unique<DesignProblem>(config.variables, config.objective, config.constraints,
                                              config.linear_constraints, std::move(evaluator));
   problem_->preload(previous.evaluations);

@@ -555,7 +555,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     check_known_keys<OptimiseConfigError>(
         *driver,
         {"algorithm", "initial_step", "xtol_rel", "ftol_rel", "max_evaluations", "max_time_s",
-         "starts", "seed", "jobs", "ceres_relative_step", "penalty_weight", "reference_objective"},
+         "starts", "seed", "jobs", "ceres_relative_step", "penalty_weight", "reference_objective",
+         "warm_start"},
         src, "[driver]");
     const TableReader r(*driver, src, toml_where(src, *driver), "[driver]");
     DriverOptions& d = config.driver;
@@ -590,6 +591,11 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     real("ceres_relative_step", d.ceres_relative_step);
     real("penalty_weight", d.penalty_weight);
     real("reference_objective", d.reference_objective);
+    if (const toml::node* n = r.node("warm_start")) {
+      const auto* flag = n->as_boolean();
+      if (flag == nullptr) r.fail(*n, "warm_start must be true or false");
+      config.warm_start = flag->get();
+    }
     try {
       d.validate();
     } catch (const std::invalid_argument& e) {

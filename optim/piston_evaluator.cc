@@ -51,7 +51,29 @@ std::vector<std::string> PistonEvaluator::overrides_for(const std::vector<double
   return all;
 }
 
+void PistonEvaluator::set_warm_start_anchor(std::vector<double> anchor) {
+  warm_ = std::make_shared<WarmStart>();
+  warm_->anchor = std::move(anchor);
+}
+
 DesignRun PistonEvaluator::run(const std::vector<double>& x) const {
+  if (!warm_) return simulate_design(x, {});
+  if (x == warm_->anchor) {
+    DesignRun anchor = simulate_design(x, {});
+    std::call_once(warm_->once, [&] {
+      if (anchor.result.ok) warm_->state = anchor.simulation.periodic_state;
+    });
+    return anchor;
+  }
+  std::call_once(warm_->once, [&] {
+    const DesignRun anchor = simulate_design(warm_->anchor, {});
+    if (anchor.result.ok) warm_->state = anchor.simulation.periodic_state;
+  });
+  return simulate_design(x, warm_->state);
+}
+
+DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
+                                           const std::vector<double>& warm_state) const {
   DesignRun run;
   EvaluatorResult& r = run.result;
   try {
@@ -71,7 +93,9 @@ DesignRun PistonEvaluator::run(const std::vector<double>& x) const {
       return run;
     }
     try {
-      run.simulation = simulate(run.options);
+      SimulationRequest request;
+      request.warm_start_state = warm_state;
+      run.simulation = simulate(run.options, request);
       run.simulated = true;
     } catch (const std::invalid_argument& e) {
       r.status = "invalid_design";

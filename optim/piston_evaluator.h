@@ -13,6 +13,8 @@
 #pragma once
 
 #include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,18 @@ class PistonEvaluator {
   EvaluatorResult operator()(const std::vector<double>& x) const { return run(x).result; }
   DesignRun run(const std::vector<double>& x) const;
 
+  // Warm start, what an optimiser or a Pareto run uses: every design other than
+  // `anchor` starts from the periodic orbit of the anchor design
+  // (SimulationRequest::warm_start_state), which is simulated cold once, on first
+  // need, exactly as `pistonopt simulate` would; the anchor itself is simulated
+  // cold. The orbit depends on the anchor only, so results do not depend on the
+  // order designs are evaluated in, on the thread count or on a resume. A warm
+  // started design reaches the same periodic orbit as a cold one to the shooting
+  // tolerance. Copies of the evaluator share the orbit. Without an anchor (the
+  // default) every design starts cold.
+  void set_warm_start_anchor(std::vector<double> anchor);
+  bool warm_started() const { return warm_ != nullptr; }
+
   // Every override of design x, in the order they are applied.
   std::vector<std::string> overrides_for(const std::vector<double>& x) const;
 
@@ -57,9 +71,18 @@ class PistonEvaluator {
   const std::vector<DesignVariable>& variables() const { return variables_; }
 
  private:
+  struct WarmStart {
+    std::vector<double> anchor;
+    std::once_flag once;
+    std::vector<double> state;  // the anchor's periodic state; empty if it failed
+  };
+  DesignRun simulate_design(const std::vector<double>& x,
+                            const std::vector<double>& warm_state) const;
+
   std::string base_config_;
   std::vector<std::string> overrides_;
   std::vector<DesignVariable> variables_;
+  std::shared_ptr<WarmStart> warm_;
 };
 
 }  // namespace pistonopt

@@ -456,8 +456,11 @@ int run_optimise(const OptimiseArgs& args) {
     }
     if (!args.json) std::cerr << "wrote " << run.history.string() << "\n";
     if (args.plot) {
-      const pistonopt::PistonEvaluator evaluator(config.base_config, config.overrides,
-                                                 config.variables);
+      pistonopt::PistonEvaluator evaluator(config.base_config, config.overrides,
+                                           config.variables);
+      // As in the run: the optimum from the baseline's orbit, so its films are
+      // those of the evaluation reported.
+      if (config.warm_start) evaluator.set_warm_start_anchor(outcome.baseline.x);
       const pistonopt::DesignRun base_run = evaluator.run(outcome.baseline.x);
       std::optional<pistonopt::DesignRun> best_run;
       if (result.best) best_run = evaluator.run(result.best->x);

@@ -58,15 +58,23 @@ OptimiseConfig coarse(const std::string& driver, int budget, int starts = 1) {
 
 class OptimiseRun : public CliFixture {};
 
-// A PistonEvaluator that records every design it simulates.
+// The PistonEvaluator of run_optimise (warm-started from the baseline's orbit),
+// recording every design it simulates.
+PistonEvaluator warm_evaluator(const OptimiseConfig& config) {
+  PistonEvaluator piston(config.base_config, config.overrides, config.variables);
+  std::vector<double> initial;
+  for (const auto& v : config.variables) initial.push_back(v.initial);
+  piston.set_warm_start_anchor(initial);
+  return piston;
+}
+
 struct CountingEvaluator {
   const OptimiseConfig& config;
   std::mutex mutex;
   std::vector<std::vector<double>> simulated;
 
   DesignEvaluator evaluator() {
-    return [this, piston = PistonEvaluator(config.base_config, config.overrides, config.variables)](
-               const std::vector<double>& x) {
+    return [this, piston = warm_evaluator(config)](const std::vector<double>& x) {
       {
         const std::lock_guard<std::mutex> lock(mutex);
         simulated.push_back(x);
@@ -250,8 +258,11 @@ TEST_F(OptimiseCli, WritesTheResultsAndBestTomlRunsAsIs) {
 
   // best.toml is a complete config of the optimum.
   ASSERT_EQ(run("simulate " + quote((out / "best.toml").string()) + " --json"), 0) << stderr_;
-  EXPECT_EQ(mini_json::parse(stdout_).at("power_total_W").number,
-            doc.at("best").at("power_total_W").number);
+  // `simulate` starts cold, the optimiser's evaluation from the baseline's orbit:
+  // the same periodic orbit to the shooting tolerance.
+  EXPECT_NEAR(mini_json::parse(stdout_).at("power_total_W").number,
+              doc.at("best").at("power_total_W").number,
+              1e-5 * doc.at("best").at("power_total_W").number);
 
   // Resumed with the same budget: nothing left to simulate, the same answer.
   ASSERT_EQ(run("optimise " + quote(config.string()) + " --out " + quote(out.string()) +

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -104,6 +105,58 @@ TEST(PistonEvaluator, ConcurrentCallsGiveTheSequentialResults) {
     EXPECT_EQ(parallel[i].figures.at("power_total_W"), sequential[i].figures.at("power_total_W"));
     EXPECT_EQ(parallel[i].figures.at("min_film_um"), sequential[i].figures.at("min_film_um"));
   }
+}
+
+std::map<std::string, double> without_time(const EvaluatorResult& r) {
+  std::map<std::string, double> figures = r.figures;
+  figures.erase("wall_time_s");
+  return figures;
+}
+
+// Warm start from an anchor's orbit: the anchor is simulated exactly as
+// `simulate` does; a neighbour reaches the cold start's orbit to the shooting
+// tolerance in no more cycles; and the result depends on the anchor only -- not
+// on which designs were evaluated before, nor on threads, nor on whether the
+// anchor itself was ever evaluated (a resumed run).
+TEST(PistonEvaluator, WarmStartFromTheAnchorsOrbitIsOrderIndependent) {
+  const std::vector<double> anchor = {7.04, 2.82};
+  const std::vector<double> near = {7.14, 2.89};  // every variable moved by 1 % of its range
+  const std::vector<double> far = {4.0, 6.0};
+  PistonEvaluator warm(kBase, kCoarse, kVariables);
+  warm.set_warm_start_anchor(anchor);
+  EXPECT_TRUE(warm.warm_started());
+  const PistonEvaluator cold(kBase, kCoarse, kVariables);
+  EXPECT_FALSE(cold.warm_started());
+
+  const EvaluatorResult a = warm(anchor);
+  const EvaluatorResult a_cold = cold(anchor);
+  ASSERT_TRUE(a.ok) << a.reason;
+  EXPECT_EQ(without_time(a), without_time(a_cold));  // the anchor: cold, bit for bit
+
+  for (const auto& x : {near, far}) {
+    const EvaluatorResult w = warm(x);
+    const EvaluatorResult c = cold(x);
+    ASSERT_TRUE(w.ok && c.ok) << w.reason << c.reason;
+    for (const char* figure : {"power_total_W", "power_hydrodynamic_W", "min_film_um"}) {
+      // Measured: 3e-5 relative in h_min, 3e-8 in the powers.
+      EXPECT_NEAR(w.figures.at(figure), c.figures.at(figure), 1e-4 * c.figures.at(figure))
+          << figure;
+    }
+    EXPECT_LE(w.figures.at("cycles"), c.figures.at("cycles"));
+  }
+  EXPECT_LT(warm(near).figures.at("cycles"), cold(near).figures.at("cycles"));
+
+  // A fresh evaluator that never sees the anchor, asked in another order and on
+  // two threads, gives the same bits.
+  PistonEvaluator resumed(kBase, kCoarse, kVariables);
+  resumed.set_warm_start_anchor(anchor);
+  EvaluatorResult r_far, r_near;
+  std::thread t1([&] { r_far = resumed(far); });
+  std::thread t2([&] { r_near = resumed(near); });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(without_time(r_near), without_time(warm(near)));
+  EXPECT_EQ(without_time(r_far), without_time(warm(far)));
 }
 
 }  // namespace
