@@ -83,6 +83,17 @@ class TableReader {
     return i->get();
   }
 
+  // An integer in [lower, upper].
+  std::optional<std::int64_t> integer_in(std::string_view key, std::int64_t lower,
+                                         std::int64_t upper) const {
+    const auto v = integer(key);
+    if (v && (*v < lower || *v > upper)) {
+      fail(key, std::string(key) + " = " + std::to_string(*v) + " must be in [" +
+                    std::to_string(lower) + ", " + std::to_string(upper) + "]");
+    }
+    return v;
+  }
+
   [[noreturn]] void fail(const toml::node& n, const std::string& what) const {
     throw OptimiseConfigError(toml_where(source_, n) + ": " + context_ + ": " + what);
   }
@@ -572,11 +583,7 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     };
     const auto integer = [&r](const char* key, auto& field, std::int64_t lower,
                               std::int64_t upper) {
-      if (const auto v = r.integer(key)) {
-        if (*v < lower || *v > upper) {
-          r.fail(key, std::string(key) + " = " + std::to_string(*v) + " must be in [" +
-                          std::to_string(lower) + ", " + std::to_string(upper) + "]");
-        }
+      if (const auto v = r.integer_in(key, lower, upper)) {
         field = static_cast<std::remove_reference_t<decltype(field)>>(*v);
       }
     };
@@ -640,11 +647,7 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     choice("spacing", p.spacing, {"auto", "log", "linear"});
     const auto integer = [&r](const char* key, auto& field, std::int64_t lower,
                               std::int64_t upper) {
-      if (const auto v = r.integer(key)) {
-        if (*v < lower || *v > upper) {
-          r.fail(key, std::string(key) + " = " + std::to_string(*v) + " must be in [" +
-                          std::to_string(lower) + ", " + std::to_string(upper) + "]");
-        }
+      if (const auto v = r.integer_in(key, lower, upper)) {
         field = static_cast<std::remove_reference_t<decltype(field)>>(*v);
       }
     };

@@ -360,6 +360,27 @@ class OptimiseProgress {
   std::optional<pistonopt::Evaluation> last_;
 };
 
+// --resume: the history must exist and belong to the file's design variables.
+// Checked before anything runs so that a history that does not fit is bad
+// input (exit 2, nothing written); the run reads it again. Prints the error.
+bool resumable(const fs::path& history, const pistonopt::OptimiseConfig& config) {
+  std::error_code ec;
+  if (!fs::is_regular_file(history, ec)) {
+    std::cerr << "error: --resume: no " << history.string()
+              << " to continue (run without --resume first)\n";
+    return false;
+  }
+  std::vector<std::string> keys;
+  for (const auto& v : config.variables) keys.push_back(v.key);
+  try {
+    (void)pistonopt::read_history(history, keys);
+  } catch (const pistonopt::HistoryError& e) {
+    std::cerr << "error: --resume: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
 int run_optimise(const OptimiseArgs& args) {
   if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
   if (args.resume && args.out.empty()) {
@@ -380,24 +401,7 @@ int run_optimise(const OptimiseArgs& args) {
   pistonopt::OptimiseRunOptions run;
   if (!args.out.empty()) run.history = dir / "history.csv";
   run.resume = args.resume;
-  if (args.resume) {
-    // Checked here so that a history that does not fit is bad input (exit 2,
-    // nothing written); run_optimise reads it again.
-    std::error_code ec;
-    if (!fs::is_regular_file(run.history, ec)) {
-      std::cerr << "error: --resume: no " << run.history.string()
-                << " to continue (run without --resume first)\n";
-      return kExitBadInput;
-    }
-    std::vector<std::string> keys;
-    for (const auto& v : config.variables) keys.push_back(v.key);
-    try {
-      (void)pistonopt::read_history(run.history, keys);
-    } catch (const pistonopt::HistoryError& e) {
-      std::cerr << "error: --resume: " << e.what() << "\n";
-      return kExitBadInput;
-    }
-  }
+  if (args.resume && !resumable(run.history, config)) return kExitBadInput;
 
   if (!args.json) {
     std::cerr << "optimise " << args.config << ": " << config.variables.size()
@@ -456,8 +460,7 @@ int run_optimise(const OptimiseArgs& args) {
     }
     if (!args.json) std::cerr << "wrote " << run.history.string() << "\n";
     if (args.plot) {
-      pistonopt::PistonEvaluator evaluator(config.base_config, config.overrides,
-                                           config.variables);
+      pistonopt::PistonEvaluator evaluator(config.base_config, config.overrides, config.variables);
       // As in the run: the optimum from the baseline's orbit, so its films are
       // those of the evaluation reported.
       if (config.warm_start) evaluator.set_warm_start_anchor(outcome.baseline.x);
@@ -518,22 +521,7 @@ int run_pareto(const ParetoArgs& args) {
   pistonopt::OptimiseRunOptions run;
   if (!args.out.empty()) run.history = dir / "evaluations.csv";
   run.resume = args.resume;
-  if (args.resume) {
-    std::error_code ec;
-    if (!fs::is_regular_file(run.history, ec)) {
-      std::cerr << "error: --resume: no " << run.history.string()
-                << " to continue (run without --resume first)\n";
-      return kExitBadInput;
-    }
-    std::vector<std::string> keys;
-    for (const auto& v : config.variables) keys.push_back(v.key);
-    try {
-      (void)pistonopt::read_history(run.history, keys);
-    } catch (const pistonopt::HistoryError& e) {
-      std::cerr << "error: --resume: " << e.what() << "\n";
-      return kExitBadInput;
-    }
-  }
+  if (args.resume && !resumable(run.history, config)) return kExitBadInput;
 
   const auto start = std::chrono::steady_clock::now();
   std::atomic<int> simulations{0};
@@ -545,8 +533,8 @@ int run_pareto(const ParetoArgs& args) {
     if (p.method == "epsilon") {
       std::cerr << " (" << p.points << " levels, " << config.driver.algorithm << ")";
     } else {
-      std::cerr << " (" << p.population << " x " << p.generations << " generations, seed "
-                << p.seed << ")";
+      std::cerr << " (" << p.population << " x " << p.generations << " generations, seed " << p.seed
+                << ")";
     }
     std::cerr << ", " << p.jobs << " job" << (p.jobs > 1 ? "s" : "") << "\n";
   }
