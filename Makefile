@@ -3,17 +3,37 @@
 #
 #   make run    build (Release) and optimise the base design (configs/optimise.toml) into
 #               out/optimise, with plots
-#   make test   build and run every test (ctest)
+#   make test   build and run every test (ctest), then the unit tests again under
+#               AddressSanitizer + UndefinedBehaviorSanitizer (clang, $(SAN_BUILD_DIR)) and
+#               each libFuzzer target for $(FUZZ_TIME) s (see README, Limits and failure
+#               behaviour); make check is the same
+#   make check-sanitize   only the sanitizer build and its unit tests
+#   make fuzz   only the fuzzing (FUZZ_TIME=600 make fuzz for a longer session)
 #   make bench  build and run every benchmark
 #   make deps   install the missing Debian packages only
 
 MAKEFLAGS += --no-print-directory
+SHELL := /bin/bash
 
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build run test bench clean
+# The sanitizer and fuzzing build: clang, ASan + UBSan (every UB report fatal),
+# libFuzzer coverage, -O1 without debug info (quick to build, ~2x slower to run),
+# no benchmarks.
+SAN_BUILD_DIR ?= build-asan
+SAN_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+                  -DCMAKE_CXX_COMPILER=clang++ -DPISTONOPT_SANITIZE=ON -DPISTONOPT_FUZZ=ON \
+                  -DPISTONOPT_BUILD_BENCHMARKS=OFF
+SAN_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
+# Seconds of fuzzing per target in make test, and libFuzzer's seed (fixed: CI is
+# repeatable; the corpus grows in $(SAN_BUILD_DIR)/fuzz-corpus between local runs).
+FUZZ_TIME ?= 20
+FUZZ_SEED ?= 1
+FUZZ_TARGETS = config pressure_table
+
+.PHONY: all deps configure build run test check check-sanitize san-build fuzz bench clean
 
 all: build
 
@@ -31,6 +51,44 @@ run: build
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+	@$(MAKE) check-sanitize
+	@$(MAKE) fuzz
+
+check: test
+
+san-build: deps
+	cmake -S . -B $(SAN_BUILD_DIR) $(SAN_CMAKE_FLAGS)
+	cmake --build $(SAN_BUILD_DIR) -j $(JOBS)
+
+# The unit-label tests under ASan + UBSan, but for those that run whole
+# optimisations or Pareto fronts of the piston (30-300 simulations each) and
+# the bitwise-determinism tests: the simulations run ~10x slower here, these
+# would take most of the time, and they exercise no code that the other tests
+# under the sanitizers leave out (CliFault kills, interrupts and resumes an
+# optimisation; drivers_test runs every driver). The release build runs them
+# all, and the verification studies.
+SAN_EXCLUDE = ^ParetoRun\.|PistonOptimum\.|^OptimiseRun\.|^OptimiseCli\.WritesTheResultsAndBestTomlRunsAsIs|^Reproducibility\.Optimise
+check-sanitize: san-build
+	cd $(SAN_BUILD_DIR) && $(SAN_ENV) ctest -L unit -E '$(SAN_EXCLUDE)' --output-on-failure -j $(JOBS)
+
+# Each fuzz target for FUZZ_TIME seconds from the seeds (configs/ and
+# tests/fuzz/seeds/); a crash stops make with the input saved as
+# $(SAN_BUILD_DIR)/fuzz-<target>-crash-<hash>: add it to tests/fuzz/regressions/<target>/.
+fuzz: san-build
+	@for target in $(FUZZ_TARGETS); do \
+	  corpus=$(SAN_BUILD_DIR)/fuzz-corpus/$$target; log=$(SAN_BUILD_DIR)/fuzz-$$target.log; \
+	  mkdir -p $$corpus || exit 1; \
+	  echo "== fuzzing $$target for $(FUZZ_TIME) s (log: $$log)"; \
+	  if ! $(SAN_ENV) $(SAN_BUILD_DIR)/$${target}_fuzzer -max_total_time=$(FUZZ_TIME) \
+	      -seed=$(FUZZ_SEED) -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	      -artifact_prefix=$(SAN_BUILD_DIR)/fuzz-$$target- \
+	      $$corpus tests/fuzz/seeds/$$target configs tests/fuzz/regressions/$$target \
+	      > $$log 2>&1; then \
+	    tail -n 60 $$log; echo "make fuzz: $$target failed: the input is $(SAN_BUILD_DIR)/fuzz-$$target-*"; \
+	    exit 1; \
+	  fi; \
+	  grep -E '^(stat::number_of_executed_units|stat::new_units_added|#[0-9]+ +DONE)' $$log; \
+	done
 
 bench: build
 	@benches=$$(find $(BUILD_DIR) -maxdepth 1 -type f -name '*_benchmark' -perm -u+x | sort); \
@@ -41,4 +99,4 @@ bench: build
 	fi
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SAN_BUILD_DIR)

@@ -35,6 +35,47 @@ constexpr double kRpm = 2.0 * std::numbers::pi / 60;  // rpm -> rad/s
 
 constexpr const char* kAlways = "always";
 
+// A pressure table must cover the whole cycle: no gap between neighbouring
+// points (the last point to the first + 360 deg included) wider than this.
+constexpr double kMaxTableGapDeg = 90.0;
+
+// The widest gap between the crank angles of a pressure table that
+// CylinderPressure::from_csv has accepted (so every data line is "angle,
+// pressure" or "angle pressure", angles increasing), as "from X to Y deg" if
+// it exceeds kMaxTableGapDeg, else empty.
+std::string pressure_table_gap(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<double> angles;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const auto comma = line.find(',', first);
+    const auto end = comma != std::string::npos ? comma : line.find_first_of(" \t\r", first);
+    std::string field = line.substr(first, end == std::string::npos ? end : end - first);
+    while (!field.empty() && (field.back() == ' ' || field.back() == '\t')) field.pop_back();
+    if (!field.empty() && field.front() == '+') field.erase(0, 1);
+    double angle = 0.0;
+    const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), angle);
+    if (ec != std::errc() || ptr != field.data() + field.size()) continue;  // the header line
+    angles.push_back(angle);
+  }
+  if (angles.empty()) return {};
+  double widest = angles.front() + 360.0 - angles.back();
+  double from = angles.back();
+  for (std::size_t i = 1; i < angles.size(); ++i) {
+    if (angles[i] - angles[i - 1] > widest) {
+      widest = angles[i] - angles[i - 1];
+      from = angles[i - 1];
+    }
+  }
+  if (!(widest > kMaxTableGapDeg)) return {};
+  char text[160];
+  std::snprintf(text, sizeof text, "no point from %.10g to %.10g deg (%.10g deg)", from,
+                from + widest, widest);
+  return text;
+}
+
 const std::vector<ConfigKeyInfo> kKeys = {
     {"piston.diameter_mm", ConfigValueType::real, kAlways, "piston diameter 2R [mm], > 0"},
     {"piston.length_mm", ConfigValueType::real, kAlways, "piston axial length L [mm], > 0"},
@@ -766,6 +807,12 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
       (void)CylinderPressure::from_csv(resolved.string(), o.pressure.interpolation);
     } catch (const std::exception& e) {
       r.fail("pressure.table", "is not a valid pressure table (" + shown + "): " + e.what());
+    }
+    if (const std::string gap = pressure_table_gap(resolved); !gap.empty()) {
+      r.fail("pressure.table", "does not cover the whole cycle (" + shown + "): " + gap +
+                                   "; the points must be at most " +
+                                   format_number(kMaxTableGapDeg) +
+                                   " deg apart, the last to the first + 360 deg included");
     }
     o.pressure.table_path = shown;
   } else {

@@ -82,8 +82,14 @@ constexpr double kPenaltyGrowth = 10.0;
 // rounding extends over about 1/k = 1 % of a limit.
 constexpr double kSoftplusSharpness = 100.0;
 
-const std::vector<std::string> kAlgorithms = {
-    "LN_COBYLA", "LN_BOBYQA", "LN_SBPLX", "LN_NELDERMEAD", "GN_ORIG_DIRECT_L", "GN_ISRES", "ceres"};
+// A function-local static: safe to use during static initialisation (e.g. by a
+// benchmark registered at namespace scope).
+const std::vector<std::string>& algorithm_names() {
+  static const std::vector<std::string> names = {"LN_COBYLA",     "LN_BOBYQA",        "LN_SBPLX",
+                                                 "LN_NELDERMEAD", "GN_ORIG_DIRECT_L", "GN_ISRES",
+                                                 "ceres"};
+  return names;
+}
 
 double seconds_between(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
@@ -786,9 +792,10 @@ Deadline deadline_of(const DriverOptions& options, Clock::time_point t0) {
 }  // namespace
 
 void DriverOptions::validate() const {
-  if (std::find(kAlgorithms.begin(), kAlgorithms.end(), algorithm) == kAlgorithms.end()) {
+  const auto& names = algorithm_names();
+  if (std::find(names.begin(), names.end(), algorithm) == names.end()) {
     std::string list;
-    for (const auto& a : kAlgorithms) {
+    for (const auto& a : names) {
       if (!list.empty()) list += ", ";
       list += a;
     }
@@ -823,7 +830,7 @@ void DriverOptions::validate() const {
   }
 }
 
-const std::vector<std::string>& driver_algorithms() { return kAlgorithms; }
+const std::vector<std::string>& driver_algorithms() { return algorithm_names(); }
 
 OptimiserResult run_driver(DesignProblem& problem, const DriverOptions& options,
                            const std::vector<double>& start, const std::function<bool()>& stop) {

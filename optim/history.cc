@@ -113,8 +113,10 @@ std::string HistoryLayout::row(const Evaluation& e) const {
   }
   for (const auto& figure : figures) {
     out += ',';
+    // Empty when the evaluation has no such figure or no finite value of it (a
+    // failed design): the history holds no NaN.
     const auto it = e.result.figures.find(figure);
-    if (it != e.result.figures.end()) out += shortest(it->second);
+    if (it != e.result.figures.end() && std::isfinite(it->second)) out += shortest(it->second);
   }
   out += ',' + shortest(e.objective);
   out += e.result.ok ? ",true" : ",false";
@@ -134,13 +136,17 @@ HistoryLayout history_layout(const std::vector<DesignVariable>& variables) {
 
 HistoryWriter::HistoryWriter(const fs::path& path, HistoryLayout layout, bool append)
     : path_(path), layout_(std::move(layout)) {
-  out_.open(path_, append ? std::ios::binary | std::ios::app : std::ios::binary | std::ios::trunc);
-  if (!out_) throw HistoryError("cannot open " + path_.string() + " for writing");
   if (!append) {
-    out_ << layout_.header();
-    out_.flush();
-    if (!out_) throw HistoryError("cannot write " + path_.string());
+    // The new file with its header replaces the old one in one rename, so a run
+    // killed here leaves either the old history or a valid empty one.
+    try {
+      write_file_atomic(path_, layout_.header());
+    } catch (const std::runtime_error& e) {
+      throw HistoryError(e.what());
+    }
   }
+  out_.open(path_, std::ios::binary | std::ios::app);
+  if (!out_) throw HistoryError("cannot open " + path_.string() + " for writing");
 }
 
 void HistoryWriter::append(const Evaluation& e) {

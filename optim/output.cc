@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -317,21 +318,34 @@ std::string json_value(const SummaryField::Value& value) {
   return json_string(std::get<std::string>(value));
 }
 
+// A run that failed numerically (or never ran) completed no cycle: its cycle
+// figures are the summary's defaults, not results (the model returns them only
+// for converged and not_converged runs), and are reported as NaN (JSON null).
+namespace {
+bool has_cycle_figures(const SimulationSummary& s) {
+  return s.status == SimulationStatus::converged || s.status == SimulationStatus::not_converged;
+}
+}  // namespace
+
 std::vector<SummaryField> summary_fields(const SimulationSummary& s) {
+  const bool figures = has_cycle_figures(s);
+  const auto figure = [figures](double value) {
+    return figures ? value : std::numeric_limits<double>::quiet_NaN();
+  };
   return {
       {"status", std::string(to_string(s.status))},
       {"converged", s.converged()},
       {"message", s.message},
-      {"power_hydrodynamic_W", s.power_hydrodynamic_W},
-      {"power_boundary_W", s.power_boundary_W},
-      {"power_total_W", s.power_total_W},
-      {"wear_rate_m3_per_s", s.wear_rate_m3_per_s},
-      {"min_film_um", s.min_film_m * 1e6},
-      {"min_film_crank_deg", s.min_film_crank_deg},
-      {"min_film_xi_mm", s.min_film_xi_m * 1e3},
-      {"min_film_theta_deg", s.min_film_theta_deg},
-      {"contact_fraction", s.contact_fraction},
-      {"head_land_flow_mm3_per_s", s.head_land_flow_m3_per_s * 1e9},
+      {"power_hydrodynamic_W", figure(s.power_hydrodynamic_W)},
+      {"power_boundary_W", figure(s.power_boundary_W)},
+      {"power_total_W", figure(s.power_total_W)},
+      {"wear_rate_m3_per_s", figure(s.wear_rate_m3_per_s)},
+      {"min_film_um", figure(s.min_film_m * 1e6)},
+      {"min_film_crank_deg", figure(s.min_film_crank_deg)},
+      {"min_film_xi_mm", figure(s.min_film_xi_m * 1e3)},
+      {"min_film_theta_deg", figure(s.min_film_theta_deg)},
+      {"contact_fraction", figure(s.contact_fraction)},
+      {"head_land_flow_mm3_per_s", figure(s.head_land_flow_m3_per_s * 1e9)},
       {"cycles", s.cycles},
       {"shooting_iterations", s.shooting_iterations},
       {"newton_iterations", s.newton_iterations},
@@ -356,6 +370,13 @@ std::string summary_text(const SimulationSummary& s) {
   out << "status               " << to_string(s.status);
   if (!s.message.empty()) out << " (" << s.message << ")";
   out << "\n";
+  if (!has_cycle_figures(s)) {
+    out << "                     no cycle was completed: there are no figures\n"
+        << "cycles               " << s.cycles << " (" << s.newton_iterations
+        << " Newton iterations)\n"
+        << "wall time            " << fixed("%.3f", s.wall_time_s) << " s\n";
+    return out.str();
+  }
   if (!s.converged()) {
     out << "                     NOT at the periodic steady state: the figures below are "
            "from the last cycle integrated\n";

@@ -56,7 +56,9 @@ std::vector<std::string> set_entries(const toml::table& table, const std::string
     const auto* text = element.as_string();
     if (text == nullptr || text->get().find('=') == std::string::npos) {
       throw StudyError(toml_where(source, element) + ": " + context +
-                       ": every entry of set must be a \"KEY=VALUE\" string");
+                       ": every entry of set must be a \"KEY=VALUE\" string, got " +
+                       (text == nullptr ? std::string("a value that is not a string")
+                                        : "\"" + text->get() + "\""));
     }
     entries.push_back(resolve_table_override(text->get(), base_dir));
   }

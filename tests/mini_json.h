@@ -11,28 +11,41 @@
 
 namespace mini_json {
 
+struct Member;
+
 struct Value {
   enum class Type { null, boolean, number, string, array, object } type = Type::null;
   bool boolean = false;
   double number = 0.0;
   std::string string;
   std::vector<Value> array;
-  std::vector<std::pair<std::string, Value>> object;  // in document order
+  std::vector<Member> object;  // in document order
 
   // Member of an object; throws if absent.
-  const Value& at(const std::string& key) const {
-    for (const auto& [k, v] : object) {
-      if (k == key) return v;
-    }
-    throw std::runtime_error("no member " + key);
-  }
-  bool has(const std::string& key) const {
-    for (const auto& member : object) {
-      if (member.first == key) return true;
-    }
-    return false;
-  }
+  const Value& at(const std::string& key) const;
+  bool has(const std::string& key) const;
 };
+
+// A member of an object. Not a std::pair: clang 14 with libstdc++ cannot
+// instantiate std::pair<std::string, Value> inside Value's own definition.
+struct Member {
+  std::string first;
+  Value second;
+};
+
+inline const Value& Value::at(const std::string& key) const {
+  for (const auto& [k, v] : object) {
+    if (k == key) return v;
+  }
+  throw std::runtime_error("no member " + key);
+}
+
+inline bool Value::has(const std::string& key) const {
+  for (const auto& member : object) {
+    if (member.first == key) return true;
+  }
+  return false;
+}
 
 class Parser {
  public:
@@ -132,7 +145,7 @@ class Parser {
         std::string key = string();
         space();
         expect(':');
-        v.object.emplace_back(std::move(key), value());
+        v.object.push_back(Member{std::move(key), value()});
         space();
         if (peek() == ',') {
           ++pos_;
