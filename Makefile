@@ -67,7 +67,7 @@ san-build: deps
 # under the sanitizers leave out (CliFault kills, interrupts and resumes an
 # optimisation; drivers_test runs every driver). The release build runs them
 # all, and the verification studies.
-SAN_EXCLUDE = ^ParetoRun\.|PistonOptimum\.|^OptimiseRun\.|^OptimiseCli\.WritesTheResultsAndBestTomlRunsAsIs|^Reproducibility\.Optimise
+SAN_EXCLUDE = ^ParetoRun\.|^ParetoFault\.|PistonOptimum\.|^OptimiseRun\.|^OptimiseCli\.WritesTheResultsAndBestTomlRunsAsIs|^Reproducibility\.Optimise
 check-sanitize: san-build
 	cd $(SAN_BUILD_DIR) && $(SAN_ENV) ctest -L unit -E '$(SAN_EXCLUDE)' --output-on-failure -j $(JOBS)
 

@@ -1,0 +1,170 @@
+// Issue #7 for `pistonopt pareto`, with the real executable as a child process
+// (two jobs, so rows are appended from two threads): a run killed with SIGKILL
+// at a random moment leaves a valid evaluations.csv whose every complete row is
+// a design of the uninterrupted run with its figures bit for bit; --resume
+// simulates none of them again and ends at the uninterrupted run's front; SIGINT
+// stops cleanly with what was found, and a resume then completes the front.
+//
+// The problem is the coarse one of tests/pareto_run_test.cc (groove width and
+// viscosity on rough surfaces, 9 x 5 nodes, 2 deg steps), with 3 levels.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "optim/history.h"
+#include "tests/child_process.h"
+#include "tests/cli_fixture.h"
+#include "tests/mini_json.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using pistonopt_test::ChildExit;
+using pistonopt_test::ChildProcess;
+using pistonopt_test::kSourceDir;
+using pistonopt_test::read;
+
+const std::vector<std::string> kKeys = {"groove.width_mm", "lubricant.viscosity_Pa_s"};
+
+std::string pareto_text() {
+  return "base = \"" + (kSourceDir / "configs/base.toml").string() +
+         "\"\n"
+         "set = [\"numerics.axial_nodes = 9\", \"numerics.circumferential_nodes = 5\",\n"
+         "       \"numerics.step_deg = 2\", \"surface.roughness_um = 0.6\",\n"
+         "       \"surface.piston_roughness_um = 0.4242640687\",\n"
+         "       \"surface.bore_roughness_um = 0.4242640687\"]\n"
+         "[[variable]]\nkey = \"groove.width_mm\"\nlower = 1.0\nupper = 8.0\n"
+         "[[variable]]\nkey = \"lubricant.viscosity_Pa_s\"\nlower = 0.0005\nupper = 0.003\n"
+         "[objective]\nfigure = \"power_total_W\"\n"
+         "[driver]\nxtol_rel = 1e-3\nftol_rel = 1e-5\nmax_evaluations = 40\n"
+         "[pareto]\nfigure = \"wear_rate_m3_per_s\"\npoints = 3\njobs = 2\n";
+}
+
+int row_count(const fs::path& path) {
+  const std::string text = read(path);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
+}
+
+// Designs of a history with their objective, bit for bit.
+std::map<std::vector<double>, double> designs(const fs::path& history) {
+  std::map<std::vector<double>, double> out;
+  for (const auto& e : pistonopt::read_history(history, kKeys).evaluations) {
+    out[e.x] = e.objective;
+  }
+  return out;
+}
+
+// The front of a pareto.json: (power, wear) pairs.
+std::vector<std::pair<double, double>> front_of(const std::string& json) {
+  std::vector<std::pair<double, double>> out;
+  const mini_json::Value doc = mini_json::parse(json);  // outlives the loop
+  for (const auto& point : doc.at("front").array) {
+    out.emplace_back(point.at("power_total_W").number, point.at("wear_rate_m3_per_s").number);
+  }
+  return out;
+}
+
+class ParetoFault : public pistonopt_test::CliFixture {
+ protected:
+  void SetUp() override {
+    CliFixture::SetUp();
+    std::ofstream(dir_ / "p.toml") << pareto_text();
+  }
+
+  std::vector<std::string> args(const std::string& out, bool resume) const {
+    std::vector<std::string> a = {"pareto", (dir_ / "p.toml").string(), "--out",
+                                  (dir_ / out).string(), "--json"};
+    if (resume) a.push_back("--resume");
+    return a;
+  }
+
+  ChildExit run_to_end(const std::string& out, bool resume) {
+    ChildProcess child(args(out, resume), dir_ / (out + ".stdout"), dir_ / (out + ".stderr"));
+    return child.wait(600);
+  }
+
+  // Starts a run, waits for `rows` rows of evaluations.csv and `delay_ms`
+  // more, sends `sig`; returns how the run ended.
+  ChildExit interrupt(const std::string& out, bool resume, int rows, int delay_ms, int sig) {
+    ChildProcess child(args(out, resume), dir_ / (out + ".stdout"), dir_ / (out + ".stderr"));
+    const fs::path history = dir_ / out / "evaluations.csv";
+    const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!child.poll() && std::chrono::steady_clock::now() < limit) {
+      std::error_code ec;
+      if (fs::exists(history, ec) && row_count(history) >= rows) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    child.signal(sig);
+    return child.wait(120);
+  }
+};
+
+TEST_F(ParetoFault, KilledAndInterruptedRunsResumeToTheUninterruptedFront) {
+  // The uninterrupted run.
+  const ChildExit ref = run_to_end("ref", false);
+  ASSERT_TRUE(ref.exited && ref.code == 0) << read(dir_ / "ref.stderr");
+  const auto ref_designs = designs(dir_ / "ref/evaluations.csv");
+  const auto ref_front = front_of(read(dir_ / "ref/pareto.json"));
+  const int n = static_cast<int>(ref_designs.size());
+  ASSERT_GE(n, 40);
+  ASSERT_GE(ref_front.size(), 2u);
+
+  const unsigned seed = std::random_device{}();
+  SCOPED_TRACE("random seed " + std::to_string(seed));
+  std::mt19937 random(seed);
+  const auto delay_ms = [&random] { return std::uniform_int_distribution<int>(0, 25)(random); };
+
+  // SIGKILL: every complete row is a design of the uninterrupted run, bit for bit.
+  const int first = std::uniform_int_distribution<int>(2, n / 3)(random);
+  ChildExit exit = interrupt("run", false, first, delay_ms(), SIGKILL);
+  ASSERT_FALSE(exit.exited) << "the run ended before it was killed";
+  EXPECT_EQ(exit.signal, SIGKILL);
+  std::map<std::vector<double>, double> recorded;
+  ASSERT_NO_THROW(recorded = designs(dir_ / "run/evaluations.csv"));
+  EXPECT_GE(static_cast<int>(recorded.size()), first);
+  for (const auto& [x, objective] : recorded) {
+    ASSERT_EQ(ref_designs.count(x), 1u) << "a design the uninterrupted run does not have";
+    EXPECT_EQ(ref_designs.at(x), objective);
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "run/pareto.json"));  // nothing but the history yet
+
+  // SIGINT during the resumed run: a clean stop with what was found.
+  const int second =
+      std::uniform_int_distribution<int>(static_cast<int>(recorded.size()) + 1, 2 * n / 3)(random);
+  exit = interrupt("run", true, second, delay_ms(), SIGINT);
+  ASSERT_TRUE(exit.exited) << "SIGINT did not stop the run cleanly (signal " << exit.signal
+                           << ", timed out " << exit.timed_out << ")";
+  EXPECT_TRUE(exit.code == 0 || exit.code == 3) << read(dir_ / "run.stderr");
+  const mini_json::Value stopped = mini_json::parse(read(dir_ / "run/pareto.json"));
+  EXPECT_TRUE(stopped.at("stopped").boolean);
+  const int after_stop = static_cast<int>(designs(dir_ / "run/evaluations.csv").size());
+  EXPECT_EQ(stopped.at("evaluations").number, after_stop);
+
+  // Resumed to the end: the uninterrupted front, bitwise, without simulating a
+  // recorded design again.
+  exit = run_to_end("run", true);
+  ASSERT_TRUE(exit.exited && exit.code == 0) << read(dir_ / "run.stderr");
+  const mini_json::Value done = mini_json::parse(read(dir_ / "run/pareto.json"));
+  EXPECT_EQ(front_of(read(dir_ / "run/pareto.json")), ref_front);
+  EXPECT_EQ(done.at("preloaded").number, after_stop);
+  EXPECT_EQ(done.at("evaluations").number, n);
+  EXPECT_EQ(done.at("simulations").number, n - after_stop)
+      << "recorded designs were simulated again";
+  EXPECT_FALSE(done.at("stopped").boolean);
+  for (const auto& entry : fs::directory_iterator(dir_ / "run")) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+  }
+}
+
+}  // namespace
