@@ -617,8 +617,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     config.has_pareto = true;
     check_known_keys<OptimiseConfigError>(
         *pareto,
-        {"figure", "goal", "method", "points", "spacing", "floor", "population", "generations",
-         "seed", "jobs", "reference"},
+        {"figure", "goal", "method", "points", "refine", "spacing", "floor", "population",
+         "generations", "seed", "jobs", "reference"},
         src, "[pareto]");
     const TableReader r(*pareto, src, toml_where(src, *pareto), "[pareto]");
     ParetoOptions& p = config.pareto;
@@ -652,6 +652,7 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
       }
     };
     integer("points", p.points, 1, 1000);
+    integer("refine", p.refine, 0, 1000);
     integer("population", p.population, 8, 100000);
     integer("generations", p.generations, 1, 100000);
     integer("seed", p.seed, 0, 4294967295);

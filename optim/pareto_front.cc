@@ -318,21 +318,26 @@ void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const Dri
     const double eps = levels[static_cast<std::size_t>(k - 1)];
     return eps != 0.0 ? std::abs(eps) : (floor > 0.0 ? floor : (upper - lower) / n);
   };
-  auto solve_level = [&](int k, const std::vector<double>& start, int round) {
-    const double eps = levels[static_cast<std::size_t>(k - 1)];
+  // Minimise the first figure subject to (minimised) second <= eps.
+  auto solve_bound = [&](double eps, double scale, const std::string& label,
+                         const std::vector<double>& start, int round) {
     FigureConstraint c;
     c.figure = options.figure;
     c.upper = !options.maximise;
     c.limit = sign * eps;
-    c.scale = level_scale(k);
-    c.reason = "epsilon level " + std::to_string(k);
+    c.scale = scale;
+    c.reason = "epsilon " + label;
     DesignProblem sub = child_problem(problem, options, first, {c});
     EpsilonSolve s;
-    s.name = "eps " + std::to_string(k) + ": " + options.figure +
-             (options.maximise ? " >= " : " <= ") + short_number(sign * eps);
+    s.name = label + ": " + options.figure + (options.maximise ? " >= " : " <= ") +
+             short_number(sign * eps);
     s.epsilon = sign * eps;
     s.round = round;
     return run_solve(sub, single, start, hooks.stop, s, false);
+  };
+  auto solve_level = [&](int k, const std::vector<double>& start, int round) {
+    return solve_bound(levels[static_cast<std::size_t>(k - 1)], level_scale(k),
+                       "eps " + std::to_string(k), start, round);
   };
   // The start of level k: the optimum of the nearest solved tighter level
   // (feasible for level k), else the tightest design seen.
@@ -479,6 +484,63 @@ void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const Dri
     if (done[static_cast<std::size_t>(k)])
       out.solves.push_back(solved[static_cast<std::size_t>(k)]);
   }
+
+  // Refinement: a ladder fixed in advance can leave gaps -- levels whose optima
+  // coincide (a stretch of the ladder with no front in it, e.g. when the
+  // least-first anchor was a local optimum) and long stretches between two
+  // optima. Each refinement solves one more bound, in the middle (geometric for
+  // a log ladder) of the largest gap between neighbouring front designs in
+  // objectives normalised to the front's ranges, from both neighbours.
+  const bool log_ladder =
+      levels.size() >= 2 && levels[0] > 0.0 && levels[1] > 0.0 &&
+      std::abs(levels[0] / levels[1] - upper / levels[0]) < 1e-9 * (upper / levels[0]);
+  for (int r = 0; r < options.refine && !(hooks.stop && hooks.stop()); ++r) {
+    std::vector<Evaluation> optima;
+    for (const auto& solve : out.solves) {
+      if (solve.best) optima.push_back(problem.evaluate(solve.best->x));
+    }
+    const std::vector<Evaluation> front = feasible_front(optima, options);
+    if (front.size() < 2) break;
+    std::vector<double> f1, f2;
+    for (const auto& e : front) {
+      f1.push_back(e.objective);
+      f2.push_back(second_objective(options, e));
+    }
+    const double range1 = f1.back() - f1.front();
+    const double range2 = f2.front() - f2.back();
+    if (!(range1 > 0.0) || !(range2 > 0.0)) break;
+    std::size_t gap = 0;
+    double widest = 0.0;
+    for (std::size_t i = 0; i + 1 < front.size(); ++i) {
+      const double d = std::hypot((f1[i + 1] - f1[i]) / range1, (f2[i] - f2[i + 1]) / range2);
+      if (d > widest) {
+        widest = d;
+        gap = i;
+      }
+    }
+    if (widest < 1e-3) break;
+    const double hi = f2[gap];
+    const double lo = f2[gap + 1];
+    const double eps = log_ladder && lo > 0.0 ? std::sqrt(hi * lo) : 0.5 * (hi + lo);
+    const double scale = eps != 0.0 ? std::abs(eps) : (floor > 0.0 ? floor : range2);
+    const std::string label = "refine " + std::to_string(r + 1);
+    std::vector<EpsilonSolve> results(2);
+    const std::vector<std::vector<double>> starts = {front[gap + 1].x, front[gap].x};
+    parallel_for(2, options.jobs, [&](int i) {
+      results[static_cast<std::size_t>(i)] =
+          solve_bound(eps, scale, label, starts[static_cast<std::size_t>(i)], round);
+    });
+    EpsilonSolve merged = results[0];
+    if (results[1].best && (!merged.best || results[1].best->objective < merged.best->objective)) {
+      merged = results[1];
+    }
+    merged.evaluations = results[0].evaluations + results[1].evaluations;
+    merged.simulations = results[0].simulations + results[1].simulations;
+    merged.wall_time_s = results[0].wall_time_s + results[1].wall_time_s;
+    report(merged);
+    out.solves.push_back(merged);
+    ++round;
+  }
   if (hooks.stop && hooks.stop()) out.stopped = true;
 }
 
@@ -500,6 +562,9 @@ void ParetoOptions::validate() const {
   if (spacing != "auto" && spacing != "log" && spacing != "linear") {
     throw std::invalid_argument("spacing \"" + spacing +
                                 "\" is not known; one of: auto, log, linear");
+  }
+  if (refine < 0 || refine > 1000) {
+    throw std::invalid_argument("refine = " + std::to_string(refine) + " must be in [0, 1000]");
   }
   if (points < 1 || points > 1000) {
     throw std::invalid_argument("points = " + std::to_string(points) + " must be in [1, 1000]");

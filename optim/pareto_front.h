@@ -12,6 +12,7 @@
 //    the same for any number of jobs; a level whose optimum is beaten by another
 //    solve's optimum that also meets its bound (a local solver stopping in a
 //    poorer basin) is solved again from that optimum (up to two repair rounds);
+//    then `refine` more bounds fill the widest gaps of the front found;
 //  - NSGA-II (pagmo2) with a penalty that puts every infeasible design behind
 //    every feasible one (pagmo's multi-objective algorithms take no
 //    constraints), evaluated in batches on `jobs` threads, seeded.
@@ -37,9 +38,12 @@ struct ParetoOptions {
   bool maximise = false;                      // the second figure is maximised (e.g. min_film_um)
   std::string method = "epsilon";             // "epsilon" or "nsga2"
   // epsilon: levels of the ladder strictly below the least-first design's value
-  // (the last is the least value found). The front has at most points + 1
-  // designs (the least-first design and one per level).
+  // (the last is the least value found). The front has at most
+  // points + refine + 1 designs (the least-first design and one per bound).
   int points = 8;
+  // epsilon: extra bounds solved after the ladder, each in the middle of the
+  // widest gap between neighbouring front designs (normalised objectives).
+  int refine = 4;
   // epsilon: "auto" (log-spaced when the ladder spans a decade or more of positive
   // values or ends at zero, else linear), "log" or "linear".
   std::string spacing = "auto";

@@ -152,6 +152,7 @@ TEST(ParetoFront, OptionsValidate) {
   };
   bad([](ParetoOptions& p) { p.method = "moead"; });
   bad([](ParetoOptions& p) { p.points = 0; });
+  bad([](ParetoOptions& p) { p.refine = -1; });
   bad([](ParetoOptions& p) { p.population = 30; });
   bad([](ParetoOptions& p) { p.population = 4; });
   bad([](ParetoOptions& p) { p.generations = 0; });
@@ -191,8 +192,8 @@ TEST(ParetoFront, EpsilonConstraintReachesTheQuadraticFront) {
   DesignProblem problem = quadratic_problem();
   const ParetoFront front = compute_pareto_front(problem, options_for("epsilon"), local_driver());
   EXPECT_TRUE(front.note.empty()) << front.note;
-  // Two anchors and 8 levels, every one solved.
-  ASSERT_EQ(front.solves.size(), 10u);
+  // Two anchors, 8 levels and 4 refinements, every one solved.
+  ASSERT_EQ(front.solves.size(), 14u);
   for (const auto& s : front.solves) {
     EXPECT_TRUE(s.best.has_value()) << s.name << ": " << s.status << " " << s.message;
   }
@@ -215,6 +216,30 @@ TEST(ParetoFront, EpsilonConstraintReachesTheQuadraticFront) {
     EXPECT_NEAR(f2, s.epsilon, 1e-3 * std::max(s.epsilon, 1e-3)) << s.name;
     EXPECT_LT(front_distance(s.best->objective, f2), 1e-4) << s.name;
   }
+}
+
+// Refinement fills the widest gaps: with a ladder of 3 levels, 4 refinements
+// add points on the curve and raise the hypervolume towards the exact one.
+TEST(ParetoFront, RefinementFillsTheWidestGaps) {
+  auto run = [](int refine) {
+    DesignProblem problem = quadratic_problem();
+    ParetoOptions o = options_for("epsilon");
+    o.points = 3;
+    o.refine = refine;
+    return compute_pareto_front(problem, o, local_driver());
+  };
+  const ParetoFront coarse = run(0);
+  const ParetoFront refined = run(4);
+  ASSERT_EQ(refined.solves.size(), coarse.solves.size() + 4);
+  EXPECT_EQ(refined.front.size(), coarse.front.size() + 4);
+  for (std::size_t i = coarse.solves.size(); i < refined.solves.size(); ++i) {
+    const auto& s = refined.solves[i];
+    ASSERT_TRUE(s.best) << s.name;
+    EXPECT_NE(s.name.find("refine"), std::string::npos);
+    EXPECT_LT(front_distance(s.best->objective, s.best->result.figures.at("f2")), 1e-4) << s.name;
+  }
+  EXPECT_GT(refined.hypervolume, coarse.hypervolume + 0.05);
+  EXPECT_LE(refined.hypervolume, exact_hypervolume(2.0, 2.0));
 }
 
 TEST(ParetoFront, Nsga2ReachesTheQuadraticFront) {
@@ -288,8 +313,9 @@ TEST(ParetoFront, ZeroRegionOfTheSecondFigure) {
           << method << " point " << i;
     }
     if (method == "epsilon") {
-      EXPECT_EQ(front.solves.back().epsilon, 0.0);
-      ASSERT_TRUE(front.solves.back().best.has_value());
+      const EpsilonSolve& tightest = front.solves[2 + 7];  // level 8 of 8
+      EXPECT_EQ(tightest.epsilon, 0.0);
+      ASSERT_TRUE(tightest.best.has_value());
       // Log-spaced: each level a constant factor below the previous one.
       const double r1 = front.solves[3].epsilon / front.solves[2].epsilon;
       const double r2 = front.solves[4].epsilon / front.solves[3].epsilon;
