@@ -381,20 +381,30 @@ bool resumable(const fs::path& history, const pistonopt::OptimiseConfig& config)
   return true;
 }
 
-int run_optimise(const OptimiseArgs& args) {
-  if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
-  if (args.resume && args.out.empty()) {
-    std::cerr << "error: --resume needs --out DIR (it continues DIR/history.csv)\n";
-    return kExitBadInput;
+// Checks --out, --plot and --resume (which continues DIR/history_name) and
+// loads the optimisation file; prints the error and returns nullopt when bad.
+std::optional<pistonopt::OptimiseConfig> load_run_file(const std::string& path,
+                                                       const std::vector<std::string>& sets,
+                                                       const std::string& out, bool plot,
+                                                       bool resume, const char* history_name) {
+  if (!check_out_dir(out, plot)) return std::nullopt;
+  if (resume && out.empty()) {
+    std::cerr << "error: --resume needs --out DIR (it continues DIR/" << history_name << ")\n";
+    return std::nullopt;
   }
-
-  pistonopt::OptimiseConfig config;
   try {
-    config = pistonopt::load_optimise_config(args.config, args.sets);
+    return pistonopt::load_optimise_config(path, sets);
   } catch (const pistonopt::OptimiseConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
+    return std::nullopt;
   }
+}
+
+int run_optimise(const OptimiseArgs& args) {
+  std::optional<pistonopt::OptimiseConfig> loaded =
+      load_run_file(args.config, args.sets, args.out, args.plot, args.resume, "history.csv");
+  if (!loaded) return kExitBadInput;
+  pistonopt::OptimiseConfig& config = *loaded;
   if (args.jobs > 0) config.driver.jobs = args.jobs;
 
   const fs::path dir(args.out);
@@ -496,18 +506,10 @@ struct ParetoArgs {
 };
 
 int run_pareto(const ParetoArgs& args) {
-  if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
-  if (args.resume && args.out.empty()) {
-    std::cerr << "error: --resume needs --out DIR (it continues DIR/evaluations.csv)\n";
-    return kExitBadInput;
-  }
-  pistonopt::OptimiseConfig config;
-  try {
-    config = pistonopt::load_optimise_config(args.config, args.sets);
-  } catch (const pistonopt::OptimiseConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  std::optional<pistonopt::OptimiseConfig> loaded =
+      load_run_file(args.config, args.sets, args.out, args.plot, args.resume, "evaluations.csv");
+  if (!loaded) return kExitBadInput;
+  pistonopt::OptimiseConfig& config = *loaded;
   if (!config.has_pareto) {
     std::cerr << "error: " << args.config
               << ": no [pareto] table (it names the second figure of the front; see "
