@@ -155,6 +155,18 @@ const std::vector<ConfigKeyInfo> kKeys = {
      "Newton iterations on the periodicity map, >= 0"},
     {"numerics.film_floor_fraction", ConfigValueType::real, "",
      "smooth floor of the film in Reynolds and shear, as a fraction of c [-], in (0, 0.5]"},
+    {"numerics.linear_solver", ConfigValueType::string, "",
+     "Reynolds system: \"banded_ldlt\" (default) | \"simplicial_ldlt\""},
+    {"numerics.integrator", ConfigValueType::string, "",
+     "secondary dynamics: \"bdf2\" (default) | \"backward_euler\""},
+    {"numerics.jacobian", ConfigValueType::string, "",
+     "film Jacobians: \"analytic\" (default) | \"finite_difference\""},
+    {"numerics.periodic_method", ConfigValueType::string, "",
+     "route to the periodic state: \"shooting\" (default, propagated monodromy) | "
+     "\"shooting_fd_monodromy\" | \"plain\" (cycle repetition)"},
+    {"numerics.accept_small_newton_update", ConfigValueType::boolean, "",
+     "accept a crank step's first Newton update without another film evaluation when it is "
+     "provably small (default true)"},
     {"pressure.shell_bar", ConfigValueType::real, kAlways,
      "shell (= suction) pressure, absolute [bar], > 0"},
     {"pressure.source", ConfigValueType::string, "", "\"ideal\" | \"table\""},
@@ -773,6 +785,31 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
   if (const auto v = r.real("numerics.film_floor_fraction")) {
     r.check("numerics.film_floor_fraction", *v > 0 && *v <= 0.5, "in (0, 0.5]");
     o.numerics.film_floor_fraction = *v;
+  }
+  if (const auto v = r.choice<LinearSolverKind>(
+          "numerics.linear_solver", {{"banded_ldlt", LinearSolverKind::banded_ldlt},
+                                     {"simplicial_ldlt", LinearSolverKind::simplicial_ldlt}})) {
+    o.numerics.linear_solver = *v;
+  }
+  if (const auto v = r.choice<IntegratorKind>(
+          "numerics.integrator",
+          {{"bdf2", IntegratorKind::bdf2}, {"backward_euler", IntegratorKind::backward_euler}})) {
+    o.numerics.integrator = *v;
+  }
+  if (const auto v = r.choice<JacobianKind>(
+          "numerics.jacobian", {{"analytic", JacobianKind::analytic},
+                                {"finite_difference", JacobianKind::finite_difference}})) {
+    o.numerics.jacobian = *v;
+  }
+  if (const auto v = r.choice<PeriodicMethod>(
+          "numerics.periodic_method",
+          {{"shooting", PeriodicMethod::shooting},
+           {"shooting_fd_monodromy", PeriodicMethod::shooting_fd_monodromy},
+           {"plain", PeriodicMethod::plain}})) {
+    o.numerics.periodic_method = *v;
+  }
+  if (const auto v = r.boolean("numerics.accept_small_newton_update")) {
+    o.numerics.accept_small_newton_update = *v;
   }
 
   // Cylinder pressure.

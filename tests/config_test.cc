@@ -303,6 +303,18 @@ const std::vector<BadCase> kBadCases = {
      {},
      {"model.patches=triple"},
      {"model.patches = \"triple\"", "\"double\", \"single\""}},
+    {"unknown linear solver",
+     {},
+     {"numerics.linear_solver=cholmod"},
+     {"numerics.linear_solver = \"cholmod\"", "\"banded_ldlt\", \"simplicial_ldlt\""}},
+    {"unknown periodic method",
+     {},
+     {"numerics.periodic_method=newton_picard"},
+     {"numerics.periodic_method = \"newton_picard\"", "\"shooting_fd_monodromy\""}},
+    {"solver flag not a bool",
+     {},
+     {"numerics.accept_small_newton_update=1"},
+     {"numerics.accept_small_newton_update"}},
 };
 
 TEST_F(ConfigTest, BadConfigsAreRejectedNamingTheKeyAndValue) {
@@ -451,6 +463,29 @@ TEST_F(ConfigTest, GrooveCanBeDisabledWithoutItsGeometry) {
   values.erase("groove.width_mm");
   values["groove.enabled"] = "false";
   EXPECT_FALSE(load(values).groove.enabled);
+}
+
+// The numerics variants of the Performance section are config keys.
+TEST_F(ConfigTest, SolverVariantsAreConfigKeys) {
+  const PistonModelOptions defaults = load(minimal_config(), {});
+  EXPECT_EQ(defaults.numerics.linear_solver, LinearSolverKind::banded_ldlt);
+  EXPECT_EQ(defaults.numerics.integrator, IntegratorKind::bdf2);
+  EXPECT_EQ(defaults.numerics.jacobian, JacobianKind::analytic);
+  EXPECT_EQ(defaults.numerics.periodic_method, PeriodicMethod::shooting);
+  EXPECT_TRUE(defaults.numerics.accept_small_newton_update);
+  const PistonModelOptions o =
+      load(minimal_config(),
+           {"numerics.linear_solver=simplicial_ldlt", "numerics.integrator=backward_euler",
+            "numerics.jacobian=finite_difference", "numerics.periodic_method=plain",
+            "numerics.accept_small_newton_update=false"});
+  EXPECT_EQ(o.numerics.linear_solver, LinearSolverKind::simplicial_ldlt);
+  EXPECT_EQ(o.numerics.integrator, IntegratorKind::backward_euler);
+  EXPECT_EQ(o.numerics.jacobian, JacobianKind::finite_difference);
+  EXPECT_EQ(o.numerics.periodic_method, PeriodicMethod::plain);
+  EXPECT_FALSE(o.numerics.accept_small_newton_update);
+  EXPECT_EQ(load(minimal_config(), {"numerics.periodic_method=shooting_fd_monodromy"})
+                .numerics.periodic_method,
+            PeriodicMethod::shooting_fd_monodromy);
 }
 
 TEST_F(ConfigTest, OverridesWork) {
