@@ -30,9 +30,9 @@ struct DriverOptions {
   int jobs = 1;                         // starts run in parallel
   // Ceres least squares: residuals sqrt(objective / reference) and
   // sqrt(weight) * softplus-smoothed constraint violations.
-  double ceres_relative_step = 1e-3;    // central-difference step, fraction of each range
+  double ceres_relative_step = 1e-3;  // central-difference step, fraction of each range
   double penalty_weight = 100.0;
-  double reference_objective = 0.0;     // 0: the initial design's objective
+  double reference_objective = 0.0;  // 0: the initial design's objective
   // Validates; throws std::invalid_argument naming the field.
   void validate() const;
 };
