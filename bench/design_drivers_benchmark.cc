@@ -47,6 +47,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_main.h"
 #include "optim/drivers.h"
 #include "optim/optimise.h"
 #include "optim/optimise_config.h"
@@ -243,13 +244,5 @@ int main(int argc, char** argv) {
       "first feasible design within 0.5 % of f*, the best feasible objective of all "
       "runs (the reference: COBYLA xtol_rel 1e-6 ftol_rel 1e-9, 4 starts x 200)");
   benchmark::AddCustomContext("work", "pistonopt::run_optimise(), wall time, one run each");
-  benchmark::AddCustomContext("compiler", __VERSION__);
-#ifdef NDEBUG
-  benchmark::AddCustomContext("pistonopt_build", "NDEBUG (optimised)");
-#else
-  benchmark::AddCustomContext("pistonopt_build", "assertions on (not a Release build)");
-#endif
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return pistonopt_bench::run_benchmarks();
 }

@@ -24,6 +24,7 @@
 #include <exception>
 #include <string>
 
+#include "bench/bench_main.h"
 #include "model/piston_film.h"
 #include "optim/config.h"
 
@@ -104,12 +105,5 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("pose", "x_cm=1um phi=0.1mrad x_cm'=0.2mm/s phi'=-0.03rad/s");
   benchmark::AddCustomContext("load", "U=2.5m/s p_head=3bar gauge");
   benchmark::AddCustomContext("work", "PistonFilm::evaluate, one call per iteration");
-#ifdef NDEBUG
-  benchmark::AddCustomContext("pistonopt_build", "NDEBUG (optimised)");
-#else
-  benchmark::AddCustomContext("pistonopt_build", "assertions on (not a Release build)");
-#endif
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return pistonopt_bench::run_benchmarks();
 }

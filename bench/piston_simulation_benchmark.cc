@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_main.h"
 #include "model/banded_ldlt.h"
 #include "model/piston_film.h"
 #include "model/piston_simulation.h"
@@ -367,13 +368,5 @@ int main(int argc, char** argv) {
   }
   benchmark::AddCustomContext("variants", names);
   benchmark::AddCustomContext("work", "pistonopt::simulate() to the periodic steady state");
-  benchmark::AddCustomContext("compiler", __VERSION__);
-#ifdef NDEBUG
-  benchmark::AddCustomContext("pistonopt_build", "NDEBUG (optimised)");
-#else
-  benchmark::AddCustomContext("pistonopt_build", "assertions on (not a Release build)");
-#endif
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return pistonopt_bench::run_benchmarks();
 }

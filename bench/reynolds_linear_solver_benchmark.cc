@@ -37,6 +37,7 @@
 #include <memory>
 #include <string>
 
+#include "bench/bench_main.h"
 #include "model/banded_ldlt.h"
 #include "model/piston_film.h"
 #include "optim/config.h"
@@ -373,13 +374,5 @@ int main(int argc, char** argv) {
 #else
   benchmark::AddCustomContext("suitesparse", "no: solvers 4-7 skipped");
 #endif
-  benchmark::AddCustomContext("compiler", __VERSION__);
-#ifdef NDEBUG
-  benchmark::AddCustomContext("pistonopt_build", "NDEBUG (optimised)");
-#else
-  benchmark::AddCustomContext("pistonopt_build", "assertions on (not a Release build)");
-#endif
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return pistonopt_bench::run_benchmarks();
 }

@@ -271,42 +271,12 @@ const ConfigKeyInfo* config_key(const std::string& key) {
   return nullptr;
 }
 
-// " (did you mean X?)" for a name that differs from a candidate only by a
-// prefix/suffix or a few letters; cheap and good enough for typos.
-std::string nearest(const std::string& name, const std::vector<std::string>& candidates) {
-  const auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      std::size_t diagonal = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-        diagonal = up;
-      }
-    }
-    return row[b.size()];
-  };
-  const std::string* best = nullptr;
-  std::size_t best_distance = 0;
-  for (const auto& c : candidates) {
-    const std::size_t d = distance(name, c);
-    if (best == nullptr || d < best_distance) {
-      best = &c;
-      best_distance = d;
-    }
-  }
-  if (best == nullptr || best_distance > std::max<std::size_t>(3, name.size() / 3)) return {};
-  return " (did you mean " + *best + "?)";
-}
-
 std::string check_figure(const TableReader& reader, std::string_view key,
                          const std::string& figure) {
   const std::vector<std::string> names = summary_figure_names();
   if (std::find(names.begin(), names.end(), figure) == names.end()) {
     reader.fail(key, "figure \"" + figure + "\" is not a numeric summary figure" +
-                         nearest(figure, names) + "; one of: " + join(names));
+                         suggestion(figure, names) + "; one of: " + join(names));
   }
   return figure;
 }
@@ -428,7 +398,7 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     v.key = *r.text("key", true);
     const ConfigKeyInfo* info = config_key(v.key);
     if (info == nullptr) {
-      r.fail("key", "key " + v.key + " is not a config key" + nearest(v.key, float_keys));
+      r.fail("key", "key " + v.key + " is not a config key" + suggestion(v.key, float_keys));
     }
     if (info->type != ConfigValueType::real) {
       r.fail("key", "key " + v.key +

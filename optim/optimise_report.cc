@@ -230,45 +230,16 @@ std::vector<std::string> active_limits(const OptimiseConfig& config, const Evalu
 }
 
 std::string comparison_table_text(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
-  const auto rows = comparison_rows(config, outcome);
-  std::vector<std::size_t> width(kComparisonHeader.size());
-  for (std::size_t k = 0; k < width.size(); ++k) {
-    width[k] = display_width(kComparisonHeader[k]);
-    for (const auto& row : rows) {
-      if (!row.empty()) width[k] = std::max(width[k], display_width(row[k]));
-    }
-  }
-  const auto line = [&](const std::vector<std::string>& cells) {
-    std::string out;
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-      const std::string pad(width[k] - display_width(cells[k]), ' ');
-      if (k > 0) out += "  ";
-      if (k >= 2) {
-        out += pad + cells[k];
-      } else {
-        out += cells[k] + pad;
-      }
-    }
-    while (!out.empty() && out.back() == ' ') out.pop_back();
-    return out + "\n";
-  };
-  std::string out = line(kComparisonHeader);
-  for (const auto& row : rows) out += row.empty() ? "\n" : line(row);
-  return out;
+  std::vector<std::vector<std::string>> rows = {kComparisonHeader};
+  for (auto& row : comparison_rows(config, outcome)) rows.push_back(std::move(row));
+  return aligned_table(rows, 2);
 }
 
 std::string comparison_table_markdown(const OptimiseConfig& config,
                                       const OptimiseOutcome& outcome) {
   std::string out = "| quantity | unit | baseline | optimum | change |\n|---|---|---:|---:|---:|\n";
   for (const auto& row : comparison_rows(config, outcome)) {
-    if (row.empty()) continue;
-    out += "|";
-    for (const auto& cell : row) {
-      out += ' ';
-      out += markdown_cell(cell);
-      out += " |";
-    }
-    out += "\n";
+    if (!row.empty()) out += markdown_row(row);
   }
   return out;
 }

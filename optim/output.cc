@@ -525,6 +525,40 @@ std::string one_line(const std::string& text) {
   return out;
 }
 
+std::string aligned_table(const std::vector<std::vector<std::string>>& rows,
+                          std::size_t left_columns) {
+  std::vector<std::size_t> width;
+  for (const auto& row : rows) {
+    width.resize(std::max(width.size(), row.size()), 0);
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      width[k] = std::max(width[k], display_width(row[k]));
+    }
+  }
+  std::string out;
+  for (const auto& row : rows) {
+    std::string line;
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      const std::string pad(width[k] - display_width(row[k]), ' ');
+      if (k > 0) line += "  ";
+      line += k < left_columns ? row[k] + pad : pad + row[k];
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::string markdown_row(const std::vector<std::string>& cells) {
+  std::string out = "|";
+  for (const auto& cell : cells) {
+    // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on " " + s + " |".
+    out += ' ';
+    out += markdown_cell(cell);
+    out += " |";
+  }
+  return out + "\n";
+}
+
 std::string markdown_cell(const std::string& text) {
   std::string out;
   for (const char c : one_line(text)) {

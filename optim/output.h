@@ -97,6 +97,13 @@ PlotReport run_gnuplot(const std::filesystem::path& dir, const std::string& scri
 std::string shortest(double value);                  // shortest round-trip decimal form
 std::string one_line(const std::string& text);       // newlines and tabs to spaces
 std::string markdown_cell(const std::string& text);  // one line, '|' escaped
+// Rows as aligned text columns two spaces apart: the first left_columns columns
+// left-aligned, the others right-aligned (UTF-8 aware); an empty row is a
+// blank line. Trailing spaces are trimmed.
+std::string aligned_table(const std::vector<std::vector<std::string>>& rows,
+                          std::size_t left_columns);
+// "| a | b |" and a newline, each cell through markdown_cell.
+std::string markdown_row(const std::vector<std::string>& cells);
 std::size_t display_width(const std::string& text);  // UTF-8 code points
 // gnuplot commands selecting pngcairo (else png) at the given size.
 std::string png_terminal(int width, int height);

@@ -31,29 +31,6 @@ std::vector<std::string> table_figures(const OptimiseConfig& config) {
   return figures;
 }
 
-// Aligned text: the first column left, the others right.
-std::string aligned(const std::vector<std::vector<std::string>>& rows) {
-  std::vector<std::size_t> width;
-  for (const auto& row : rows) {
-    width.resize(std::max(width.size(), row.size()), 0);
-    for (std::size_t k = 0; k < row.size(); ++k) {
-      width[k] = std::max(width[k], display_width(row[k]));
-    }
-  }
-  std::string out;
-  for (const auto& row : rows) {
-    std::string line;
-    for (std::size_t k = 0; k < row.size(); ++k) {
-      const std::string pad(width[k] - display_width(row[k]), ' ');
-      if (k > 0) line += "  ";
-      line += k == 0 ? row[k] + pad : pad + row[k];
-    }
-    while (!line.empty() && line.back() == ' ') line.pop_back();
-    out += line + "\n";
-  }
-  return out;
-}
-
 // The rows of the front table: header, baseline, then the front.
 std::vector<std::vector<std::string>> front_rows(const OptimiseConfig& config,
                                                  const ParetoOutcome& outcome) {
@@ -125,7 +102,7 @@ std::string pareto_csv(const OptimiseConfig& config, const ParetoOutcome& outcom
 }
 
 std::string pareto_table_text(const OptimiseConfig& config, const ParetoOutcome& outcome) {
-  std::string out = aligned(front_rows(config, outcome));
+  std::string out = aligned_table(front_rows(config, outcome), 1);
   const ParetoFront& f = outcome.front;
   if (!f.front.empty()) {
     const Evaluation& knee = f.front[f.knee];
@@ -242,9 +219,7 @@ std::string pareto_markdown(const OptimiseConfig& config, const ParetoOutcome& o
       << pareto_summary_text(config, outcome) << "```\n\n## Front\n\n";
   const auto rows = front_rows(config, outcome);
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    out << "|";
-    for (const auto& cell : rows[r]) out << " " << markdown_cell(cell) << " |";
-    out << "\n";
+    out << markdown_row(rows[r]);
     if (r == 0) {
       out << "|";
       for (std::size_t k = 0; k < rows[r].size(); ++k) out << (k == 0 ? " --- |" : " ---: |");
@@ -252,7 +227,7 @@ std::string pareto_markdown(const OptimiseConfig& config, const ParetoOutcome& o
     }
   }
   const std::string table = pareto_table_text(config, outcome);
-  out << "\n" << table.substr(aligned(rows).size()) << "\n";
+  out << "\n" << table.substr(aligned_table(rows, 1).size()) << "\n";
   if (!outcome.front.solves.empty()) {
     out << "## Solves\n\n| solve | round | status | optimum (eval) | simulations | time [s] |\n"
         << "| --- | ---: | --- | ---: | ---: | ---: |\n";

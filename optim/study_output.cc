@@ -315,13 +315,9 @@ std::string study_table_markdown(const Study& study, const StudyResult& result) 
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
     const bool first = study.cases[i].group != group;
     group = study.cases[i].group;
-    out += "| " + (first ? markdown_cell(study.groups[group].name) : std::string()) + " |";
-    for (const auto& cell : table_cells(study, result, i)) {
-      out += ' ';
-      out += markdown_cell(cell);
-      out += " |";
-    }
-    out += "\n";
+    std::vector<std::string> cells = {first ? study.groups[group].name : std::string()};
+    for (auto& cell : table_cells(study, result, i)) cells.push_back(std::move(cell));
+    out += markdown_row(cells);
   }
   return out;
 }
