@@ -19,6 +19,7 @@
 #include <thread>
 #include <utility>
 
+#include "optim/parallel.h"
 #include "optim/sobol.h"
 
 // How the drivers treat the design problem (see also README, "Drivers").
@@ -868,9 +869,7 @@ OptimiserResult run_multistart(DesignProblem& problem, const DriverOptions& opti
   // Each start is independent of the others' timing (its own optimiser, the
   // shared cache returns the same values), so results do not depend on jobs.
   std::vector<std::optional<RunOutcome>> outcomes(starts);
-  std::vector<std::exception_ptr> errors(starts);
   std::atomic<bool> abort{false};
-  std::atomic<std::size_t> next{0};
   std::mutex stop_mutex;  // the caller's stop is called from one thread at a time
   const std::function<bool()> any_stop = [&]() {
     if (abort.load()) return true;
@@ -878,33 +877,18 @@ OptimiserResult run_multistart(DesignProblem& problem, const DriverOptions& opti
     const std::lock_guard<std::mutex> lock(stop_mutex);
     return stop();
   };
-  const auto worker = [&]() {
-    for (std::size_t k = next++; k < starts; k = next++) {
-      if (abort.load()) return;
-      DriverOptions start_options = options;
-      // ISRES: one seed per start, options.seed + k (start 0 is run_driver's run).
-      start_options.seed = options.seed + static_cast<unsigned>(k);
-      try {
-        outcomes[k] = run_one(problem, start_options, points[k], any_stop, deadline);
-      } catch (...) {
-        errors[k] = std::current_exception();
-        abort = true;
-        return;
-      }
+  parallel_for(static_cast<int>(starts), options.jobs, [&](int i) {
+    const auto k = static_cast<std::size_t>(i);
+    DriverOptions start_options = options;
+    // ISRES: one seed per start, options.seed + k (start 0 is run_driver's run).
+    start_options.seed = options.seed + static_cast<unsigned>(k);
+    try {
+      outcomes[k] = run_one(problem, start_options, points[k], any_stop, deadline);
+    } catch (...) {
+      abort = true;  // the running starts stop at their next evaluation
+      throw;
     }
-  };
-  const std::size_t threads = std::min(starts, static_cast<std::size_t>(options.jobs));
-  if (threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    pool.reserve(threads);
-    for (std::size_t i = 0; i < threads; ++i) pool.emplace_back(worker);
-    for (auto& thread : pool) thread.join();
-  }
-  for (const auto& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
+  });
   if (starts == 1 && outcomes[0]) return outcomes[0]->result;
 
   OptimiserResult result;

@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "optim/output.h"
+#include "optim/parallel.h"
 #include "optim/pareto.h"
 
 namespace pistonopt {
@@ -42,34 +43,6 @@ std::optional<double> second_figure(const ParetoOptions& options, const Evaluati
     return std::nullopt;
   }
   return it->second;
-}
-
-// Runs task(i) for i in [0, n) on up to `jobs` threads; the results do not
-// depend on which thread runs which task.
-void parallel_for(int n, int jobs, const std::function<void(int)>& task) {
-  const int threads = std::max(1, std::min(jobs, n));
-  if (threads == 1) {
-    for (int i = 0; i < n; ++i) task(i);
-    return;
-  }
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&] {
-      for (int i = next++; i < n; i = next++) {
-        try {
-          task(i);
-        } catch (...) {
-          const std::lock_guard lock(error_mutex);
-          if (!error) error = std::current_exception();
-        }
-      }
-    });
-  }
-  for (auto& thread : pool) thread.join();
-  if (error) std::rethrow_exception(error);
 }
 
 // The name of the derived figure the least-second anchor minimises.
