@@ -9,8 +9,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
@@ -92,5 +95,31 @@ class ChildProcess {
   bool reaped_ = false;
   ChildExit exit_;
 };
+
+// Data rows of a CSV file (lines after the header; a last line cut short counts).
+inline int csv_row_count(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
+}
+
+// Starts `args`, waits (at most limit_s) until `history` has at least `rows`
+// rows, waits `delay_ms` more and sends `sig`; returns how the run ended.
+inline ChildExit interrupt_after_rows(const std::vector<std::string>& args,
+                                      const std::filesystem::path& out,
+                                      const std::filesystem::path& err,
+                                      const std::filesystem::path& history, int rows, int delay_ms,
+                                      int sig, double limit_s) {
+  ChildProcess child(args, out, err);
+  const auto limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
+  while (!child.poll() && std::chrono::steady_clock::now() < limit) {
+    std::error_code ec;
+    if (std::filesystem::exists(history, ec) && csv_row_count(history) >= rows) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+  child.signal(sig);
+  return child.wait(limit_s);
+}
 
 }  // namespace pistonopt_test

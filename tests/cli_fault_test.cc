@@ -57,11 +57,6 @@ std::vector<std::string> complete_rows(const fs::path& path) {
   return pistonopt_test::csv_rows(path);
 }
 
-int row_count(const fs::path& path) {
-  const std::string text = read(path);
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
-}
-
 class CliFault : public pistonopt_test::CliFixture {
  protected:
   // The uninterrupted run, once per test process, for the tests that need it
@@ -108,17 +103,8 @@ class CliFault : public pistonopt_test::CliFixture {
   // Starts a run, waits until its history has at least `rows` rows, waits
   // `delay_ms` more and sends `sig`; returns how the run ended.
   ChildExit interrupt(bool resume, int rows, int delay_ms, int sig) {
-    ChildProcess child(args(resume), dir_ / "stdout", dir_ / "stderr");
-    const fs::path history = dir_ / "out/history.csv";
-    const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!child.poll() && std::chrono::steady_clock::now() < limit) {
-      std::error_code ec;
-      if (fs::exists(history, ec) && row_count(history) >= rows) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    child.signal(sig);
-    return child.wait(60);
+    return pistonopt_test::interrupt_after_rows(args(resume), dir_ / "stdout", dir_ / "stderr",
+                                                dir_ / "out/history.csv", rows, delay_ms, sig, 60);
   }
 
   // The history on disk is valid and its complete rows are those of the

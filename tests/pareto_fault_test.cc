@@ -50,11 +50,6 @@ std::string pareto_text() {
          "[pareto]\nfigure = \"wear_rate_m3_per_s\"\npoints = 3\njobs = 2\n";
 }
 
-int row_count(const fs::path& path) {
-  const std::string text = read(path);
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
-}
-
 // Designs of a history with their objective, bit for bit.
 std::map<std::vector<double>, double> designs(const fs::path& history) {
   std::map<std::vector<double>, double> out;
@@ -96,17 +91,9 @@ class ParetoFault : public pistonopt_test::CliFixture {
   // Starts a run, waits for `rows` rows of evaluations.csv and `delay_ms`
   // more, sends `sig`; returns how the run ended.
   ChildExit interrupt(const std::string& out, bool resume, int rows, int delay_ms, int sig) {
-    ChildProcess child(args(out, resume), dir_ / (out + ".stdout"), dir_ / (out + ".stderr"));
-    const fs::path history = dir_ / out / "evaluations.csv";
-    const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-    while (!child.poll() && std::chrono::steady_clock::now() < limit) {
-      std::error_code ec;
-      if (fs::exists(history, ec) && row_count(history) >= rows) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    child.signal(sig);
-    return child.wait(120);
+    return pistonopt_test::interrupt_after_rows(
+        args(out, resume), dir_ / (out + ".stdout"), dir_ / (out + ".stderr"),
+        dir_ / out / "evaluations.csv", rows, delay_ms, sig, 120);
   }
 };
 
