@@ -23,7 +23,7 @@
 //
 // The reference variant is the numerics before issue 6: Eigen SimplicialLDLT,
 // every Newton update evaluated (accept_small_newton_update = false), BDF2,
-// analytic Jacobians, shooting with the propagated monodromy.
+// analytic Jacobians, shooting with the propagated monodromy, no two-level start.
 //
 //   build/piston_simulation_benchmark --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true   (one command line)
@@ -224,13 +224,15 @@ enum Variant : int {
   v_fd_monodromy,    // shooting with a finite-difference monodromy
   v_simplicial,      // Eigen SimplicialLDLT instead of the banded LDL^T
   v_every_update,    // every Newton update evaluated
-  v_coarse_start,    // cold start through a 4x coarser step
+  v_single_level,    // no two-level start (coarse_start_factor = 1)
+  v_coarse_x2,       // two-level start through a 2x (not 4x) coarser step
   variant_count
 };
 const char* const kVariantNames[variant_count] = {
-    "default",       "reference",       "cavitation=reynolds", "reynolds=average",
-    "inertia=false", "backward_euler",  "fd_jacobian",         "plain_repetition",
-    "fd_monodromy",  "simplicial_ldlt", "every_newton_update", "coarse_start_x4"};
+    "default",        "reference",       "cavitation=reynolds", "reynolds=average",
+    "inertia=false",  "backward_euler",  "fd_jacobian",         "plain_repetition",
+    "fd_monodromy",   "simplicial_ldlt", "every_newton_update", "single_level",
+    "coarse_start_x2"};
 
 pistonopt::PistonModelOptions variant_options(int variant, int axial, int circ) {
   std::vector<std::string> overrides = {grid_override("numerics.axial_nodes", axial),
@@ -244,6 +246,7 @@ pistonopt::PistonModelOptions variant_options(int variant, int axial, int circ) 
     case v_reference:
       n.linear_solver = pistonopt::LinearSolverKind::simplicial_ldlt;
       n.accept_small_newton_update = false;
+      n.coarse_start_factor = 1;
       break;
     case v_backward_euler:
       n.integrator = pistonopt::IntegratorKind::backward_euler;
@@ -265,8 +268,11 @@ pistonopt::PistonModelOptions variant_options(int variant, int axial, int circ) 
     case v_every_update:
       n.accept_small_newton_update = false;
       break;
-    case v_coarse_start:
-      n.coarse_start_factor = 4;
+    case v_single_level:
+      n.coarse_start_factor = 1;
+      break;
+    case v_coarse_x2:
+      n.coarse_start_factor = 2;
       break;
     default:
       break;
@@ -329,7 +335,10 @@ void BM_WarmStart(benchmark::State& state) {
     return;
   }
   pistonopt::SimulationRequest request;
-  request.warm_start_state = pistonopt::simulate(base_options).periodic_state;
+  const pistonopt::SimulationResult anchor = pistonopt::simulate(base_options);
+  request.warm_start_state = anchor.periodic_state;
+  request.warm_start_coarse_state = anchor.coarse_periodic_state;
+  request.warm_start_defect = anchor.coarse_defect;
   const Figures cold = figures_of(pistonopt::simulate(moved_options).summary);
   run_converged_cycles(state, moved_options, request, "warm start from the base orbit", &cold);
 }

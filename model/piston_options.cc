@@ -147,6 +147,11 @@ void PistonModelOptions::validate() const {
                                 std::to_string(numerics.max_shooting_iterations) +
                                 " is invalid: must be >= 0");
   }
+  if (numerics.coarse_start_factor < 1) {
+    throw std::invalid_argument("PistonModelOptions.numerics.coarse_start_factor = " +
+                                std::to_string(numerics.coarse_start_factor) +
+                                " is invalid: must be >= 1");
+  }
   const double floor = numerics.film_floor_fraction;
   if (!std::isfinite(floor) || !(floor > 0.0) || !(floor <= 0.5)) {
     throw_field("numerics.film_floor_fraction", floor, "in (0, 0.5]");

@@ -95,13 +95,14 @@ struct NumericsOptions {
   double film_floor_fraction = 0.01;  // smooth floor of the film in Reynolds and shear, x c [-]
   int skirt_land_intervals = 0;       // axial intervals on the skirt land; 0 = proportional
   LinearSolverKind linear_solver = LinearSolverKind::banded_ldlt;  // Reynolds system
-  // Cold starts: the start-up and the first shooting iterations run at this
-  // multiple of step_rad (to periodic_tolerance x 10), and their orbit, moved to
-  // the fine step, starts the shooting at step_rad. Only when the multiple
-  // divides the steps per cycle and the coarse step is <= 2 deg; 1 = off (the
-  // default: it saves about a quarter of the base case's time but costs more
-  // cycles for the no-groove design, see the README's Performance section).
-  int coarse_start_factor = 1;
+  // Two-level start: the periodic orbit at this multiple of step_rad first
+  // (start-up and shooting, the last Newton update unverified), moved to the
+  // fine step, starts the shooting at step_rad; a warm start with the
+  // neighbour's coarse orbit and defect starts both levels from the neighbour's
+  // (SimulationRequest). Used with the propagated-monodromy shooting when the
+  // multiple divides the steps per cycle and the coarse step is <= 2 deg;
+  // 1 = off. The result is the fine level's periodic orbit either way.
+  int coarse_start_factor = 4;
   IntegratorKind integrator = IntegratorKind::bdf2;
   JacobianKind jacobian = JacobianKind::analytic;
   PeriodicMethod periodic_method = PeriodicMethod::shooting;

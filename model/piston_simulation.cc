@@ -48,40 +48,46 @@ double pose_residual(const DynamicsState& r_scaled) {
   return std::max(std::abs(r_scaled[2]), std::abs(r_scaled[3]));
 }
 
-// The multistep state at the start of a cycle of `fine_steps` steps from the
-// recorded periodic orbit of a coarser step (a whole multiple): (x, phi) and
-// rates at the end of the cycle; one fine step before it, the pose by cubic
-// Hermite interpolation between the last two coarse steps and the rates by the
-// quadratic through the last three.
-DynamicsState fine_state_from_coarse(const std::vector<StepRecord>& coarse, int fine_steps,
-                                     double speed_rad_s) {
-  const int nc = static_cast<int>(coarse.size());
-  const StepRecord& s2 = coarse[static_cast<size_t>(nc - 3)];
-  const StepRecord& s1 = coarse[static_cast<size_t>(nc - 2)];
-  const StepRecord& s0 = coarse[static_cast<size_t>(nc - 1)];
-  const double big = 2.0 * std::numbers::pi / nc / speed_rad_s;  // coarse step [s]
-  const double small = 2.0 * std::numbers::pi / fine_steps / speed_rad_s;
-  const double u = 1.0 - small / big;  // position between s1 (0) and s0 (1)
+// The multistep state (q_prev, q, v_prev, v) of a fine step from that of a
+// coarse step `coarse_step_s` = `ratio` fine steps: q and v at the end of the
+// cycle are kept; one fine step before it, q and v from the cubic Hermite
+// interpolant of (q, v) between the last two coarse steps.
+DynamicsState fine_from_coarse(const DynamicsState& coarse, int ratio, double coarse_step_s) {
+  const double H = coarse_step_s;
+  const double u = 1.0 - 1.0 / ratio;  // between the last two coarse steps (0 .. 1)
   const double h00 = (1.0 + 2.0 * u) * (1.0 - u) * (1.0 - u), h10 = u * (1.0 - u) * (1.0 - u);
   const double h01 = u * u * (3.0 - 2.0 * u), h11 = u * u * (u - 1.0);
-  auto hermite = [&](double a0, double da0, double a1, double da1) {
-    return h00 * a0 + h10 * big * da0 + h01 * a1 + h11 * big * da1;
-  };
-  // Lagrange weights at t = -small of the nodes -2 big, -big, 0.
-  const double t = -small / big;  // in coarse steps
-  const double w2 = t * (t + 1.0) / 2.0, w1 = -t * (t + 2.0), w0 = (t + 1.0) * (t + 2.0) / 2.0;
-  DynamicsState y;
-  y << hermite(s1.x_cm_m, s1.x_cm_rate_m_s, s0.x_cm_m, s0.x_cm_rate_m_s),
-      hermite(s1.tilt_rad, s1.tilt_rate_rad_s, s0.tilt_rad, s0.tilt_rate_rad_s), s0.x_cm_m,
-      s0.tilt_rad, w2 * s2.x_cm_rate_m_s + w1 * s1.x_cm_rate_m_s + w0 * s0.x_cm_rate_m_s,
-      w2 * s2.tilt_rate_rad_s + w1 * s1.tilt_rate_rad_s + w0 * s0.tilt_rate_rad_s, s0.x_cm_rate_m_s,
-      s0.tilt_rate_rad_s;
+  const double d00 = 6.0 * u * u - 6.0 * u, d10 = 3.0 * u * u - 4.0 * u + 1.0;  // d/du
+  const double d11 = 3.0 * u * u - 2.0 * u;
+  DynamicsState y = coarse;
+  for (int k = 0; k < 2; ++k) {
+    const double q0 = coarse[k], q1 = coarse[2 + k], v0 = coarse[4 + k], v1 = coarse[6 + k];
+    y[k] = h00 * q0 + h10 * H * v0 + h01 * q1 + h11 * H * v1;
+    y[4 + k] = d00 * (q0 - q1) / H + d10 * v0 + d11 * v1;
+  }
   return y;
 }
 
-}  // namespace
+// How a level's shooting ends. unverified_below = 0 (the fine level): every
+// state is verified by a cycle to the periodic tolerance. > 0 (the coarse level
+// of a two-level start): at the first cycle whose periodic residual is below it,
+// the Newton update from that cycle is returned as the orbit without a cycle to
+// verify it; in Newton's quadratic range its error is of the order of the
+// square of that residual: a start for the fine level, never a result.
+struct Level {
+  double unverified_below = 0.0;
+};
 
-SimulationResult simulate(const PistonModelOptions& options, const SimulationRequest& request) {
+// The coarse level stops after this many cycles (a quarter of a fine cycle's
+// steps each at the default factor) or at its first rejected Newton step;
+// without an orbit by then, the fine level starts as without a coarse level.
+constexpr int kCoarseMaxCycles = 8;
+// Residual, in periodic tolerances, below which the coarse level's last Newton
+// update is taken unverified.
+constexpr double kUnverifiedBelow = 10.0;
+
+SimulationResult simulate_level(const PistonModelOptions& options, const SimulationRequest& request,
+                                const Level& level) {
   options.validate();
   const auto t0 = std::chrono::steady_clock::now();
   MeshOptions mesh;
@@ -148,30 +154,43 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
     return DynamicsState(((c.end - start).array() / scale.array()).matrix());
   };
 
+  auto read_state = [](const std::vector<double>& v, DynamicsState& out) {
+    if (v.size() != 8) return false;
+    for (int k = 0; k < 8; ++k) out[k] = v[static_cast<size_t>(k)];
+    return out.allFinite();
+  };
+  DynamicsState warm_fine, warm_coarse, warm_defect;
+  const bool warm = read_state(request.warm_start_state, warm_fine);
+  const bool warm_two_level = warm && read_state(request.warm_start_coarse_state, warm_coarse) &&
+                              read_state(request.warm_start_defect, warm_defect);
   DynamicsState y = DynamicsState::Zero();
   CycleResult current;
-  bool warm = request.warm_start_state.size() == 8;
-  if (warm) {
-    for (int k = 0; k < 8; ++k) y[k] = request.warm_start_state[static_cast<size_t>(k)];
-    warm = y.allFinite();
-  }
-  if (warm) {
-    current = evaluate(y);
-    warm = current.ok;  // else: cold start below
-  }
+  bool started = false;
+  // Two-level start (NumericsOptions::coarse_start_factor): the periodic orbit
+  // at the coarse step first, its last Newton update unverified, moved to the
+  // fine step; for a warm start with the neighbour's coarse orbit and its
+  // defect (fine orbit minus the moved coarse orbit), the coarse orbit starts
+  // from the neighbour's and the fine start is the moved coarse orbit plus the
+  // neighbour's defect: the defect of the step change is nearly the same for
+  // neighbouring designs, so the fine start is off by second-order terms only.
   const int coarsening = options.numerics.coarse_start_factor;
-  if (!warm && coarsening > 1 && N % coarsening == 0 && N / coarsening >= 3 &&
-      options.numerics.step_rad * coarsening <= 2.0 * std::numbers::pi / 180.0 * (1.0 + 1e-12)) {
-    // Coarse start: the periodic orbit at the coarse step, to 10 x the
-    // tolerance, then the shooting at the fine step from it.
+  const bool two_level =
+      level.unverified_below == 0.0 && coarsening > 1 && method == PeriodicMethod::shooting &&
+      N % coarsening == 0 && N / coarsening >= 3 && (!warm || warm_two_level) &&
+      options.numerics.step_rad * coarsening <= 2.0 * std::numbers::pi / 180.0 * (1.0 + 1e-12);
+  DynamicsState coarse_orbit = DynamicsState::Zero(), coarse_moved = DynamicsState::Zero();
+  bool have_coarse = false;
+  if (two_level) {
     PistonModelOptions coarse = options;
     coarse.numerics.step_rad = options.numerics.step_rad * coarsening;
     coarse.numerics.coarse_start_factor = 1;
-    coarse.numerics.periodic_tolerance = 10.0 * tol;
+    coarse.numerics.max_cycles = std::min(options.numerics.max_cycles, kCoarseMaxCycles);
     SimulationRequest coarse_request;
     coarse_request.initial_x_cm_m = request.initial_x_cm_m;
     coarse_request.initial_tilt_rad = request.initial_tilt_rad;
-    const SimulationResult c = simulate(coarse, coarse_request);
+    if (warm_two_level) coarse_request.warm_start_state = request.warm_start_coarse_state;
+    const SimulationResult c =
+        simulate_level(coarse, coarse_request, Level{kUnverifiedBelow * tol});
     sum.cycles += c.summary.cycles;
     sum.coarse_cycles = c.summary.cycles;
     sum.coarse_steps_per_cycle = c.summary.steps_per_cycle;
@@ -179,16 +198,24 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
     sum.newton_iterations += c.summary.newton_iterations;
     coarse_evaluations = c.summary.film_evaluations;
     coarse_jacobians = c.summary.film_jacobians;
-    if (c.summary.converged() && static_cast<int>(c.steps.size()) >= 3) {
-      y = fine_state_from_coarse(c.steps, N, options.crank.speed_rad_s);
+    if (read_state(c.periodic_state, coarse_orbit)) {
+      coarse_moved = fine_from_coarse(coarse_orbit, coarsening, dyn.step_s() * coarsening);
+      y = coarse_moved;
+      if (warm_two_level) y += warm_defect;
       if (y.allFinite()) {
+        have_coarse = true;
         current = evaluate(y);
-        warm = current.ok;
+        started = current.ok;
       }
     }
     report("coarse", c.summary.periodic_residual);
   }
-  if (!warm) {
+  if (!started && warm) {
+    y = warm_fine;
+    current = evaluate(y);
+    started = current.ok;  // else: cold start below
+  }
+  if (!started) {
     y = DynamicsState::Zero();
     y[0] = y[2] = request.initial_x_cm_m;
     y[1] = y[3] = request.initial_tilt_rad;
@@ -258,7 +285,9 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
   bool newton_mode = true;
   double tau = 10.0;
   int ptc_steps = 0, plain_steps = 0;
-  while (res > tol) {
+  // The coarse level ends only by its unverified Newton update.
+  const double stop_below = level.unverified_below > 0.0 ? 0.0 : tol;
+  while (res > stop_below) {
     if (sum.cycles >= options.numerics.max_cycles ||
         sum.shooting_iterations >= options.numerics.max_shooting_iterations) {
       std::ostringstream msg;
@@ -282,6 +311,11 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
         std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2]), std::abs(d[3])});
     const double max_step = 0.25;  // a quarter of the clearance
     if (pose_step > max_step) d *= max_step / pose_step;
+    if (newton_mode && res < level.unverified_below) {
+      y += S * d;
+      result.periodic_state.assign(y.data(), y.data() + 8);
+      return finish(SimulationStatus::converged, "unverified final Newton update", &current, res);
+    }
     const double merit = r.norm();
     const DynamicsState trial = y + S * d;
     CycleResult c = evaluate(trial);
@@ -301,6 +335,13 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
         tau = std::clamp(tau * factor, 1.0, 1e8);
       }
     } else if (newton_mode) {
+      // The coarse level only serves where Newton converges from its start; a
+      // hard orbit (a slow mode, contact) is left to the fine level's
+      // globalised shooting from its own start-up.
+      if (level.unverified_below > 0.0) {
+        return finish(SimulationStatus::not_converged, "coarse level: Newton step rejected",
+                      &current, res);
+      }
       newton_mode = false;
     } else if (tau > 1.0) {
       tau = std::max(1.0, 0.25 * tau);
@@ -324,6 +365,17 @@ SimulationResult simulate(const PistonModelOptions& options, const SimulationReq
     note += (note.empty() ? "" : ", ") + std::to_string(plain_steps) + " plain repetition(s)";
   }
   result.periodic_state.assign(y.data(), y.data() + 8);
+  if (have_coarse) {
+    result.coarse_periodic_state.assign(coarse_orbit.data(), coarse_orbit.data() + 8);
+    const DynamicsState defect = y - coarse_moved;
+    result.coarse_defect.assign(defect.data(), defect.data() + 8);
+  }
   return finish(SimulationStatus::converged, note, &current, res);
+}
+
+}  // namespace
+
+SimulationResult simulate(const PistonModelOptions& options, const SimulationRequest& request) {
+  return simulate_level(options, request, Level{});
 }
 }  // namespace pistonopt

@@ -92,6 +92,13 @@ struct SimulationResult {
   // at the start of the last cycle: on a periodic orbit, a warm start for a
   // neighbouring design (SimulationRequest::warm_start_state). Empty on failure.
   std::vector<double> periodic_state;
+  // Two-level start (NumericsOptions::coarse_start_factor): this design's orbit
+  // at the coarse step and its defect, periodic_state minus the coarse orbit
+  // moved to the fine step; with periodic_state the warm start of a neighbour
+  // (SimulationRequest::warm_start_coarse_state / warm_start_defect). Empty
+  // when the coarse level did not run or gave no orbit.
+  std::vector<double> coarse_periodic_state;
+  std::vector<double> coarse_defect;
 };
 
 // Progress reports of long runs (the kernel never prints).
@@ -113,6 +120,12 @@ struct SimulationRequest {
   // from it; if that first cycle fails, the run falls back to a cold start.
   // Empty: cold start from the initial pose at rest.
   std::vector<double> warm_start_state;
+  // With warm_start_state, the neighbour's SimulationResult::coarse_periodic_state
+  // and coarse_defect: the coarse level starts from the former and the fine start
+  // is the coarse orbit found plus the defect. Empty: the warm start skips the
+  // coarse level.
+  std::vector<double> warm_start_coarse_state;
+  std::vector<double> warm_start_defect;
 };
 
 // Validates options (throws std::invalid_argument on bad input) and runs.

@@ -54,6 +54,7 @@ SecondaryDynamics::SecondaryDynamics(const PistonModelOptions& options, const Me
   force_floor_N_ = std::max(force_floor_N_, 1e-6);
   newton_.accept_small_update = options.numerics.accept_small_newton_update;
   margin_previous_.setConstant(film_.mesh().node_count(), std::numeric_limits<double>::max());
+  margin_iterate_ = margin_previous_;
   if (options.model.inertia) {
     mass_(0, 0) = options.piston.mass_kg;
     mass_(1, 1) = options.piston.inertia_kg_m2;
@@ -213,21 +214,28 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       q_jacobian = q;
       jacobian_current = true;
       converged = norm < newton_.residual_tolerance;
+      // Reference of the small-update test: for the first update the previous
+      // step's last iterate, for later ones this step's previous iterate.
+      Eigen::Matrix2d J_ref = J_previous;
+      Eigen::Vector2d q_ref = q_previous, q_margin_ref = q_margin, load_ref = load_margin;
+      const Eigen::VectorXd* margin_ref = &margin_previous_;
+      bool have_ref = have_previous;
       int it = 0;
       for (; !converged && it < newton_.max_iterations && std::isfinite(norm); ++it) {
         Eigen::Vector2d dq = -J.partialPivLu().solve(r);
         const double size = std::max(std::abs(dq[0]) / cl, std::abs(dq[1]) * L / cl);
         if (!std::isfinite(size)) break;
-        if (it == 0 && newton_.accept_small_update && have_previous && size < 1e-5) {
+        if (newton_.accept_small_update && have_ref && size < 1e-5) {
           // Residual left by the full Newton update, <= (1/2) |dJ/dq| |dq|^2 in the
           // scaled norms (Kantorovich), with the change of the Newton matrix
-          // since the previous step's as a bound of its derivative (that change
-          // also holds the time variation of U and p_head: conservative).
+          // since the reference iterate's as a bound of its derivative (from the
+          // previous step, that change also holds the time variation of U and
+          // p_head: conservative).
           const Eigen::Vector2d dqs(dq[0] / cl, dq[1] * L / cl);
-          const Eigen::Vector2d moved((q[0] - q_previous[0]) / cl, (q[1] - q_previous[1]) * L / cl);
+          const Eigen::Vector2d moved((q[0] - q_ref[0]) / cl, (q[1] - q_ref[1]) * L / cl);
           const double scale =
               norm > 0.0 ? std::max(std::abs(r[0]), std::abs(r[1]) / L) / norm : 0.0;
-          Eigen::Matrix2d dJ = J - J_previous;
+          Eigen::Matrix2d dJ = J - J_ref;
           dJ.col(0) *= cl;
           dJ.col(1) *= cl / L;
           dJ.row(1) /= L;
@@ -245,16 +253,16 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
           // pose and in load.
           const double pose_ratio =
               dqs.cwiseAbs().maxCoeff() /
-              Eigen::Vector2d((q[0] - q_margin[0]) / cl, (q[1] - q_margin[1]) * L / cl)
+              Eigen::Vector2d((q[0] - q_margin_ref[0]) / cl, (q[1] - q_margin_ref[1]) * L / cl)
                   .cwiseAbs()
                   .maxCoeff();
           const Eigen::Vector2d& G = film_.last_load().load;
-          const double load_ratio = std::max(std::abs(r[0]) / std::abs(G[0] - load_margin[0]),
-                                             std::abs(r[1]) / std::abs(G[1] - load_margin[1]));
+          const double load_ratio = std::max(std::abs(r[0]) / std::abs(G[0] - load_ref[0]),
+                                             std::abs(r[1]) / std::abs(G[1] - load_ref[1]));
           const double ratio = std::max(pose_ratio, load_ratio);
           bool smooth = std::isfinite(ratio);
           for (Eigen::Index m = 0; smooth && m < margin.size(); ++m) {
-            smooth = std::abs(margin[m]) > 2.0 * ratio * std::abs(margin[m] - margin_previous_[m]);
+            smooth = std::abs(margin[m]) > 2.0 * ratio * std::abs(margin[m] - (*margin_ref)[m]);
           }
           if (smooth && std::isfinite(estimate) && estimate < newton_.residual_tolerance) {
             q += dq;
@@ -265,6 +273,11 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
           }
         }
         if (size > newton_.max_step) dq *= newton_.max_step / size;
+        // This iterate (the film was last evaluated at q), the reference of the
+        // next update's small-update test.
+        const Eigen::Matrix2d J_iterate = J;
+        const Eigen::Vector2d q_iterate = q, load_iterate = film_.last_load().load;
+        margin_iterate_ = film_.reynolds().complementarity_margin();
         double lambda = 1.0;
         bool accepted = false;
         for (int ls = 0; ls < 12; ++ls, lambda *= 0.5) {
@@ -298,6 +311,11 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
           J = jacobian_at(q);
           q_jacobian = q;
           jacobian_current = true;
+          J_ref = J_iterate;
+          q_ref = q_margin_ref = q_iterate;
+          load_ref = load_iterate;
+          margin_ref = &margin_iterate_;
+          have_ref = true;
         }
       }
       out.newton_iterations += it + 1;

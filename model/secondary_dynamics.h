@@ -62,14 +62,16 @@ struct StepNewtonOptions {
   double residual_tolerance = 1e-9;  // scaled EOM residual [-]
   int max_iterations = 40;
   double max_step = 0.25;  // in clearances (x) and clearances over L (phi)
-  // Accept the first Newton update without evaluating the film at the updated
-  // pose when the residual it leaves, bounded by L |dq|^2 (L: the change of the
-  // Newton matrix since the previous step per pose change; the Kantorovich
-  // bound (1/2) L |dq|^2 with a safety factor 2), is below residual_tolerance,
-  // |dq| < 1e-5 c, and no node's cavitation margin could change sign on the way
-  // (ReynoldsSolver::complementarity_margin extrapolated from the previous
-  // step, safety factor 2). The step's loads are then those at the pose before
-  // the update (|dq| < 1e-5 c away). false: every update is evaluated.
+  // Accept a Newton update without evaluating the film at the updated pose
+  // when the residual it leaves, bounded by L |dq|^2 (L: the change of the
+  // Newton matrix per pose change since the reference iterate — the previous
+  // step's last for the first update, this step's previous iterate for later
+  // ones; the Kantorovich bound (1/2) L |dq|^2 with a safety factor 2), is
+  // below residual_tolerance, |dq| < 1e-5 c, and no node's cavitation margin
+  // could change sign on the way (ReynoldsSolver::complementarity_margin
+  // extrapolated from the reference, safety factor 2). The step's loads are
+  // then those at the pose before the update (|dq| < 1e-5 c away). false:
+  // every update is evaluated.
   bool accept_small_update = true;
 };
 
@@ -125,6 +127,7 @@ class SecondaryDynamics {
   std::vector<int> snapshot_steps_;
   double force_floor_N_ = 0.0;
   Eigen::VectorXd margin_previous_;  // cavitation margins of the previous step's last evaluation
+  Eigen::VectorXd margin_iterate_;   // and of the previous Newton iterate of this step
 };
 
 // Cylinder pressure of the options (table or ideal cycle).

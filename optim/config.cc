@@ -153,6 +153,9 @@ const std::vector<ConfigKeyInfo> kKeys = {
     {"numerics.max_cycles", ConfigValueType::integer, "", "cycle budget, >= 1"},
     {"numerics.max_shooting_iterations", ConfigValueType::integer, "",
      "Newton iterations on the periodicity map, >= 0"},
+    {"numerics.coarse_start_factor", ConfigValueType::integer, "",
+     "two-level start: coarse step = this x step_deg (used when <= 2 deg and it divides the "
+     "cycle), in [1, 8]; 1 = off"},
     {"numerics.film_floor_fraction", ConfigValueType::real, "",
      "smooth floor of the film in Reynolds and shear, as a fraction of c [-], in (0, 0.5]"},
     {"numerics.linear_solver", ConfigValueType::string, "",
@@ -744,6 +747,9 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
   if (const auto v = r.integer("numerics.max_shooting_iterations")) {
     o.numerics.max_shooting_iterations =
         checked_int(r, "numerics.max_shooting_iterations", *v, 0, 1000000);
+  }
+  if (const auto v = r.integer("numerics.coarse_start_factor")) {
+    o.numerics.coarse_start_factor = checked_int(r, "numerics.coarse_start_factor", *v, 1, 8);
   }
   if (const auto v = r.real("numerics.film_floor_fraction")) {
     r.check("numerics.film_floor_fraction", *v > 0 && *v <= 0.5, "in (0, 0.5]");

@@ -69,8 +69,14 @@ std::string design_text(const OptimiseConfig& config, const Evaluation& e) {
   std::string out;
   for (std::size_t i = 0; i < config.variables.size() && i < e.x.size(); ++i) {
     if (i > 0) out += ", ";
-    out += config.variables[i].key + " = " + format_number("%.4g", e.x[i]) +
-           (config.variables[i].unit.empty() ? "" : " " + unit_of(config.variables[i].key));
+    // Appended piece by piece (GCC 12 warns falsely, -Wrestrict, on " " + s).
+    out += config.variables[i].key;
+    out += " = ";
+    out += format_number("%.4g", e.x[i]);
+    if (!config.variables[i].unit.empty()) {
+      out += ' ';
+      out += unit_of(config.variables[i].key);
+    }
   }
   return out;
 }

@@ -58,22 +58,24 @@ void PistonEvaluator::set_warm_start_anchor(std::vector<double> anchor) {
 
 DesignRun PistonEvaluator::run(const std::vector<double>& x) const {
   if (!warm_) return simulate_design(x, {});
+  auto keep = [this](const DesignRun& anchor) {
+    if (!anchor.result.ok) return;
+    SimulationRequest& start = warm_->start;
+    start.warm_start_state = anchor.simulation.periodic_state;
+    start.warm_start_coarse_state = anchor.simulation.coarse_periodic_state;
+    start.warm_start_defect = anchor.simulation.coarse_defect;
+  };
   if (x == warm_->anchor) {
     DesignRun anchor = simulate_design(x, {});
-    std::call_once(warm_->once, [&] {
-      if (anchor.result.ok) warm_->state = anchor.simulation.periodic_state;
-    });
+    std::call_once(warm_->once, [&] { keep(anchor); });
     return anchor;
   }
-  std::call_once(warm_->once, [&] {
-    const DesignRun anchor = simulate_design(warm_->anchor, {});
-    if (anchor.result.ok) warm_->state = anchor.simulation.periodic_state;
-  });
-  return simulate_design(x, warm_->state);
+  std::call_once(warm_->once, [&] { keep(simulate_design(warm_->anchor, {})); });
+  return simulate_design(x, warm_->start);
 }
 
 DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
-                                           const std::vector<double>& warm_state) const {
+                                           const SimulationRequest& start) const {
   DesignRun run;
   EvaluatorResult& r = run.result;
   try {
@@ -93,9 +95,7 @@ DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
       return run;
     }
     try {
-      SimulationRequest request;
-      request.warm_start_state = warm_state;
-      run.simulation = simulate(run.options, request);
+      run.simulation = simulate(run.options, start);
       run.simulated = true;
     } catch (const std::invalid_argument& e) {
       r.status = "invalid_design";

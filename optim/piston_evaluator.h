@@ -54,7 +54,8 @@ class PistonEvaluator {
 
   // Warm start, what an optimiser or a Pareto run uses: every design other than
   // `anchor` starts from the periodic orbit of the anchor design
-  // (SimulationRequest::warm_start_state), which is simulated cold once, on first
+  // (SimulationRequest::warm_start_state, and its coarse-level orbit and defect
+  // for the two-level start), which is simulated cold once, on first
   // need, exactly as `pistonopt simulate` would; the anchor itself is simulated
   // cold. The orbit depends on the anchor only, so results do not depend on the
   // order designs are evaluated in, on the thread count or on a resume. A warm
@@ -74,10 +75,12 @@ class PistonEvaluator {
   struct WarmStart {
     std::vector<double> anchor;
     std::once_flag once;
-    std::vector<double> state;  // the anchor's periodic state; empty if it failed
+    // The anchor's periodic state, coarse-level orbit and defect
+    // (SimulationResult); empty if it failed.
+    SimulationRequest start;
   };
-  DesignRun simulate_design(const std::vector<double>& x,
-                            const std::vector<double>& warm_state) const;
+  // start: the request's initial state (empty: cold start).
+  DesignRun simulate_design(const std::vector<double>& x, const SimulationRequest& start) const;
 
   std::string base_config_;
   std::vector<std::string> overrides_;

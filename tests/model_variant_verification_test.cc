@@ -1,12 +1,13 @@
 // Every numerics variant the model offers (NumericsOptions: linear solver,
 // Newton update acceptance, integrator, Jacobian, route to the periodic state,
-// coarse start) reaches the same converged cycle of the base case at the thesis
-// grid as the reference numerics (Eigen SimplicialLDLT, every Newton update
-// evaluated, BDF2, analytic Jacobians, shooting with the propagated monodromy).
+// two-level start) reaches the same converged cycle of the base case at the
+// thesis grid as the reference numerics (Eigen SimplicialLDLT, every Newton
+// update evaluated, BDF2, analytic Jacobians, shooting with the propagated
+// monodromy, no two-level start).
 //
 // Tolerances:
 //  - variants that solve the same discrete equations (solver, Newton acceptance,
-//    Jacobians, monodromy, coarse start): the orbits differ only within the
+//    Jacobians, monodromy, two-level start): the orbits differ only within the
 //    periodic tolerance 1e-5, which the slow tilt mode (multiplier ~0.99)
 //    amplifies to ~1e-3 of the pose at most; P_hyd, P_total and the head-land
 //    flow move by less than 1e-4 relative, h_min by less than 2e-4;
@@ -42,6 +43,7 @@ const SimulationSummary& reference() {
     PistonModelOptions o = thesis_base();
     o.numerics.linear_solver = LinearSolverKind::simplicial_ldlt;
     o.numerics.accept_small_newton_update = false;
+    o.numerics.coarse_start_factor = 1;
     return simulate(o).summary;
   }();
   return s;
@@ -92,7 +94,9 @@ INSTANTIATE_TEST_SUITE_P(
                   n.max_cycles = 200;
                 },
                 1e-4, 2e-4, 0.01},
-        Variant{"coarse_start", [](NumericsOptions& n) { n.coarse_start_factor = 4; }, 1e-4, 2e-4,
+        Variant{"single_level", [](NumericsOptions& n) { n.coarse_start_factor = 1; }, 1e-4, 2e-4,
+                0.01},
+        Variant{"coarse_x2", [](NumericsOptions& n) { n.coarse_start_factor = 2; }, 1e-4, 2e-4,
                 0.01},
         Variant{"backward_euler",
                 [](NumericsOptions& n) { n.integrator = IntegratorKind::backward_euler; }, 0.005,

@@ -159,6 +159,71 @@ TEST(PistonSimulation, WarmStartFromANeighbourReachesTheColdOrbit) {
   EXPECT_EQ(fallback.summary.power_total_W, cold.summary.power_total_W);
 }
 
+// The two-level start (NumericsOptions::coarse_start_factor, default 4): the
+// coarse level is only a start. Cold, it reaches the single-level orbit; warm
+// from a neighbour's fine and coarse orbits and defect it reaches the cold orbit
+// with fewer fine-step cycles than the one-level warm start; a factor that does
+// not divide the cycle, or a coarse step above 2 deg, runs one level; a warm
+// start whose coarse state is garbage falls back to the one-level warm start.
+TEST(PistonSimulation, TwoLevelStartReachesTheSingleLevelOrbit) {
+  PistonModelOptions single = options();
+  single.numerics.coarse_start_factor = 1;
+  const SimulationResult one = run(single);
+  const SimulationResult two = run(options());
+  EXPECT_EQ(one.summary.coarse_cycles, 0);
+  EXPECT_GT(two.summary.coarse_cycles, 0);
+  EXPECT_EQ(two.summary.coarse_steps_per_cycle, 180);
+  EXPECT_LE(two.summary.periodic_residual, 1e-5);
+  EXPECT_LT(rel(two.summary.power_total_W, one.summary.power_total_W), 1e-5);
+  EXPECT_NEAR(two.summary.min_film_m, one.summary.min_film_m, 1e-4 * one.summary.min_film_m);
+  ASSERT_EQ(two.coarse_periodic_state.size(), 8u);
+  ASSERT_EQ(two.coarse_defect.size(), 8u);
+  EXPECT_TRUE(one.coarse_periodic_state.empty());
+  // The defect is the step's discretisation difference of the orbit: small
+  // against the clearance, not zero.
+  const double c = single.piston.clearance_m;
+  EXPECT_GT(
+      std::abs(two.coarse_defect[2]) + std::abs(two.coarse_defect[3]) * single.piston.length_m,
+      1e-6 * c);
+  EXPECT_LT(std::abs(two.coarse_defect[2]), 0.05 * c);
+
+  const PistonModelOptions moved =
+      options({"groove.edge_from_skirt_mm=7.14", "groove.width_mm=2.89",
+               "piston.wristpin_from_skirt_mm=6.765"});
+  const SimulationResult cold = run(moved);
+  SimulationRequest one_level;
+  one_level.warm_start_state = two.periodic_state;
+  const SimulationResult warm_one = run(moved, one_level);
+  EXPECT_EQ(warm_one.summary.coarse_cycles, 0);  // no coarse state: one level
+  SimulationRequest two_level = one_level;
+  two_level.warm_start_coarse_state = two.coarse_periodic_state;
+  two_level.warm_start_defect = two.coarse_defect;
+  const SimulationResult warm_two = run(moved, two_level);
+  EXPECT_GT(warm_two.summary.coarse_cycles, 0);
+  const int fine_two = warm_two.summary.cycles - warm_two.summary.coarse_cycles;
+  std::printf("warm start: one level %d cycles; two levels %d coarse + %d fine\n",
+              warm_one.summary.cycles, warm_two.summary.coarse_cycles, fine_two);
+  EXPECT_LT(fine_two, warm_one.summary.cycles);
+  EXPECT_LE(warm_two.summary.periodic_residual, 1e-5);
+  EXPECT_LT(rel(warm_two.summary.power_total_W, cold.summary.power_total_W), 1e-5);
+  EXPECT_NEAR(warm_two.summary.min_film_m, cold.summary.min_film_m, 1e-4 * cold.summary.min_film_m);
+  // Garbage coarse state: the one-level warm start, to the same numbers.
+  SimulationRequest garbage = one_level;
+  garbage.warm_start_coarse_state = std::vector<double>(8, std::nan(""));
+  garbage.warm_start_defect = two.coarse_defect;
+  const SimulationResult fallback = run(moved, garbage);
+  EXPECT_EQ(fallback.summary.coarse_cycles, 0);
+  EXPECT_EQ(fallback.summary.power_total_W, warm_one.summary.power_total_W);
+  // Factors the cycle cannot use run one level, to the single-level numbers.
+  for (const int factor : {7, 8}) {
+    PistonModelOptions o = options();
+    o.numerics.coarse_start_factor = factor;  // 720 % 7 != 0; 8 x 0.5 deg > 2 deg
+    const SimulationResult r = run(o);
+    EXPECT_EQ(r.summary.coarse_cycles, 0) << factor;
+    EXPECT_EQ(r.summary.power_total_W, one.summary.power_total_W) << factor;
+  }
+}
+
 // The average flow model tends to the standard Reynolds equation as the
 // roughness vanishes (every factor -> its smooth-surface value).
 TEST(PistonSimulation, AverageModelTendsToStandardAsRoughnessVanishes) {
@@ -230,7 +295,12 @@ TEST_P(HardDesignTest, ShootingReachesThePlainRepetitionOrbit) {
   };
   EXPECT_LT(rel(r.summary.power_total_W, limit(power)), 1e-3) << "settled: " << settled;
   EXPECT_NEAR(r.summary.min_film_m, limit(film), 0.01e-6) << "settled: " << settled;
-  EXPECT_LT(r.summary.cycles, k / 3) << "shooting should beat plain repetition";
+  // Work in fine cycles: a coarse-level cycle has coarse_steps_per_cycle steps.
+  const double fine_cycles = (r.summary.cycles - r.summary.coarse_cycles) +
+                             r.summary.coarse_cycles *
+                                 static_cast<double>(r.summary.coarse_steps_per_cycle) /
+                                 r.summary.steps_per_cycle;
+  EXPECT_LT(fine_cycles, k / 3.0) << "shooting should beat plain repetition";
 }
 
 INSTANTIATE_TEST_SUITE_P(
