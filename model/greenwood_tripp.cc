@@ -233,11 +233,7 @@ AsperityContact::AsperityContact(const AsperityOptions& options) {
   sigma_ = options.sigma_m;
 }
 
-AsperityContact::Value AsperityContact::evaluate(double gap_m) const {
-  const double x = gap_m / sigma_;
-  // Beyond h = 8 sigma, F_5/2 < 3e-16 and p_c < 2e-8 Pa for any realistic K E':
-  // treated as no contact (saves the table lookup on every well-lubricated node).
-  if (x > kNoContactGap) return {};
+AsperityContact::Value AsperityContact::in_contact(double x) const {
   const GtValue f = greenwood_tripp_f52(x);
   return {k_e_ * f.value, k_e_ * f.derivative / sigma_};
 }

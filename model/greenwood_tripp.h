@@ -42,12 +42,22 @@ class AsperityContact {
     double pressure_Pa = 0.0;
     double derivative_Pa_per_m = 0.0;
   };
-  Value evaluate(double gap_m) const;
+  // Inline: most nodes of a lubricated piston are beyond kNoContactGap, and the
+  // test alone then costs no call.
+  Value evaluate(double gap_m) const {
+    const double x = gap_m / sigma_;
+    // Beyond h = 8 sigma, F_5/2 < 3e-16 and p_c < 2e-8 Pa for any realistic K E':
+    // treated as no contact (saves the table lookup on every well-lubricated node).
+    if (x > kNoContactGap) return {};
+    return in_contact(x);
+  }
 
   double coefficient_Pa() const { return k_e_; }  // K E' [Pa]
   double sigma_m() const { return sigma_; }
 
  private:
+  Value in_contact(double x) const;  // p_c at gap x = h / sigma <= kNoContactGap
+
   double k_e_ = 0.0;
   double sigma_ = 0.0;
 };

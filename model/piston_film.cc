@@ -99,39 +99,62 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   const auto& area = m.land_area();
   const auto& garea = m.groove_area();
   const auto& cs = m.cos_theta();
+  // Contact pressure first, in a pass of its own: its table lookups are calls,
+  // which would otherwise spill the accumulators below at every node.
   double min_h = std::numeric_limits<double>::infinity();
   int min_k = 0;
-  Eigen::Vector2d g_h = Eigen::Vector2d::Zero(), g_c = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d dgc = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d dmf_dq = Eigen::Vector2d::Zero();
+  for (int k = 0; k < n; ++k) {
+    if (!(area[static_cast<size_t>(k)] > 0.0)) continue;
+    if (h_[k] < min_h) {
+      min_h = h_[k];
+      min_k = k;
+    }
+    const auto pcv = contact_.evaluate(h_[k]);
+    pc_[k] = pcv.pressure_Pa;
+    dpc_[k] = pcv.derivative_Pa_per_m;
+  }
+  double gh0 = 0.0, gh1 = 0.0, gc0 = 0.0, gc1 = 0.0;          // (F, M) of the film and of contact
+  double dgc00 = 0.0, dgc01 = 0.0, dgc10 = 0.0, dgc11 = 0.0;  // dG_c/d(x_cm, phi)
+  double dmf0 = 0.0, dmf1 = 0.0;                              // dM_f/d(x_cm, phi)
   double mf = 0.0, fh = 0.0, fb = 0.0, ph = 0.0, pb = 0.0, wc = 0.0;
   const bool poiseuille = options_.model.poiseuille_shear;
   const bool standard = factors_.model() == ReynoldsModel::standard;
+  const double minus_mu_U = -mu * U;
   for (int k = 0; k < n; ++k) {
     const auto ks = static_cast<size_t>(k);
     const double a = 2.0 * area[ks];  // both halves
     const double ag = 2.0 * garea[ks];
-    const Eigen::Vector2d d = direction_.row(k).transpose();
+    const double d0 = direction_(k, 0), d1 = direction_(k, 1);
+    const double arm = -R * cs[ks];  // lateral arm of an axial traction, sign of M_f
     if (a > 0.0) {
-      if (h_[k] < min_h) {
-        min_h = h_[k];
-        min_k = k;
-      }
-      const auto pcv = contact_.evaluate(h_[k]);
-      pc_[k] = pcv.pressure_Pa;
-      dpc_[k] = pcv.derivative_Pa_per_m;
-      g_h += a * p[k] * d;
-      g_c += a * pc_[k] * d;
-      dgc += a * dpc_[k] * d * d.transpose();
+      const double pa = a * p[k], pca = a * pc_[k], dpca = a * dpc_[k];
+      gh0 += pa * d0;
+      gh1 += pa * d1;
+      gc0 += pca * d0;
+      gc1 += pca * d1;
+      dgc00 += dpca * d0 * d0;
+      dgc01 += dpca * d0 * d1;
+      dgc10 += dpca * d1 * d0;
+      dgc11 += dpca * d1 * d1;
       const double he = h_eff[k];
       const double hed = h_eff_d[k];
-      const FactorValue phif = standard ? FactorValue{1.0, 0.0} : factors_.shear_sliding(he);
-      const double tau_h = -mu * U * phif.value / he;
-      const double dtau_h = -mu * U * (phif.derivative * hed / he - phif.value * hed / (he * he));
+      double tau_h, dtau_h;
+      if (standard) {
+        // phi_f = 1, dphi_f/dh = 0: the general expressions below without the
+        // zero term (same values).
+        tau_h = minus_mu_U / he;
+        dtau_h = minus_mu_U * (0.0 - hed / (he * he));
+      } else {
+        const FactorValue phif = factors_.shear_sliding(he);
+        tau_h = minus_mu_U * phif.value / he;
+        dtau_h = minus_mu_U * (phif.derivative * hed / he - phif.value * hed / (he * he));
+      }
       const double tau_b = -f * pc_[k] * sgnU;
       const double dtau_b = -f * dpc_[k] * sgnU;
-      mf += -R * cs[ks] * (tau_h + tau_b) * a;
-      dmf_dq += -R * cs[ks] * (dtau_h + dtau_b) * a * d;
+      mf += arm * (tau_h + tau_b) * a;
+      const double dmf = arm * (dtau_h + dtau_b) * a;
+      dmf0 += dmf * d0;
+      dmf1 += dmf * d1;
       double tau_p = 0.0;
       if (poiseuille) {
         // Poiseuille part -phi_fp (h/2) dp/dxi of the shear on the piston.
@@ -141,10 +164,12 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
         if (gr.hi >= 0) grad += gr.w_hi * p[gr.hi];
         const FactorValue fp = factors_.shear_pressure(he);
         tau_p = -fp.value * 0.5 * he * grad;
-        mf += -R * cs[ks] * tau_p * a;
+        mf += arm * tau_p * a;
         const double dtau = -(fp.derivative * 0.5 * he + 0.5 * fp.value) * hed * grad;
-        dmf_dq += -R * cs[ks] * dtau * a * d;
-        poiseuille_coef_[k] = -R * cs[ks] * a * (-fp.value * 0.5 * he);
+        const double dmfp = arm * dtau * a;
+        dmf0 += dmfp * d0;
+        dmf1 += dmfp * d1;
+        poiseuille_coef_[k] = arm * a * (-fp.value * 0.5 * he);
       }
       fh += (tau_h + tau_p) * a;
       fb += tau_b * a;
@@ -155,13 +180,19 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
     if (ag > 0.0) {
       const double he = h_eff[k] + depth;
       const double hed = h_eff_d[k];
-      const double tau = -mu * U / he;
-      mf += -R * cs[ks] * tau * ag;
-      dmf_dq += -R * cs[ks] * (mu * U * hed / (he * he)) * ag * d;
+      const double tau = minus_mu_U / he;
+      mf += arm * tau * ag;
+      const double dmf = arm * (mu * U * hed / (he * he)) * ag;
+      dmf0 += dmf * d0;
+      dmf1 += dmf * d1;
       fh += tau * ag;
       ph += std::abs(tau * U) * ag;
     }
   }
+  const Eigen::Vector2d g_h(gh0, gh1), g_c(gc0, gc1);
+  Eigen::Matrix2d dgc;
+  dgc << dgc00, dgc01, dgc10, dgc11;
+  const Eigen::Vector2d dmf_dq(dmf0, dmf1);
   out.film_force_N = g_h[0];
   out.film_moment_N_m = g_h[1];
   out.contact_force_N = g_c[0];

@@ -114,7 +114,6 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
     if (f.ua >= 0) face_wedge_a_[k] = wedge_geometry_[static_cast<size_t>(f.ua)];
     if (f.ub >= 0) face_wedge_b_[k] = wedge_geometry_[static_cast<size_t>(f.ub)];
   }
-  face_h_.setZero(static_cast<Eigen::Index>(faces_.size()));
   face_k_.setZero(static_cast<Eigen::Index>(faces_.size()));
   face_dk_.setZero(static_cast<Eigen::Index>(faces_.size()));
   face_wedge_d_.setZero(static_cast<Eigen::Index>(faces_.size()));
@@ -273,11 +272,13 @@ double ReynoldsSolver::effective_film_derivative(double h) const {
 
 void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U,
                               double p_head) {
-  const int n = mesh_.node_count();
-  for (int k = 0; k < n; ++k) {
-    h_eff_[k] = effective_film(h[k]);
-    h_eff_d_[k] = effective_film_derivative(h[k]);
-  }
+  // The floor and its derivative at every node from one square root each,
+  // sqrt(h^2 + delta^2) held in h_eff_d_ meanwhile (element-wise packet
+  // arithmetic: the values of effective_film and effective_film_derivative).
+  const double delta = options_.film_floor_m;
+  h_eff_d_ = (h.array().square() + delta * delta).sqrt();
+  h_eff_ = 0.5 * (h.array() + h_eff_d_.array());
+  h_eff_d_ = 0.5 * (1.0 + h.array() / h_eff_d_.array());
   const double mu = options_.viscosity_Pa_s;
   const auto& frac = mesh_.dirichlet_fraction();
   std::fill(full_values_.begin(), full_values_.end(), 0.0);
@@ -293,7 +294,6 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
                                       : factors_.pressure_flow_theta(hf);
     const double h3 = hf * hf * hf;
     const double kf = f.geometry * phi.value * h3;
-    face_h_[static_cast<Eigen::Index>(k)] = hf;
     face_k_[static_cast<Eigen::Index>(k)] = kf;
     face_dk_[static_cast<Eigen::Index>(k)] =
         f.geometry * (phi.derivative * h3 + 3.0 * phi.value * hf * hf);
@@ -563,16 +563,23 @@ void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
   for (Eigen::Index c = 0; c < ng; ++c) {
     for (Eigen::Index i = 0; i < m; ++i) out(i, c) = work_node_.col(i).dot(dh.col(c));
   }
-  for (Eigen::Index c = 0; c < ns; ++c) {
+  // Squeeze directions: out(i, ng + c) = sum_u g_u dhdot(node, c) lambda_i(node),
+  // the two directions of a pass summed side by side (independent chains).
+  for (Eigen::Index c = 0; c < ns; c += 2) {
+    const bool two = c + 1 < ns;
     for (Eigen::Index i = 0; i < m; ++i) {
       const double* lam = work_lambda_.col(i).data();
-      double sum = 0.0;
+      const double* s0 = dhdot.col(c).data();
+      const double* s1 = two ? dhdot.col(c + 1).data() : s0;
+      double sum0 = 0.0, sum1 = 0.0;
       for (int u = 0; u < nu; ++u) {
         const int node = free_nodes_[static_cast<size_t>(u)];
-        sum += -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u] * dhdot(node, c) *
-               lam[node];
+        const double g = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u];
+        sum0 += g * s0[node] * lam[node];
+        sum1 += g * s1[node] * lam[node];
       }
-      out(i, ng + c) = sum;
+      out(i, ng + c) = sum0;
+      if (two) out(i, ng + c + 1) = sum1;
     }
   }
 }

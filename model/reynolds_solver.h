@@ -167,8 +167,8 @@ class ReynoldsSolver {
   // p_system_: the linear system's own solution at every node (unclipped for
   // half-Sommerfeld, 0 at eliminated unknowns, the Dirichlet value elsewhere).
   Eigen::VectorXd p_system_, margin_;
-  Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, squeeze_rate_, x_, p_, face_h_, face_k_,
-      face_dk_, face_wedge_d_, h_eff_, h_eff_d_;
+  Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, squeeze_rate_, x_, p_, face_k_, face_dk_,
+      face_wedge_d_, h_eff_, h_eff_d_;
   std::vector<char> cavitated_, active_, new_active_;
   mutable Eigen::MatrixXd work_rhs_, work_x_, work_node_, work_lambda_;
   double U_ = 0.0;

@@ -1,7 +1,9 @@
 // The interchangeable linear-algebra back-ends of the Reynolds solver
 // (model/reynolds_solver.h, model/banded_ldlt.h) give the same answers:
 //  - BandedLdlt against a dense LDL^T on SPD band matrices (bandwidths 1..40),
-//    one and several right-hand sides;
+//    one and several right-hand sides; on a block-diagonal matrix (blocks of
+//    unequal size and bandwidth, factorised two at a time and padded) bit for bit
+//    the solutions of each block factorised alone;
 //  - ReynoldsSolver with every LinearSolverKind, for both cavitation models, on
 //    the base-case piston at an eccentric, tilted, squeezing pose: the same
 //    pressure field, cavitated set and pressure-derivative functionals;
@@ -15,7 +17,9 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <tuple>
+#include <vector>
 
 #include "model/banded_ldlt.h"
 #include "model/film_factors.h"
@@ -71,6 +75,83 @@ TEST(BandedLdlt, RejectsAnIndefiniteMatrix) {
   BandedLdlt band;
   band.analyze_pattern(upper);
   EXPECT_FALSE(band.factorize(upper));
+}
+
+// Block diagonal of random SPD band blocks of the given (size, bandwidth): upper triangle.
+Eigen::SparseMatrix<double> block_diagonal(const std::vector<std::tuple<int, int>>& blocks) {
+  int n = 0;
+  for (const auto& [rows, b] : blocks) n += rows;
+  std::vector<Eigen::Triplet<double>> t;
+  int first = 0;
+  for (size_t k = 0; k < blocks.size(); ++k) {
+    const auto [rows, b] = blocks[k];
+    const Eigen::SparseMatrix<double> block =
+        random_band_spd(rows, b, static_cast<unsigned>(k + 3));
+    for (int c = 0; c < block.outerSize(); ++c) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(block, c); it; ++it) {
+        t.emplace_back(first + static_cast<int>(it.row()), first + c, it.value());
+      }
+    }
+    first += rows;
+  }
+  Eigen::SparseMatrix<double> upper(n, n);
+  upper.setFromTriplets(t.begin(), t.end());
+  upper.makeCompressed();
+  return upper;
+}
+
+TEST(BandedLdlt, FactorisesIndependentBlocksAsIfAlone) {
+  // The Reynolds blocks at the thesis grid (60 and 70 unknowns, b = 6 and 7, twice),
+  // plus an odd one: two exact pairs and a block with an empty lane.
+  const std::vector<std::tuple<int, int>> sizes = {{60, 6}, {70, 7}, {60, 6}, {70, 7}, {9, 2}};
+  const Eigen::SparseMatrix<double> upper = block_diagonal(sizes);
+  BandedLdlt band;
+  band.analyze_pattern(upper);
+  EXPECT_EQ(band.blocks(), 5);
+  EXPECT_EQ(band.bandwidth(), 7);
+  ASSERT_TRUE(band.factorize(upper));
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(upper.rows(), 3);
+  Eigen::MatrixXd X = B;
+  band.solve_in_place(X);
+  Eigen::VectorXd x = B.col(0);
+  band.solve_in_place(x);
+  const Eigen::MatrixXd A = Eigen::MatrixXd(upper).selfadjointView<Eigen::Upper>();
+  const Eigen::MatrixXd exact = A.ldlt().solve(B);
+  EXPECT_LT((X - exact).norm(), 1e-12 * exact.norm());
+  int first = 0;
+  for (const auto& [rows, b] : sizes) {
+    const Eigen::SparseMatrix<double> block = upper.block(first, first, rows, rows);
+    BandedLdlt alone;
+    alone.analyze_pattern(block);
+    EXPECT_EQ(alone.blocks(), 1);
+    ASSERT_TRUE(alone.factorize(block));
+    Eigen::MatrixXd Y = B.middleRows(first, rows);
+    alone.solve_in_place(Y);
+    // Same operations on the block's entries: equal to the last bit.
+    for (Eigen::Index c = 0; c < Y.cols(); ++c) {
+      for (int i = 0; i < rows; ++i) {
+        EXPECT_EQ(X(first + i, c), Y(i, c)) << "block at " << first << ", row " << i;
+      }
+    }
+    for (int i = 0; i < rows; ++i) EXPECT_EQ(x[first + i], Y(i, 0));
+    first += rows;
+  }
+}
+
+TEST(BandedLdlt, RejectsAnIndefiniteBlockInEitherLane) {
+  for (int row : {5, 25}) {  // in the first or the second block of the pair
+    Eigen::SparseMatrix<double> upper = block_diagonal({{20, 3}, {20, 3}});
+    upper.coeffRef(row, row) = -1.0;
+    BandedLdlt band;
+    band.analyze_pattern(upper);
+    EXPECT_FALSE(band.factorize(upper)) << "row " << row;
+  }
+}
+
+TEST(BandedLdlt, RejectsAnotherPattern) {
+  BandedLdlt band;
+  band.analyze_pattern(random_band_spd(20, 2, 7));
+  EXPECT_THROW(band.factorize(random_band_spd(20, 3, 7)), std::invalid_argument);
 }
 
 // The base-case piston (double patch, groove) at the thesis grid or the default.
