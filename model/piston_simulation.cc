@@ -74,8 +74,11 @@ DynamicsState fine_from_coarse(const DynamicsState& coarse, int ratio, double co
 // the Newton update from that cycle is returned as the orbit without a cycle to
 // verify it; in Newton's quadratic range its error is of the order of the
 // square of that residual: a start for the fine level, never a result.
+// step_tolerance > 0: the crank steps' Newton tolerance instead of the default
+// 1e-9 (the coarse level: its orbit only has to start the fine level).
 struct Level {
   double unverified_below = 0.0;
+  double step_tolerance = 0.0;
 };
 
 // The coarse level stops after this many cycles (a quarter of a fine cycle's
@@ -85,6 +88,11 @@ constexpr int kCoarseMaxCycles = 8;
 // Residual, in periodic tolerances, below which the coarse level's last Newton
 // update is taken unverified.
 constexpr double kUnverifiedBelow = 10.0;
+// The coarse level's crank-step tolerance: 1e-7 against the fine level's 1e-9
+// saves a tenth of the film evaluations there and leaves the fine start's
+// residual as it is (1.5e-6 for the neighbour of the base case, measured for
+// 1e-9, 1e-7 and 1e-6).
+constexpr double kCoarseStepTolerance = 1e-7;
 
 SimulationResult simulate_level(const PistonModelOptions& options, const SimulationRequest& request,
                                 const Level& level) {
@@ -95,6 +103,7 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
   mesh.circumferential_nodes = options.numerics.circumferential_nodes;
   mesh.skirt_land_intervals = options.numerics.skirt_land_intervals;
   SecondaryDynamics dyn(options, mesh);
+  if (level.step_tolerance > 0.0) dyn.set_step_tolerance(level.step_tolerance);
   const int N = dyn.steps_per_cycle();
   {
     std::vector<int> snaps;
@@ -190,7 +199,7 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
     coarse_request.initial_tilt_rad = request.initial_tilt_rad;
     if (warm_two_level) coarse_request.warm_start_state = request.warm_start_coarse_state;
     const SimulationResult c =
-        simulate_level(coarse, coarse_request, Level{kUnverifiedBelow * tol});
+        simulate_level(coarse, coarse_request, Level{kUnverifiedBelow * tol, kCoarseStepTolerance});
     sum.cycles += c.summary.cycles;
     sum.coarse_cycles = c.summary.cycles;
     sum.coarse_steps_per_cycle = c.summary.steps_per_cycle;

@@ -92,6 +92,10 @@ class SecondaryDynamics {
   Eigen::Vector2d residual(int step, const Eigen::Vector2d& q, const DynamicsState& history,
                            bool backward_euler, Eigen::Matrix2d* jacobian);
 
+  // Scaled residual at which a crank step's Newton stops
+  // (StepNewtonOptions::residual_tolerance, default 1e-9).
+  void set_step_tolerance(double tolerance) { newton_.residual_tolerance = tolerance; }
+
   PistonFilm& film() { return film_; }
 
   // Steps (1..N) at which recording cycles keep the pressure field.
