@@ -125,6 +125,7 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
     if (request.progress) request.progress({sum.cycles, res, phase});
   };
   long coarse_evaluations = 0, coarse_jacobians = 0;
+  long coarse_steps = 0;  // crank steps integrated at coarser steps
   auto finish = [&](SimulationStatus status, const std::string& message, CycleResult* last,
                     double residual) -> SimulationResult {
     sum.status = status;
@@ -146,6 +147,7 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
       result.steps = std::move(last->steps);
       result.snapshots = std::move(last->snapshots);
     }
+    sum.steps_integrated = static_cast<long>(sum.cycles - sum.coarse_cycles) * N + coarse_steps;
     sum.film_evaluations = dyn.film().evaluations() + coarse_evaluations;
     sum.film_jacobians = dyn.film().jacobians() + coarse_jacobians;
     sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -189,35 +191,58 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
       options.numerics.step_rad * coarsening <= 2.0 * std::numbers::pi / 180.0 * (1.0 + 1e-12);
   DynamicsState coarse_orbit = DynamicsState::Zero(), coarse_moved = DynamicsState::Zero();
   bool have_coarse = false;
-  if (two_level) {
+  // One coarser level (unverified last update, looser step tolerance) of
+  // `multiple` x step_rad, started from `start` (a state at that step) or cold.
+  auto run_coarser = [&](int multiple, const std::vector<double>& start) {
     PistonModelOptions coarse = options;
-    coarse.numerics.step_rad = options.numerics.step_rad * coarsening;
+    coarse.numerics.step_rad = options.numerics.step_rad * multiple;
     coarse.numerics.coarse_start_factor = 1;
     coarse.numerics.max_cycles = std::min(options.numerics.max_cycles, kCoarseMaxCycles);
     SimulationRequest coarse_request;
     coarse_request.initial_x_cm_m = request.initial_x_cm_m;
     coarse_request.initial_tilt_rad = request.initial_tilt_rad;
-    if (warm_two_level) coarse_request.warm_start_state = request.warm_start_coarse_state;
-    const SimulationResult c =
+    coarse_request.warm_start_state = start;
+    SimulationResult c =
         simulate_level(coarse, coarse_request, Level{kUnverifiedBelow * tol, kCoarseStepTolerance});
     sum.cycles += c.summary.cycles;
-    sum.coarse_cycles = c.summary.cycles;
-    sum.coarse_steps_per_cycle = c.summary.steps_per_cycle;
+    sum.coarse_cycles += c.summary.cycles;
+    coarse_steps += c.summary.steps_integrated;
     sum.shooting_iterations += c.summary.shooting_iterations;
     sum.newton_iterations += c.summary.newton_iterations;
-    coarse_evaluations = c.summary.film_evaluations;
-    coarse_jacobians = c.summary.film_jacobians;
+    coarse_evaluations += c.summary.film_evaluations;
+    coarse_jacobians += c.summary.film_jacobians;
+    report("coarse", c.summary.periodic_residual);
+    return c;
+  };
+  if (two_level) {
+    const SimulationResult c = run_coarser(
+        coarsening, warm_two_level ? request.warm_start_coarse_state : std::vector<double>{});
+    sum.coarse_steps_per_cycle = c.summary.steps_per_cycle;
     if (read_state(c.periodic_state, coarse_orbit)) {
       coarse_moved = fine_from_coarse(coarse_orbit, coarsening, dyn.step_s() * coarsening);
+      have_coarse = coarse_moved.allFinite();
       y = coarse_moved;
-      if (warm_two_level) y += warm_defect;
-      if (y.allFinite()) {
-        have_coarse = true;
+      if (warm_two_level) {
+        y += warm_defect;
+      } else if (coarsening % 2 == 0 && coarsening >= 4) {
+        // Cold: the coarse orbit misses the fine one by the step's
+        // discretisation difference of the slow tilt mode (periodic residual
+        // 2.6e-5 at the fine step for 2 deg against 0.5 deg: a second fine
+        // cycle). One cycle at half the coarse step from it, its Newton update
+        // unverified, starts the fine level at a quarter of that (1.7e-6).
+        const DynamicsState half = fine_from_coarse(coarse_orbit, 2, dyn.step_s() * coarsening);
+        DynamicsState y_half;
+        if (half.allFinite() &&
+            read_state(run_coarser(coarsening / 2, {half.data(), half.data() + 8}).periodic_state,
+                       y_half)) {
+          y = fine_from_coarse(y_half, coarsening / 2, dyn.step_s() * (coarsening / 2));
+        }
+      }
+      if (have_coarse && y.allFinite()) {
         current = evaluate(y);
         started = current.ok;
       }
     }
-    report("coarse", c.summary.periodic_residual);
   }
   if (!started && warm) {
     y = warm_fine;

@@ -173,6 +173,9 @@ TEST(PistonSimulation, TwoLevelStartReachesTheSingleLevelOrbit) {
   EXPECT_EQ(one.summary.coarse_cycles, 0);
   EXPECT_GT(two.summary.coarse_cycles, 0);
   EXPECT_EQ(two.summary.coarse_steps_per_cycle, 180);
+  // Cold: 2 deg then 1 deg levels; fewer crank steps than one level.
+  EXPECT_EQ(one.summary.steps_integrated, 720L * one.summary.cycles);
+  EXPECT_LT(two.summary.steps_integrated, one.summary.steps_integrated);
   EXPECT_LE(two.summary.periodic_residual, 1e-5);
   EXPECT_LT(rel(two.summary.power_total_W, one.summary.power_total_W), 1e-5);
   EXPECT_NEAR(two.summary.min_film_m, one.summary.min_film_m, 1e-4 * one.summary.min_film_m);
@@ -295,11 +298,9 @@ TEST_P(HardDesignTest, ShootingReachesThePlainRepetitionOrbit) {
   };
   EXPECT_LT(rel(r.summary.power_total_W, limit(power)), 1e-3) << "settled: " << settled;
   EXPECT_NEAR(r.summary.min_film_m, limit(film), 0.01e-6) << "settled: " << settled;
-  // Work in fine cycles: a coarse-level cycle has coarse_steps_per_cycle steps.
-  const double fine_cycles = (r.summary.cycles - r.summary.coarse_cycles) +
-                             r.summary.coarse_cycles *
-                                 static_cast<double>(r.summary.coarse_steps_per_cycle) /
-                                 r.summary.steps_per_cycle;
+  // Work in fine cycles (the two-level start's cycles have fewer steps).
+  const double fine_cycles =
+      static_cast<double>(r.summary.steps_integrated) / r.summary.steps_per_cycle;
   EXPECT_LT(fine_cycles, k / 3.0) << "shooting should beat plain repetition";
 }
 
