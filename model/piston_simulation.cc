@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <sstream>
 
@@ -85,6 +86,9 @@ struct Level {
 // steps each at the default factor) or at its first rejected Newton step;
 // without an orbit by then, the fine level starts as without a coarse level.
 constexpr int kCoarseMaxCycles = 8;
+// The coarsest step [deg]. 4 deg (factor 8) was measured too: the warm start's
+// fine residual rose from 2e-6 to 7e-6, too close to the tolerance to rely on.
+constexpr double kCoarsestStepDeg = 2.0;
 // Residual, in periodic tolerances, below which the coarse level's last Newton
 // update is taken unverified.
 constexpr double kUnverifiedBelow = 10.0;
@@ -185,10 +189,11 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
   // neighbour's defect: the defect of the step change is nearly the same for
   // neighbouring designs, so the fine start is off by second-order terms only.
   const int coarsening = options.numerics.coarse_start_factor;
-  const bool two_level =
-      level.unverified_below == 0.0 && coarsening > 1 && method == PeriodicMethod::shooting &&
-      N % coarsening == 0 && N / coarsening >= 3 && (!warm || warm_two_level) &&
-      options.numerics.step_rad * coarsening <= 2.0 * std::numbers::pi / 180.0 * (1.0 + 1e-12);
+  const bool two_level = level.unverified_below == 0.0 && coarsening > 1 &&
+                         method == PeriodicMethod::shooting && N % coarsening == 0 &&
+                         N / coarsening >= 3 && (!warm || warm_two_level) &&
+                         options.numerics.step_rad * coarsening <=
+                             kCoarsestStepDeg * std::numbers::pi / 180.0 * (1.0 + 1e-12);
   DynamicsState coarse_orbit = DynamicsState::Zero(), coarse_moved = DynamicsState::Zero();
   bool have_coarse = false;
   // One coarser level (unverified last update, looser step tolerance) of
@@ -224,19 +229,27 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
       y = coarse_moved;
       if (warm_two_level) {
         y += warm_defect;
-      } else if (coarsening % 2 == 0 && coarsening >= 4) {
+      } else {
         // Cold: the coarse orbit misses the fine one by the step's
         // discretisation difference of the slow tilt mode (periodic residual
         // 2.6e-5 at the fine step for 2 deg against 0.5 deg: a second fine
         // cycle). One cycle at half the coarse step from it, its Newton update
-        // unverified, starts the fine level at a quarter of that (1.7e-6).
-        const DynamicsState half = fine_from_coarse(coarse_orbit, 2, dyn.step_s() * coarsening);
-        DynamicsState y_half;
-        if (half.allFinite() &&
-            read_state(run_coarser(coarsening / 2, {half.data(), half.data() + 8}).periodic_state,
-                       y_half)) {
-          y = fine_from_coarse(y_half, coarsening / 2, dyn.step_s() * (coarsening / 2));
+        // unverified, and so on while the multiple halves, starts the fine level
+        // at a quarter of that per halving (1.7e-6 from 1 deg).
+        DynamicsState orbit = coarse_orbit;
+        int multiple = coarsening;
+        while (multiple % 2 == 0 && multiple >= 4) {
+          const DynamicsState half = fine_from_coarse(orbit, 2, dyn.step_s() * multiple);
+          DynamicsState finer;
+          if (!half.allFinite() ||
+              !read_state(run_coarser(multiple / 2, {half.data(), half.data() + 8}).periodic_state,
+                          finer)) {
+            break;
+          }
+          orbit = finer;
+          multiple /= 2;
         }
+        y = fine_from_coarse(orbit, multiple, dyn.step_s() * multiple);
       }
       if (have_coarse && y.allFinite()) {
         current = evaluate(y);

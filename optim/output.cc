@@ -325,6 +325,20 @@ namespace {
 bool has_cycle_figures(const SimulationSummary& s) {
   return s.status == SimulationStatus::converged || s.status == SimulationStatus::not_converged;
 }
+
+// The work line of the text summary: crank steps over all levels of the
+// two-level start and film evaluations.
+std::string work_text(const SimulationSummary& s) {
+  std::ostringstream out;
+  out << "work                 " << s.steps_integrated << " crank steps";
+  if (s.coarse_cycles > 0) {
+    out << " (" << s.coarse_cycles << " of the cycles at coarser steps, the coarsest "
+        << s.coarse_steps_per_cycle << " per cycle)";
+  }
+  out << ", " << s.film_evaluations << " film evaluations (" << s.film_jacobians
+      << " with the Jacobian)\n";
+  return out.str();
+}
 }  // namespace
 
 std::vector<SummaryField> summary_fields(const SimulationSummary& s) {
@@ -350,6 +364,10 @@ std::vector<SummaryField> summary_fields(const SimulationSummary& s) {
       {"shooting_iterations", s.shooting_iterations},
       {"newton_iterations", s.newton_iterations},
       {"steps_per_cycle", s.steps_per_cycle},
+      {"coarse_cycles", s.coarse_cycles},
+      {"steps_integrated", static_cast<double>(s.steps_integrated)},
+      {"film_evaluations", static_cast<double>(s.film_evaluations)},
+      {"film_jacobians", static_cast<double>(s.film_jacobians)},
       {"periodic_residual", s.periodic_residual},
       {"wall_time_s", s.wall_time_s},
   };
@@ -396,7 +414,7 @@ std::string summary_text(const SimulationSummary& s) {
       << "cycles               " << s.cycles << " (" << s.shooting_iterations
       << " shooting iterations, " << s.steps_per_cycle << " steps per cycle, "
       << s.newton_iterations << " Newton iterations)\n"
-      << "periodic residual    " << fixed("%.3g", s.periodic_residual) << "\n"
+      << work_text(s) << "periodic residual    " << fixed("%.3g", s.periodic_residual) << "\n"
       << "wall time            " << fixed("%.3f", s.wall_time_s) << " s\n";
   return out.str();
 }
