@@ -113,38 +113,36 @@ double negative_asymptotic(double n, double x) {
   return sum;
 }
 
-// Table of g = ln F_{5/2} and g' = -(5/2) F_{3/2} / F_{5/2} (exact) on a uniform grid.
-// Interpolating the logarithm gives a uniform relative accuracy while F_{5/2} falls by
-// 35 decades over the grid: the cubic Hermite error is h^4 / 384 max|g''''| with
-// g'''' = O(1e-2), i.e. ~1e-12 relative for h = 0.01.
-constexpr double kTableMin = -12.0;
-constexpr double kTableMax = 12.0;
-constexpr double kTableStep = 0.01;
-constexpr std::size_t kTableSize = 2401;  // (kTableMax - kTableMin) / kTableStep + 1
-
-struct F52Table {
-  std::vector<double> log_value;
-  std::vector<double> log_slope;
-};
+// Table of F_{5/2} and of the cubic Hermite interpolant of g = ln F_{5/2} with the exact
+// slope g' = -(5/2) F_{3/2} / F_{5/2} on a uniform grid. Interpolating the logarithm gives
+// a uniform relative accuracy while F_{5/2} falls by 35 decades over the grid: the cubic
+// Hermite error is h^4 / 384 max|g| with g = O(1e-2), i.e. ~1e-12 relative for
+// h = 0.01.
+using gt_detail::kTableMin;
+using gt_detail::kTableSize;
+using gt_detail::kTableStep;
 
 double table_node(std::size_t i) { return kTableMin + static_cast<double>(i) * kTableStep; }
 
-F52Table build_table() {
-  F52Table table;
-  table.log_value.resize(kTableSize);
-  table.log_slope.resize(kTableSize);
+std::vector<gt_detail::Interval> build_table() {
+  std::vector<double> value(kTableSize), log_value(kTableSize), log_slope(kTableSize);
   for (std::size_t i = 0; i < kTableSize; ++i) {
     const double x = table_node(i);
     const double f52 = greenwood_tripp_integral(2.5, x);
     const double f32 = greenwood_tripp_integral(1.5, x);
-    table.log_value[i] = std::log(f52);
-    table.log_slope[i] = -2.5 * f32 / f52;
+    value[i] = f52;
+    log_value[i] = std::log(f52);
+    log_slope[i] = -2.5 * f32 / f52;
   }
-  return table;
-}
-
-const F52Table& f52_table() {
-  static const F52Table table = build_table();  // thread-safe initialisation (C++11)
+  // Hermite on [x_i, x_i+1] in u = (x - x_i) / h, less its value at u = 0:
+  //   g - g_i = u m0 + u^2 (3 dg - 2 m0 - m1) + u^3 (m0 + m1 - 2 dg),
+  // dg = g_i+1 - g_i, m = h g' at the two ends.
+  std::vector<gt_detail::Interval> table(kTableSize - 1);
+  for (std::size_t i = 0; i + 1 < kTableSize; ++i) {
+    const double dg = log_value[i + 1] - log_value[i];
+    const double m0 = log_slope[i] * kTableStep, m1 = log_slope[i + 1] * kTableStep;
+    table[i] = {value[i], m0, 3.0 * dg - 2.0 * m0 - m1, m0 + m1 - 2.0 * dg};
+  }
   return table;
 }
 
@@ -185,32 +183,24 @@ double greenwood_tripp_integral(double n, double x) {
   return integrate(integrand, 0.0, u_max, 16, 1e-13);
 }
 
+namespace gt_detail {
+
+const Interval* f52_table() {
+  static const std::vector<Interval> table = build_table();  // thread-safe initialisation
+  return table.data();
+}
+
+}  // namespace gt_detail
+
 GtValue greenwood_tripp_f52(double x) {
   if (std::isnan(x)) throw std::invalid_argument("greenwood_tripp_f52: argument is NaN");
   // F_{5/2}(12) ~ 1e-35: beyond the table the contact pressure is zero to any precision.
-  if (x > kTableMax) return {};
+  if (x > gt_detail::kTableMax) return {};
   if (x < kTableMin) {
     return {negative_asymptotic(2.5, x), -2.5 * negative_asymptotic(1.5, x)};
   }
-  const F52Table& table = f52_table();
-  auto i = static_cast<std::size_t>((x - kTableMin) / kTableStep);
-  i = std::min(i, kTableSize - 2);
-  const double h = kTableStep;
-  const double u = (x - table_node(i)) / h;
-  const double g0 = table.log_value[i];
-  const double g1 = table.log_value[i + 1];
-  const double m0 = table.log_slope[i] * h;
-  const double m1 = table.log_slope[i + 1] * h;
-  const double u2 = u * u;
-  const double u3 = u2 * u;
-  const double g = (2.0 * u3 - 3.0 * u2 + 1.0) * g0 + (u3 - 2.0 * u2 + u) * m0 +
-                   (-2.0 * u3 + 3.0 * u2) * g1 + (u3 - u2) * m1;
-  const double dg_du = (6.0 * u2 - 6.0 * u) * (g0 - g1) + (3.0 * u2 - 4.0 * u + 1.0) * m0 +
-                       (3.0 * u2 - 2.0 * u) * m1;
-  const double value = std::exp(g);
-  return {value, value * dg_du / h};
+  return gt_detail::f52_in_table(gt_detail::f52_table(), x);
 }
-
 void AsperityOptions::validate() const {
   if (!std::isfinite(sigma_m) || !(sigma_m > 0.0)) throw_asperity_field("sigma_m", sigma_m);
   if (!std::isfinite(sigma_eta_beta) || !(sigma_eta_beta > 0.0)) {
@@ -231,11 +221,13 @@ AsperityContact::AsperityContact(const AsperityOptions& options) {
                    options.sigma_eta_beta * std::sqrt(options.sigma_over_beta);
   k_e_ = k * options.composite_modulus_Pa;
   sigma_ = options.sigma_m;
+  inverse_sigma_ = 1.0 / sigma_;
+  table_ = gt_detail::f52_table();
 }
 
-AsperityContact::Value AsperityContact::in_contact(double x) const {
+AsperityContact::Value AsperityContact::deep_overlap(double x) const {
   const GtValue f = greenwood_tripp_f52(x);
-  return {k_e_ * f.value, k_e_ * f.derivative / sigma_};
+  return {k_e_ * f.value, k_e_ * inverse_sigma_ * f.derivative};
 }
 
 }  // namespace pistonopt

@@ -61,9 +61,10 @@ TEST(GreenwoodTripp, ReproducesPublishedValues) {
 // Table vs direct quadrature. The table interpolates ln F_{5/2} by cubic Hermite with the
 // exact slope on a 0.01 grid: error <= h^4 / 384 max|g''''| ~ 3e-11 * 0.05 for the value
 // and (sqrt(3) / 216) h^3 max|g''''| ~ 4e-10 for the slope, relative to F and F' alike
-// (F' = F g'). The contact model needs ~1e-6 at most (sigma eta beta and sigma / beta are
-// known to a few per cent); 1e-9 / 3e-9 keep the test sharp enough to catch a grid or
-// derivative error (a wrong slope gives ~1e-5, linear interpolation ~1e-5 .. 1e-3).
+// (F' = F g'); the truncated exponential series adds < 2e-14. The contact model needs
+// ~1e-6 at most (sigma eta beta and sigma / beta are known to a few per cent); 1e-9 / 3e-9
+// keep the test sharp enough to catch a grid or derivative error (a wrong slope gives
+// ~1e-5, linear interpolation ~1e-5 .. 1e-3).
 TEST(GreenwoodTripp, TableMatchesQuadrature) {
   std::vector<double> xs = {-5.0, -2.0, -0.5, 0.0, 0.005, 1.2345, 7.77, 11.999};
   for (double x = -11.995; x < 12.0; x += 0.0731) xs.push_back(x);
@@ -74,6 +75,33 @@ TEST(GreenwoodTripp, TableMatchesQuadrature) {
     EXPECT_NEAR(t.value / f52, 1.0, 1e-9) << x;
     EXPECT_NEAR(t.derivative / d52, 1.0, 3e-9) << x;
   }
+}
+
+// The contact model's inline evaluation is the same interpolant: over the whole contact
+// range [-12, 8] sigma (a dense sweep, points inside intervals and on the nodes) it
+// matches greenwood_tripp_f52 to rounding (x = h / sigma is formed by a multiplication
+// there: 1e-13 covers the ulps of x times |d ln F / dx| < 13) and the quadrature to the
+// table's accuracy.
+TEST(AsperityContact, InlineEvaluationMatchesQuadratureOverTheContactRange) {
+  AsperityOptions options;
+  options.sigma_m = 0.25e-6;
+  const AsperityContact contact{options};
+  const double ke = contact.coefficient_Pa();
+  for (double x = -12.0; x <= AsperityContact::kNoContactGap; x += 0.00937) {
+    const AsperityContact::Value v = contact.evaluate(x * options.sigma_m);
+    const GtValue t = greenwood_tripp_f52(x);
+    EXPECT_NEAR(v.pressure_Pa / (ke * t.value), 1.0, 1e-13) << x;
+    EXPECT_NEAR(v.derivative_Pa_per_m * options.sigma_m / (ke * t.derivative), 1.0, 1e-13) << x;
+  }
+  for (double x = -12.0; x <= AsperityContact::kNoContactGap; x += 0.0519) {
+    const AsperityContact::Value v = contact.evaluate(x * options.sigma_m);
+    EXPECT_NEAR(v.pressure_Pa / (ke * greenwood_tripp_integral(2.5, x)), 1.0, 1e-9) << x;
+    EXPECT_NEAR(
+        v.derivative_Pa_per_m * options.sigma_m / (-2.5 * ke * greenwood_tripp_integral(1.5, x)),
+        1.0, 3e-9)
+        << x;
+  }
+  EXPECT_THROW(contact.evaluate(std::nan("")), std::invalid_argument);
 }
 
 // Below the table the asymptotic series is used; it must agree with the quadrature and

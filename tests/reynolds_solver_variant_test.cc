@@ -2,8 +2,9 @@
 // (model/reynolds_solver.h, model/banded_ldlt.h) give the same answers:
 //  - BandedLdlt against a dense LDL^T on SPD band matrices (bandwidths 1..40),
 //    one and several right-hand sides; on a block-diagonal matrix (blocks of
-//    unequal size and bandwidth, factorised two at a time and padded) bit for bit
-//    the solutions of each block factorised alone;
+//    unequal size and bandwidth, factorised two or four at a time and padded) bit
+//    for bit the solutions of each block factorised alone, and the two-lane (SSE2)
+//    and four-lane (AVX2) kernels bit for bit equal;
 //  - ReynoldsSolver with every LinearSolverKind, for both cavitation models, on
 //    the base-case piston at an eccentric, tilted, squeezing pose: the same
 //    pressure field, cavitated set and pressure-derivative functionals;
@@ -100,12 +101,23 @@ Eigen::SparseMatrix<double> block_diagonal(const std::vector<std::tuple<int, int
   return upper;
 }
 
-TEST(BandedLdlt, FactorisesIndependentBlocksAsIfAlone) {
+// Both kernels where the CPU runs them (automatic: the one the solver uses).
+class BandedLdltSimdTest : public ::testing::TestWithParam<BandedLdlt::Simd> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == BandedLdlt::Simd::avx2 && !BandedLdlt::avx2_supported()) {
+      GTEST_SKIP() << "no AVX2 on this CPU";
+    }
+  }
+};
+
+TEST_P(BandedLdltSimdTest, FactorisesIndependentBlocksAsIfAlone) {
   // The Reynolds blocks at the thesis grid (60 and 70 unknowns, b = 6 and 7, twice),
-  // plus an odd one: two exact pairs and a block with an empty lane.
+  // plus an odd one: two exact pairs and a block with an empty lane (SSE2), or a
+  // group of four with padding and a group with three empty lanes (AVX2).
   const std::vector<std::tuple<int, int>> sizes = {{60, 6}, {70, 7}, {60, 6}, {70, 7}, {9, 2}};
   const Eigen::SparseMatrix<double> upper = block_diagonal(sizes);
-  BandedLdlt band;
+  BandedLdlt band(GetParam());
   band.analyze_pattern(upper);
   EXPECT_EQ(band.blocks(), 5);
   EXPECT_EQ(band.bandwidth(), 7);
@@ -135,6 +147,43 @@ TEST(BandedLdlt, FactorisesIndependentBlocksAsIfAlone) {
     }
     for (int i = 0; i < rows; ++i) EXPECT_EQ(x[first + i], Y(i, 0));
     first += rows;
+  }
+}
+
+TEST_P(BandedLdltSimdTest, KernelsAgreeBitForBit) {
+  // Each lane runs the same operations whatever the lane count (no FMA in either
+  // kernel): factors and solutions equal to the last bit, on blocks that share a
+  // group in one kernel and not in the other.
+  const Eigen::SparseMatrix<double> upper =
+      block_diagonal({{70, 7}, {60, 6}, {70, 7}, {60, 6}, {33, 4}, {17, 9}, {5, 1}});
+  BandedLdlt sse2(BandedLdlt::Simd::sse2), other(GetParam());
+  EXPECT_EQ(sse2.lanes(), 2);
+  sse2.analyze_pattern(upper);
+  other.analyze_pattern(upper);
+  ASSERT_TRUE(sse2.factorize(upper));
+  ASSERT_TRUE(other.factorize(upper));
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(upper.rows(), 3);
+  Eigen::MatrixXd X = B, Y = B;
+  sse2.solve_in_place(X);
+  other.solve_in_place(Y);
+  for (Eigen::Index c = 0; c < B.cols(); ++c) {
+    for (Eigen::Index i = 0; i < B.rows(); ++i) EXPECT_EQ(X(i, c), Y(i, c)) << i << ", " << c;
+  }
+  Eigen::SparseMatrix<double> indefinite = upper;
+  indefinite.coeffRef(100, 100) = -1.0;
+  EXPECT_FALSE(other.factorize(indefinite));
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, BandedLdltSimdTest,
+                         ::testing::Values(BandedLdlt::Simd::sse2, BandedLdlt::Simd::avx2,
+                                           BandedLdlt::Simd::automatic));
+
+TEST(BandedLdlt, LaneCountFollowsTheCpu) {
+  EXPECT_EQ(BandedLdlt().lanes(), BandedLdlt::avx2_supported() ? 4 : 2);
+  if (BandedLdlt::avx2_supported()) {
+    EXPECT_EQ(BandedLdlt(BandedLdlt::Simd::avx2).lanes(), 4);
+  } else {
+    EXPECT_THROW(BandedLdlt(BandedLdlt::Simd::avx2), std::invalid_argument);
   }
 }
 
