@@ -7,7 +7,10 @@
 # Mesh study: axial x circumferential nodes (per patch) 9x6 ... 65x41 at the
 # step of base.toml, and 97x61 unless it exceeds STUDY_FINEST_TIMEOUT seconds
 # (default 120); deviations are relative to the finest grid that completed.
-# Time-step study: step_deg = 2, 1, 0.5, 0.25, 0.125 at the grid of base.toml;
+# Time-step study: step_deg = 2, 1, 0.5, 0.25, 0.125 at the grid of base.toml,
+# to the periodic tolerance STUDY_STEP_TOLERANCE (default 1e-9): the step's
+# effect on h_min (~3e-4) is of the size of the orbit error the default
+# tolerance 1e-5 allows along the slow tilt mode, so the default would blur it;
 # change relative to the previous (coarser) step and to the finest step.
 # Every run must converge (exit code 0); a run that does not is marked in the
 # table (exit code 3: not converged / numerical failure) and the script exits 1
@@ -21,6 +24,7 @@ build=${1:-build}
 bin="$build/pistonopt"
 config="$here/configs/base.toml"
 finest_timeout=${STUDY_FINEST_TIMEOUT:-120}
+step_tolerance=${STUDY_STEP_TOLERANCE:-1e-9}
 
 if [[ ! -x "$bin" ]]; then
   echo "studies.sh: $bin not found; build first (make build, or cmake --build $build)" >&2
@@ -58,13 +62,13 @@ done
 echo "time-step study..." >&2
 steps="2 1 0.5 0.25 0.125"
 for s in $steps; do
-  run "step_$s" 0 --set "numerics.step_deg=$s"
+  run "step_$s" 0 --set "numerics.step_deg=$s" --set "numerics.periodic_tolerance=$step_tolerance"
 done
 
-python3 - "$work" "$config" "$mesh_grids" "$steps" "$finest_timeout" <<'EOF'
+python3 - "$work" "$config" "$mesh_grids" "$steps" "$finest_timeout" "$step_tolerance" <<'EOF'
 import json, os, sys
 
-work, config, grids, steps, finest_timeout = sys.argv[1:6]
+work, config, grids, steps, finest_timeout, step_tolerance = sys.argv[1:7]
 grids, steps = grids.split(), steps.split()
 failed = False
 
@@ -138,7 +142,8 @@ for g, rc, d in reversed(mesh):
         break
 print(f"Smallest grid from which every finer grid is within 1 %: {smallest}.\n")
 
-print("**Time step** (`numerics.step_deg`); change from the previous (coarser) step and from the finest step:\n")
+print(f"**Time step** (`numerics.step_deg`, periodic tolerance {step_tolerance}); change from the "
+      "previous (coarser) step and from the finest step:\n")
 print(f"| step [deg] | steps/cycle | {cols} | converged | ΔP_total prev [%] | Δh_min prev [%] "
       "| ΔP_total finest [%] | Δh_min finest [%] |")
 print("|---:|---:|" + "---:|" * 7 + "---|---:|---:|---:|---:|")
