@@ -183,7 +183,7 @@ TEST(BandedLdlt, LaneCountFollowsTheCpu) {
   if (BandedLdlt::avx2_supported()) {
     EXPECT_EQ(BandedLdlt(BandedLdlt::Simd::avx2).lanes(), 4);
   } else {
-    EXPECT_THROW(BandedLdlt(BandedLdlt::Simd::avx2), std::invalid_argument);
+    EXPECT_THROW(BandedLdlt{BandedLdlt::Simd::avx2}, std::invalid_argument);
   }
 }
 
