@@ -4,6 +4,120 @@
 #include <limits>
 
 namespace pistonopt {
+namespace {
+
+// The land integrals of evaluate() node by node: two nodes per step in the
+// lanes of an SSE2 register (Eigen's fixed-size packet), the odd node last in
+// scalar form. Lane sums reassociate the integrals (round-off only).
+using Pair = Eigen::Array2d;
+
+template <class T>
+T load(const double* x, int k);
+template <>
+double load<double>(const double* x, int k) {
+  return x[k];
+}
+template <>
+Pair load<Pair>(const double* x, int k) {
+  return Eigen::Map<const Pair>(x + k);
+}
+double abs_of(double x) { return std::abs(x); }
+Pair abs_of(const Pair& x) { return x.abs(); }
+
+struct LandInputs {
+  const double *area2, *arm, *d0, *d1, *p, *pc, *dpc, *he, *hed;
+  const double *phif, *phifd;   // average model
+  const double *tau_p, *dmf_p;  // Poiseuille shear
+  double minus_mu_U, minus_f_sgnU;
+};
+
+// Sums over the land nodes, a = both halves' area: the film and contact loads
+// (F, M), dG_c/d(x_cm, phi) (symmetric), int p_c dA, the friction moment and its
+// derivative, the hydrodynamic friction force and int |tau_h| dA.
+template <class T>
+struct LandSums {
+  explicit LandSums(const T& zero)
+      : gh0(zero),
+        gh1(zero),
+        gc0(zero),
+        gc1(zero),
+        dgc00(zero),
+        dgc01(zero),
+        dgc11(zero),
+        pc(zero),
+        mf(zero),
+        dmf0(zero),
+        dmf1(zero),
+        fh(zero),
+        tau_abs(zero) {}
+  T gh0, gh1, gc0, gc1, dgc00, dgc01, dgc11, pc, mf, dmf0, dmf1, fh, tau_abs;
+};
+
+template <class T, bool kStandard, bool kPoiseuille>
+void add_land_node(const LandInputs& in, int k, LandSums<T>& s) {
+  const T a = load<T>(in.area2, k), d0 = load<T>(in.d0, k), d1 = load<T>(in.d1, k);
+  const T pa = a * load<T>(in.p, k), pca = a * load<T>(in.pc, k), dpca = a * load<T>(in.dpc, k);
+  s.gh0 += pa * d0;
+  s.gh1 += pa * d1;
+  s.gc0 += pca * d0;
+  s.gc1 += pca * d1;
+  s.dgc00 += dpca * d0 * d0;
+  s.dgc01 += dpca * d0 * d1;
+  s.dgc11 += dpca * d1 * d1;
+  s.pc += pca;
+  const T he = load<T>(in.he, k), hed = load<T>(in.hed, k);
+  T tau_h, dtau_h;
+  if constexpr (kStandard) {
+    // phi_f = 1, dphi_f/dh = 0: the general expressions without the zero term.
+    tau_h = in.minus_mu_U / he;
+    dtau_h = in.minus_mu_U * (0.0 - hed / (he * he));
+  } else {
+    const T phif = load<T>(in.phif, k), phifd = load<T>(in.phifd, k);
+    tau_h = in.minus_mu_U * phif / he;
+    dtau_h = in.minus_mu_U * (phifd * hed / he - phif * hed / (he * he));
+  }
+  // Boundary friction tau_b = -f p_c sign(U), in the moment only (its force and
+  // power follow from int p_c dA).
+  const T arm_a = load<T>(in.arm, k) * a;
+  s.mf += arm_a * (tau_h + in.minus_f_sgnU * load<T>(in.pc, k));
+  const T dmf = arm_a * (dtau_h + in.minus_f_sgnU * load<T>(in.dpc, k));
+  s.dmf0 += dmf * d0;
+  s.dmf1 += dmf * d1;
+  if constexpr (kPoiseuille) {
+    const T tau_p = load<T>(in.tau_p, k), dmf_p = load<T>(in.dmf_p, k);
+    s.mf += arm_a * tau_p;
+    s.dmf0 += dmf_p * d0;
+    s.dmf1 += dmf_p * d1;
+    tau_h += tau_p;
+  }
+  s.fh += tau_h * a;
+  s.tau_abs += abs_of(tau_h) * a;
+}
+
+template <bool kStandard, bool kPoiseuille>
+LandSums<double> land_sums(const LandInputs& in, int n) {
+  LandSums<Pair> pairs(Pair::Zero());
+  int k = 0;
+  for (; k + 2 <= n; k += 2) add_land_node<Pair, kStandard, kPoiseuille>(in, k, pairs);
+  LandSums<double> s(0.0);
+  s.gh0 = pairs.gh0.sum();
+  s.gh1 = pairs.gh1.sum();
+  s.gc0 = pairs.gc0.sum();
+  s.gc1 = pairs.gc1.sum();
+  s.dgc00 = pairs.dgc00.sum();
+  s.dgc01 = pairs.dgc01.sum();
+  s.dgc11 = pairs.dgc11.sum();
+  s.pc = pairs.pc.sum();
+  s.mf = pairs.mf.sum();
+  s.dmf0 = pairs.dmf0.sum();
+  s.dmf1 = pairs.dmf1.sum();
+  s.fh = pairs.fh.sum();
+  s.tau_abs = pairs.tau_abs.sum();
+  for (; k < n; ++k) add_land_node<double, kStandard, kPoiseuille>(in, k, s);
+  return s;
+}
+
+}  // namespace
 
 PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mesh_options)
     : options_(options),
@@ -60,6 +174,18 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
       }
     }
   }
+  land_area2_.resize(n);
+  arm_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const auto ks = static_cast<size_t>(k);
+    land_area2_[k] = 2.0 * mesh_->land_area()[ks];
+    arm_[k] = -mesh_->radius_m() * mesh_->cos_theta()[ks];
+    if (mesh_->groove_area()[ks] > 0.0) groove_nodes_.push_back(k);
+  }
+  shear_factor_.setOnes(n);
+  shear_factor_d_.setZero(n);
+  tau_p_.setZero(n);
+  dmf_p_.setZero(n);
   poiseuille_coef_.setZero(n);
   weights_.setZero(n, 2);
   functional_.setZero(2, 4);
@@ -84,10 +210,9 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   const double R = m.radius_m();
   const double depth = m.groove_depth_m();
   const double sgnU = U > 0.0 ? 1.0 : (U < 0.0 ? -1.0 : 0.0);
-  for (int k = 0; k < n; ++k) {
-    h_[k] = c + direction_(k, 0) * q.x_cm_m + direction_(k, 1) * q.tilt_rad;
-    hdot_[k] = direction_(k, 0) * rate.x_cm_m + direction_(k, 1) * rate.tilt_rad;
-  }
+  const auto d0 = direction_.col(0).array(), d1 = direction_.col(1).array();
+  h_.array() = c + d0 * q.x_cm_m + d1 * q.tilt_rad;
+  hdot_.array() = d0 * rate.x_cm_m + d1 * rate.tilt_rad;
   FilmLoad& out = load_;
   out = FilmLoad{};
   out.ok = reynolds_->solve(h_, hdot_, U, p_head);
@@ -98,9 +223,11 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
 
   const auto& area = m.land_area();
   const auto& garea = m.groove_area();
-  const auto& cs = m.cos_theta();
-  // Contact pressure first, in a pass of its own: its table lookups are calls,
-  // which would otherwise spill the accumulators below at every node.
+  // Contact pressure first, in a pass of its own: its table lookups are calls
+  // in the deep-overlap range. The passes with factor calls follow (average
+  // model, Poiseuille shear), then the land integrals without branches or calls
+  // (a node without land area has p_c = 0 and the factors' neutral values, so
+  // it adds exact zeros).
   double min_h = std::numeric_limits<double>::infinity();
   int min_k = 0;
   for (int k = 0; k < n; ++k) {
@@ -113,97 +240,75 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
     pc_[k] = pcv.pressure_Pa;
     dpc_[k] = pcv.derivative_Pa_per_m;
   }
-  double gh0 = 0.0, gh1 = 0.0, gc0 = 0.0, gc1 = 0.0;          // (F, M) of the film and of contact
-  double dgc00 = 0.0, dgc01 = 0.0, dgc10 = 0.0, dgc11 = 0.0;  // dG_c/d(x_cm, phi)
-  double dmf0 = 0.0, dmf1 = 0.0;                              // dM_f/d(x_cm, phi)
-  double mf = 0.0, fh = 0.0, fb = 0.0, ph = 0.0, pb = 0.0, wc = 0.0;
   const bool poiseuille = options_.model.poiseuille_shear;
   const bool standard = factors_.model() == ReynoldsModel::standard;
-  const double minus_mu_U = -mu * U;
-  for (int k = 0; k < n; ++k) {
-    const auto ks = static_cast<size_t>(k);
-    const double a = 2.0 * area[ks];  // both halves
-    const double ag = 2.0 * garea[ks];
-    const double d0 = direction_(k, 0), d1 = direction_(k, 1);
-    const double arm = -R * cs[ks];  // lateral arm of an axial traction, sign of M_f
-    if (a > 0.0) {
-      const double pa = a * p[k], pca = a * pc_[k], dpca = a * dpc_[k];
-      gh0 += pa * d0;
-      gh1 += pa * d1;
-      gc0 += pca * d0;
-      gc1 += pca * d1;
-      dgc00 += dpca * d0 * d0;
-      dgc01 += dpca * d0 * d1;
-      dgc10 += dpca * d1 * d0;
-      dgc11 += dpca * d1 * d1;
-      const double he = h_eff[k];
-      const double hed = h_eff_d[k];
-      double tau_h, dtau_h;
-      if (standard) {
-        // phi_f = 1, dphi_f/dh = 0: the general expressions below without the
-        // zero term (same values).
-        tau_h = minus_mu_U / he;
-        dtau_h = minus_mu_U * (0.0 - hed / (he * he));
-      } else {
-        const FactorValue phif = factors_.shear_sliding(he);
-        tau_h = minus_mu_U * phif.value / he;
-        dtau_h = minus_mu_U * (phif.derivative * hed / he - phif.value * hed / (he * he));
-      }
-      const double tau_b = -f * pc_[k] * sgnU;
-      const double dtau_b = -f * dpc_[k] * sgnU;
-      mf += arm * (tau_h + tau_b) * a;
-      const double dmf = arm * (dtau_h + dtau_b) * a;
-      dmf0 += dmf * d0;
-      dmf1 += dmf * d1;
-      double tau_p = 0.0;
-      if (poiseuille) {
-        // Poiseuille part -phi_fp (h/2) dp/dxi of the shear on the piston.
-        const Gradient& gr = gradient_[ks];
-        double grad = gr.w_self * p[k];
-        if (gr.lo >= 0) grad += gr.w_lo * p[gr.lo];
-        if (gr.hi >= 0) grad += gr.w_hi * p[gr.hi];
-        const FactorValue fp = factors_.shear_pressure(he);
-        tau_p = -fp.value * 0.5 * he * grad;
-        mf += arm * tau_p * a;
-        const double dtau = -(fp.derivative * 0.5 * he + 0.5 * fp.value) * hed * grad;
-        const double dmfp = arm * dtau * a;
-        dmf0 += dmfp * d0;
-        dmf1 += dmfp * d1;
-        poiseuille_coef_[k] = arm * a * (-fp.value * 0.5 * he);
-      }
-      fh += (tau_h + tau_p) * a;
-      fb += tau_b * a;
-      ph += std::abs((tau_h + tau_p) * U) * a;
-      pb += f * pc_[k] * std::abs(U) * a;
-      wc += pc_[k] * std::abs(U) * a;
-    }
-    if (ag > 0.0) {
-      const double he = h_eff[k] + depth;
-      const double hed = h_eff_d[k];
-      const double tau = minus_mu_U / he;
-      mf += arm * tau * ag;
-      const double dmf = arm * (mu * U * hed / (he * he)) * ag;
-      dmf0 += dmf * d0;
-      dmf1 += dmf * d1;
-      fh += tau * ag;
-      ph += std::abs(tau * U) * ag;
+  if (!standard) {
+    for (int k = 0; k < n; ++k) {
+      if (!(area[static_cast<size_t>(k)] > 0.0)) continue;
+      const FactorValue phif = factors_.shear_sliding(h_eff[k]);
+      shear_factor_[k] = phif.value;
+      shear_factor_d_[k] = phif.derivative;
     }
   }
-  const Eigen::Vector2d g_h(gh0, gh1), g_c(gc0, gc1);
-  Eigen::Matrix2d dgc;
-  dgc << dgc00, dgc01, dgc10, dgc11;
-  const Eigen::Vector2d dmf_dq(dmf0, dmf1);
+  if (poiseuille) {
+    for (int k = 0; k < n; ++k) {
+      if (!(area[static_cast<size_t>(k)] > 0.0)) continue;
+      // Poiseuille part -phi_fp (h/2) dp/dxi of the shear on the piston.
+      const Gradient& gr = gradient_[static_cast<size_t>(k)];
+      double grad = gr.w_self * p[k];
+      if (gr.lo >= 0) grad += gr.w_lo * p[gr.lo];
+      if (gr.hi >= 0) grad += gr.w_hi * p[gr.hi];
+      const double he = h_eff[k];
+      const FactorValue fp = factors_.shear_pressure(he);
+      tau_p_[k] = -fp.value * 0.5 * he * grad;
+      const double dtau = -(fp.derivative * 0.5 * he + 0.5 * fp.value) * h_eff_d[k] * grad;
+      const double arm_a = arm_[k] * land_area2_[k];
+      dmf_p_[k] = arm_a * dtau;
+      poiseuille_coef_[k] = arm_a * (-fp.value * 0.5 * he);
+    }
+  }
+  const LandInputs in{land_area2_.data(),
+                      arm_.data(),
+                      direction_.col(0).data(),
+                      direction_.col(1).data(),
+                      p.data(),
+                      pc_.data(),
+                      dpc_.data(),
+                      h_eff.data(),
+                      h_eff_d.data(),
+                      shear_factor_.data(),
+                      shear_factor_d_.data(),
+                      tau_p_.data(),
+                      dmf_p_.data(),
+                      -mu * U,
+                      -f * sgnU};
+  LandSums<double> sums =
+      standard ? (poiseuille ? land_sums<true, true>(in, n) : land_sums<true, false>(in, n))
+               : (poiseuille ? land_sums<false, true>(in, n) : land_sums<false, false>(in, n));
+  // The groove: Couette shear over film plus depth.
+  for (int k : groove_nodes_) {
+    const double ag = 2.0 * garea[static_cast<size_t>(k)];
+    const double he = h_eff[k] + depth;
+    const double tau = -mu * U / he;
+    sums.mf += arm_[k] * tau * ag;
+    const double dmf = arm_[k] * (mu * U * h_eff_d[k] / (he * he)) * ag;
+    sums.dmf0 += dmf * direction_(k, 0);
+    sums.dmf1 += dmf * direction_(k, 1);
+    sums.fh += tau * ag;
+    sums.tau_abs += std::abs(tau) * ag;
+  }
+  const Eigen::Vector2d g_h(sums.gh0, sums.gh1), g_c(sums.gc0, sums.gc1);
   out.film_force_N = g_h[0];
   out.film_moment_N_m = g_h[1];
   out.contact_force_N = g_c[0];
   out.contact_moment_N_m = g_c[1];
-  out.friction_moment_N_m = mf;
-  out.friction_hyd_N = fh;
-  out.friction_bdy_N = fb;
-  out.power_hyd_W = ph;
-  out.power_bdy_W = pb;
-  out.contact_work_rate_N_m_s = wc;
-  out.load = g_h + g_c + Eigen::Vector2d(0.0, mf);
+  out.friction_moment_N_m = sums.mf;
+  out.friction_hyd_N = sums.fh;
+  out.friction_bdy_N = -f * sgnU * sums.pc;
+  out.power_hyd_W = std::abs(U) * sums.tau_abs;
+  out.power_bdy_W = f * std::abs(U) * sums.pc;
+  out.contact_work_rate_N_m_s = std::abs(U) * sums.pc;
+  out.load = g_h + g_c + Eigen::Vector2d(0.0, sums.mf);
   out.min_film_m = min_h;
   out.min_film_xi_m = m.node_xi()[static_cast<size_t>(min_k)];
   out.min_film_theta_rad = m.theta()[static_cast<size_t>(min_k)];
@@ -229,8 +334,8 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
     out.head_land_flow_m3_s = -2.0 * q_xi;
   }
 
-  dgc_ = dgc;
-  dmf_dq_ = dmf_dq;
+  dgc_ << sums.dgc00, sums.dgc01, sums.dgc01, sums.dgc11;
+  dmf_dq_ = Eigen::Vector2d(sums.dmf0, sums.dmf1);
   jacobian_ready_ = false;
   if (jacobian) add_jacobian();
   return out;

@@ -88,6 +88,14 @@ class PistonFilm {
   };
   std::vector<Gradient> gradient_;
   Eigen::VectorXd poiseuille_coef_;  // moment weight of dp/dxi per node (Jacobian)
+  // Per node, fixed by the mesh: both halves' land area and the lateral arm
+  // -R cos(theta) of an axial traction (sign of M_f); the nodes with groove area.
+  Eigen::VectorXd land_area2_, arm_;
+  std::vector<int> groove_nodes_;
+  // Per node and evaluation, read by the vectorised load loop (0 where the land
+  // area is 0): the Couette shear factor and its derivative (average model),
+  // the Poiseuille shear and its moment derivative (poiseuille_shear).
+  Eigen::VectorXd shear_factor_, shear_factor_d_, tau_p_, dmf_p_;
   FilmLoad load_;
   // Parts of the Jacobian gathered during evaluate(): contact and friction.
   Eigen::Matrix2d dgc_ = Eigen::Matrix2d::Zero();

@@ -31,34 +31,65 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
 
   const double R = mesh.radius_m();
   const int nx = mesh.axial_count();
-  // A face between nodes a and b (b east of a for axial faces) with the
-  // geometric factor of its conductance; faces between two Dirichlet nodes are
-  // not needed.
-  auto add_face = [&](int a, int b, bool axial, double geometry) {
-    Face f;
-    f.a = a;
-    f.b = b;
-    f.ua = unknown_of_[static_cast<size_t>(a)];
-    f.ub = unknown_of_[static_cast<size_t>(b)];
-    f.axial = axial;
-    f.geometry = geometry;
-    if (f.ua >= 0 || f.ub >= 0) faces_.push_back(f);
-  };
-  for (int p = 0; p < static_cast<int>(mesh.patches().size()); ++p) {
+  const int np = static_cast<int>(mesh.patches().size());
+  for (int p = 0; p < np; ++p) {
     const auto& patch = mesh.patches()[static_cast<size_t>(p)];
     for (int i = 0; i < nx; ++i) {
       for (int j = 0; j < patch.n_theta; ++j) {
-        const int a = mesh.node(p, i, j);
-        const int ua = unknown_of_[static_cast<size_t>(a)];
+        const int ua = unknown_of_[static_cast<size_t>(mesh.node(p, i, j))];
         if (ua >= 0) wedge_geometry_[static_cast<size_t>(ua)] = R * mesh.theta_extent(p, j);
-        if (i + 1 < nx) {
-          add_face(a, mesh.node(p, i + 1, j), true,
-                   R * mesh.theta_extent(p, j) / (mesh.xi()[i + 1] - mesh.xi()[i]));
-        }
-        if (j + 1 < patch.n_theta) {
-          add_face(a, mesh.node(p, i, j + 1), false, mesh.axial_extent(i) / (R * patch.dtheta_rad));
-        }
       }
+    }
+  }
+  // Structured faces: per patch one run of axial faces and one of theta faces.
+  // The theta run pairs every node with the next one, so it also pairs the last
+  // node of a grid line with the first of the next: those pairs are no faces and
+  // get geometry 0 (conductance 0, no matrix entries).
+  auto add_run = [&](int first_node, int count, int stride) {
+    face_runs_.push_back({static_cast<int>(face_geometry_.size()), first_node, count, stride});
+  };
+  for (int p = 0; p < np; ++p) {
+    const auto& patch = mesh.patches()[static_cast<size_t>(p)];
+    add_run(mesh.node(p, 0, 0), (nx - 1) * patch.n_theta, patch.n_theta);
+    for (int i = 0; i + 1 < nx; ++i) {
+      const auto ii = static_cast<size_t>(i);
+      for (int j = 0; j < patch.n_theta; ++j) {
+        face_geometry_.push_back(R * mesh.theta_extent(p, j) / (mesh.xi()[ii + 1] - mesh.xi()[ii]));
+      }
+    }
+  }
+  axial_faces_ = static_cast<int>(face_geometry_.size());
+  for (int p = 0; p < np; ++p) {
+    const auto& patch = mesh.patches()[static_cast<size_t>(p)];
+    add_run(mesh.node(p, 0, 0), nx * patch.n_theta - 1, 1);
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < patch.n_theta; ++j) {
+        if (i + 1 == nx && j + 1 == patch.n_theta) break;
+        face_geometry_.push_back(
+            j + 1 < patch.n_theta ? mesh.axial_extent(i) / (R * patch.dtheta_rad) : 0.0);
+      }
+    }
+  }
+  const auto n_faces = static_cast<Eigen::Index>(face_geometry_.size());
+  face_wedge_a_.assign(static_cast<size_t>(axial_faces_), 0.0);
+  face_wedge_b_.assign(static_cast<size_t>(axial_faces_), 0.0);
+  // The faces with at least one unknown.
+  for (const FaceRun& run : face_runs_) {
+    for (int k = 0; k < run.count; ++k) {
+      Face f;
+      f.a = run.first_node + k;
+      f.b = f.a + run.stride;
+      f.ua = unknown_of_[static_cast<size_t>(f.a)];
+      f.ub = unknown_of_[static_cast<size_t>(f.b)];
+      f.s = run.first_face + k;
+      f.axial = f.s < axial_faces_;
+      if ((f.ua < 0 && f.ub < 0) || face_geometry_[static_cast<size_t>(f.s)] == 0.0) continue;
+      if (f.axial) {
+        const auto fs = static_cast<size_t>(f.s);
+        if (f.ua >= 0) face_wedge_a_[fs] = wedge_geometry_[static_cast<size_t>(f.ua)];
+        if (f.ub >= 0) face_wedge_b_[fs] = wedge_geometry_[static_cast<size_t>(f.ub)];
+      }
+      faces_.push_back(f);
     }
   }
 
@@ -77,19 +108,23 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   auto offset = [&](int r, int c) {
     return static_cast<int>(&matrix_.coeffRef(r, c) - matrix_.valuePtr());
   };
+  const auto& frac = mesh.dirichlet_fraction();
   for (size_t k = 0; k < faces_.size(); ++k) {
     Face& f = faces_[k];
-    if (f.ua >= 0) {
-      f.aa = offset(f.ua, f.ua);
-      faces_of_unknown_[static_cast<size_t>(f.ua)].push_back(static_cast<int>(k));
-    }
-    if (f.ub >= 0) {
-      f.bb = offset(f.ub, f.ub);
-      faces_of_unknown_[static_cast<size_t>(f.ub)].push_back(static_cast<int>(k));
-    }
+    if (f.ua >= 0) faces_of_unknown_[static_cast<size_t>(f.ua)].push_back(static_cast<int>(k));
+    if (f.ub >= 0) faces_of_unknown_[static_cast<size_t>(f.ub)].push_back(static_cast<int>(k));
     if (f.ua >= 0 && f.ub >= 0) {
       f.ab = offset(f.ua, f.ub);
       f.ba = offset(f.ub, f.ua);
+      interior_faces_.push_back({f.s, offset(f.ua, f.ua), offset(f.ub, f.ub), f.ab, f.ba});
+    } else if (f.ua >= 0) {
+      boundary_faces_.push_back({f.s, offset(f.ua, f.ua), f.ua, frac[static_cast<size_t>(f.b)]});
+    } else {
+      boundary_faces_.push_back({f.s, offset(f.ub, f.ub), f.ub, frac[static_cast<size_t>(f.a)]});
+    }
+    if (f.axial) {
+      if (f.ua >= 0) wedge_west_.push_back({f.s, f.ua, wedge_geometry_[static_cast<size_t>(f.ua)]});
+      if (f.ub >= 0) wedge_east_.push_back({f.s, f.ub, wedge_geometry_[static_cast<size_t>(f.ub)]});
     }
   }
   if (options_.linear_solver == LinearSolverKind::banded_ldlt) {
@@ -107,16 +142,13 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   p_.setZero(n);
   p_system_.setZero(n);
   margin_.setConstant(n, std::numeric_limits<double>::max());
-  face_wedge_a_.assign(faces_.size(), 0.0);
-  face_wedge_b_.assign(faces_.size(), 0.0);
-  for (size_t k = 0; k < faces_.size(); ++k) {
-    const Face& f = faces_[k];
-    if (f.ua >= 0) face_wedge_a_[k] = wedge_geometry_[static_cast<size_t>(f.ua)];
-    if (f.ub >= 0) face_wedge_b_[k] = wedge_geometry_[static_cast<size_t>(f.ub)];
-  }
-  face_k_.setZero(static_cast<Eigen::Index>(faces_.size()));
-  face_dk_.setZero(static_cast<Eigen::Index>(faces_.size()));
-  face_wedge_d_.setZero(static_cast<Eigen::Index>(faces_.size()));
+  squeeze_coef_.setZero(nu);
+  face_hf_.setZero(n_faces);
+  face_k_.setZero(n_faces);
+  face_dk_.setZero(n_faces);
+  face_wedge_g_.setZero(axial_faces_);
+  face_wedge_d_.setZero(axial_faces_);
+  face_beta_.setZero(n_faces);
   h_eff_.setZero(n);
   h_eff_d_.setZero(n);
   cavitated_.assign(static_cast<size_t>(n), 0);
@@ -280,50 +312,81 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
   h_eff_ = 0.5 * (h.array() + h_eff_d_.array());
   h_eff_d_ = 0.5 * (1.0 + h.array() / h_eff_d_.array());
   const double mu = options_.viscosity_Pa_s;
-  const auto& frac = mesh_.dirichlet_fraction();
-  std::fill(full_values_.begin(), full_values_.end(), 0.0);
-  full_rhs_.setZero();
-  // Standard Reynolds: every factor at its smooth-surface value (FilmFactorModel),
-  // without the calls.
-  const bool standard = factors_.model() == ReynoldsModel::standard;
-  for (size_t k = 0; k < faces_.size(); ++k) {
-    const Face& f = faces_[k];
-    const double hf = 0.5 * (h_eff_[f.a] + h_eff_[f.b]);
-    const FactorValue phi = standard  ? FactorValue{1.0, 0.0}
-                            : f.axial ? factors_.pressure_flow_xi(hf)
-                                      : factors_.pressure_flow_theta(hf);
-    const double h3 = hf * hf * hf;
-    const double kf = f.geometry * phi.value * h3;
-    face_k_[static_cast<Eigen::Index>(k)] = kf;
-    face_dk_[static_cast<Eigen::Index>(k)] =
-        f.geometry * (phi.derivative * h3 + 3.0 * phi.value * hf * hf);
-    if (f.ua >= 0) full_values_[static_cast<size_t>(f.aa)] += kf;
-    if (f.ub >= 0) full_values_[static_cast<size_t>(f.bb)] += kf;
-    if (f.ua >= 0 && f.ub >= 0) {
-      full_values_[static_cast<size_t>(f.ab)] -= kf;
-      full_values_[static_cast<size_t>(f.ba)] -= kf;
-    } else if (f.ua >= 0) {
-      full_rhs_[f.ua] += kf * frac[static_cast<size_t>(f.b)] * p_head;
-    } else {
-      full_rhs_[f.ub] += kf * frac[static_cast<size_t>(f.a)] * p_head;
+  // Face films from the node films at the run strides.
+  const double* he = h_eff_.data();
+  double* hf = face_hf_.data();
+  for (const FaceRun& run : face_runs_) {
+    const double* ha = he + run.first_node;
+    const double* hb = ha + run.stride;
+    double* out = hf + run.first_face;
+    for (int k = 0; k < run.count; ++k) out[k] = 0.5 * (ha[k] + hb[k]);
+  }
+  // Conductances and the wedge values g = h_T - sigma phi_s. Standard Reynolds:
+  // every factor at its smooth-surface value (FilmFactorModel), without the
+  // calls: phi = 1, h_T = hf, phi_s = 0 (the same values as the general path).
+  const auto n_faces = static_cast<int>(face_geometry_.size());
+  const double* geometry = face_geometry_.data();
+  double* kf = face_k_.data();
+  double* dk = face_dk_.data();
+  double* wg = face_wedge_g_.data();
+  double* wd = face_wedge_d_.data();
+  if (factors_.model() == ReynoldsModel::standard) {
+    for (int s = 0; s < n_faces; ++s) {
+      const double x = hf[s];
+      const double x2 = x * x;
+      kf[s] = geometry[s] * (x2 * x);
+      dk[s] = geometry[s] * (3.0 * x * x);
     }
-    if (f.axial) {
+    for (int s = 0; s < axial_faces_; ++s) {
+      wg[s] = hf[s];
+      wd[s] = 1.0;
+    }
+  } else {
+    for (int s = 0; s < n_faces; ++s) {
+      const double x = hf[s];
+      const FactorValue phi =
+          s < axial_faces_ ? factors_.pressure_flow_xi(x) : factors_.pressure_flow_theta(x);
+      const double h3 = x * x * x;
+      kf[s] = geometry[s] * phi.value * h3;
+      dk[s] = geometry[s] * (phi.derivative * h3 + 3.0 * phi.value * x * x);
+    }
+    for (int s = 0; s < axial_faces_; ++s) {
       // -d/dxi(...) = 6 mu U d(h_T - sigma phi_s)/dxi: face values east minus west.
-      const FactorValue gap = standard ? FactorValue{hf, 1.0} : factors_.mean_gap(hf);
-      const FactorValue shear = standard ? FactorValue{0.0, 0.0} : factors_.shear_flow(hf);
-      const double g = gap.value - shear.value;
-      face_wedge_d_[static_cast<Eigen::Index>(k)] = gap.derivative - shear.derivative;
-      if (f.ua >= 0) full_rhs_[f.ua] += 6.0 * mu * U * wedge_geometry_[f.ua] * g;
-      if (f.ub >= 0) full_rhs_[f.ub] -= 6.0 * mu * U * wedge_geometry_[f.ub] * g;
+      const FactorValue gap = factors_.mean_gap(hf[s]);
+      const FactorValue shear = factors_.shear_flow(hf[s]);
+      wg[s] = gap.value - shear.value;
+      wd[s] = gap.derivative - shear.derivative;
     }
   }
+  // Scatter into the matrix values and the right-hand side.
+  double* values = full_values_.data();
+  double* f = full_rhs_.data();
+  std::fill(full_values_.begin(), full_values_.end(), 0.0);
+  full_rhs_.setZero();
+  for (const InteriorFace& face : interior_faces_) {
+    const double k = kf[face.s];
+    values[face.aa] += k;
+    values[face.bb] += k;
+    values[face.ab] -= k;
+    values[face.ba] -= k;
+  }
+  for (const BoundaryFace& face : boundary_faces_) {
+    const double k = kf[face.s];
+    values[face.diag] += k;
+    f[face.u] += k * face.fraction * p_head;
+  }
+  const double six_mu_U = 6.0 * mu * U;
+  for (const WedgeTerm& t : wedge_west_) f[t.u] += six_mu_U * t.geometry * wg[t.s];
+  for (const WedgeTerm& t : wedge_east_) f[t.u] -= six_mu_U * t.geometry * wg[t.s];
   const auto& area = mesh_.land_area();
+  const bool standard = factors_.model() == ReynoldsModel::standard;
   for (int u = 0; u < unknowns(); ++u) {
     const int node = free_nodes_[static_cast<size_t>(u)];
     // d(h_T)/dt = (dh_T/dh) dh/dt, the factor taken at the floored film.
     squeeze_factor_[u] = standard ? 1.0 : factors_.mean_gap(h_eff_[node]).derivative;
+    squeeze_coef_[u] = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u];
     squeeze_rate_[u] = hdot[node];
-    full_rhs_[u] -= 12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u] * hdot[node];
+    f[u] += squeeze_coef_[u] * hdot[node];
   }
   U_ = U;
 }
@@ -375,7 +438,7 @@ bool ReynoldsSolver::factorize_with_active_set() {
           const Face& f = faces_[static_cast<size_t>(fk)];
           const int other = f.ua == u ? f.ub : f.ua;
           if (other >= 0 && !active_[static_cast<size_t>(other)]) {
-            w -= face_k_[fk] * x_[other];
+            w -= face_k_[f.s] * x_[other];
           }
         }
         next = w > -ftol ? 1 : 0;
@@ -449,16 +512,15 @@ void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixX
   };
   // Film directions: df - dA p, with dA from the face conductances and df from
   // the wedge term, both through the face film.
-  for (size_t k = 0; k < faces_.size(); ++k) {
-    const Face& f = faces_[k];
-    const auto ki = static_cast<Eigen::Index>(k);
+  for (const Face& f : faces_) {
+    const auto s = static_cast<Eigen::Index>(f.s);
     const double dpa = system_p(f.a) - system_p(f.b);
-    const double dT = f.axial ? face_wedge_d_[ki] : 0.0;
+    const double dT = f.axial ? face_wedge_d_[s] : 0.0;
     const double wa = f.ua >= 0 ? wedge_geometry_[static_cast<size_t>(f.ua)] : 0.0;
     const double wb = f.ub >= 0 ? wedge_geometry_[static_cast<size_t>(f.ub)] : 0.0;
     for (Eigen::Index c = 0; c < ng; ++c) {
       const double dhf = 0.5 * (h_eff_d_[f.a] * dh(f.a, c) + h_eff_d_[f.b] * dh(f.b, c));
-      const double dk = face_dk_[ki] * dhf;
+      const double dk = face_dk_[s] * dhf;
       const double dw = f.axial ? 6.0 * mu * U_ * dT * dhf : 0.0;
       if (f.ua >= 0) work_rhs_(f.ua, c) += -dk * dpa + wa * dw;
       if (f.ub >= 0) work_rhs_(f.ub, c) += dk * dpa - wb * dw;
@@ -477,8 +539,7 @@ void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixX
   // Squeeze directions.
   for (int u = 0; u < nu; ++u) {
     const int node = free_nodes_[static_cast<size_t>(u)];
-    const double g = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u];
-    for (Eigen::Index c = 0; c < ns; ++c) work_rhs_(u, ng + c) = g * dhdot(node, c);
+    for (Eigen::Index c = 0; c < ns; ++c) work_rhs_(u, ng + c) = squeeze_coef_[u] * dhdot(node, c);
   }
   for (int u = 0; u < nu; ++u) {
     if (active_[static_cast<size_t>(u)]) work_rhs_.row(u).setZero();
@@ -502,11 +563,15 @@ void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
   const Eigen::Index m = weights.cols(), ng = dh.cols(), ns = dhdot.cols();
   const double mu = options_.viscosity_Pa_s;
   work_rhs_.resize(nu, m);
+  // Through local pointers: stores into the work arrays could otherwise alias
+  // the members the loops read.
+  const int* node_of = free_nodes_.data();
+  const char* cavitated = cavitated_.data();
+  const char* active = active_.data();
   for (Eigen::Index i = 0; i < m; ++i) {
-    for (int u = 0; u < nu; ++u) {
-      const int node = free_nodes_[static_cast<size_t>(u)];
-      work_rhs_(u, i) = cavitated_[static_cast<size_t>(node)] ? 0.0 : weights(node, i);
-    }
+    const double* w = weights.col(i).data();
+    double* r = work_rhs_.col(i).data();
+    for (int u = 0; u < nu; ++u) r[u] = cavitated[node_of[u]] ? 0.0 : w[node_of[u]];
   }
   solve_in_place(work_rhs_);  // the adjoint fields lambda (A symmetric)
   // lambda at the nodes: 0 at Dirichlet nodes and at eliminated (active)
@@ -514,11 +579,9 @@ void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
   work_lambda_.resize(n, m);
   work_lambda_.setZero();
   for (Eigen::Index i = 0; i < m; ++i) {
-    for (int u = 0; u < nu; ++u) {
-      if (!active_[static_cast<size_t>(u)]) {
-        work_lambda_(free_nodes_[static_cast<size_t>(u)], i) = work_rhs_(u, i);
-      }
-    }
+    const double* x = work_rhs_.col(i).data();
+    double* lambda = work_lambda_.col(i).data();
+    for (int u = 0; u < nu; ++u) lambda[node_of[u]] = active[u] ? 0.0 : x[u];
   }
   // Film directions: the face terms of derivatives() contracted with lambda,
   //   lambda_a (-dk dpa + w_a dw) + lambda_b (dk dpa - w_b dw),  dk, dw linear in
@@ -526,30 +589,33 @@ void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
   work_node_.resize(n, m);
   work_node_.setZero();
   const double six_mu_U = 6.0 * mu * U_;
-  auto gather = [&](Eigen::Index i0, Eigen::Index count) {
-    // count = 1 or 2 adjoint fields per pass over the faces.
-    const double* lam0 = work_lambda_.col(i0).data();
-    const double* lam1 = count > 1 ? work_lambda_.col(i0 + 1).data() : lam0;
-    double* gamma0 = work_node_.col(i0).data();
-    double* gamma1 = count > 1 ? work_node_.col(i0 + 1).data() : nullptr;
-    for (size_t k = 0; k < faces_.size(); ++k) {
-      const Face& f = faces_[k];
-      const auto ki = static_cast<Eigen::Index>(k);
-      const double kd = face_dk_[ki] * (p_system_[f.a] - p_system_[f.b]);
-      const double wd = f.axial ? six_mu_U * face_wedge_d_[ki] : 0.0;
-      const double wa = wd * face_wedge_a_[k], wb = wd * face_wedge_b_[k];
-      const double ha = 0.5 * h_eff_d_[f.a], hb = 0.5 * h_eff_d_[f.b];
-      const double beta0 = kd * (lam0[f.b] - lam0[f.a]) + wa * lam0[f.a] - wb * lam0[f.b];
-      gamma0[f.a] += ha * beta0;
-      gamma0[f.b] += hb * beta0;
-      if (gamma1 != nullptr) {
-        const double beta1 = kd * (lam1[f.b] - lam1[f.a]) + wa * lam1[f.a] - wb * lam1[f.b];
-        gamma1[f.a] += ha * beta1;
-        gamma1[f.b] += hb * beta1;
+  using ConstSegment = Eigen::Map<const Eigen::ArrayXd>;
+  using Segment = Eigen::Map<Eigen::ArrayXd>;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    // Per run: the face contractions beta with the neighbours at the run's
+    // stride, then their shares (h'/2) beta added to the faces' west and east
+    // nodes in two separate passes, so no element reads what another writes.
+    const double* lam = work_lambda_.col(i).data();
+    double* gamma = work_node_.col(i).data();
+    for (const FaceRun& run : face_runs_) {
+      const int a0 = run.first_node, b0 = a0 + run.stride, s0 = run.first_face;
+      const Eigen::Index count = run.count;
+      const ConstSegment la(lam + a0, count), lb(lam + b0, count);
+      const auto kd =
+          ConstSegment(face_dk_.data() + s0, count) *
+          (ConstSegment(p_system_.data() + a0, count) - ConstSegment(p_system_.data() + b0, count));
+      Segment beta(face_beta_.data() + s0, count);
+      if (s0 < axial_faces_) {
+        const auto w = six_mu_U * ConstSegment(face_wedge_d_.data() + s0, count);
+        beta = kd * (lb - la) + w * ConstSegment(face_wedge_a_.data() + s0, count) * la -
+               w * ConstSegment(face_wedge_b_.data() + s0, count) * lb;
+      } else {
+        beta = kd * (lb - la);
       }
+      Segment(gamma + a0, count) += 0.5 * ConstSegment(h_eff_d_.data() + a0, count) * beta;
+      Segment(gamma + b0, count) += 0.5 * ConstSegment(h_eff_d_.data() + b0, count) * beta;
     }
-  };
-  for (Eigen::Index i = 0; i < m; i += 2) gather(i, std::min<Eigen::Index>(2, m - i));
+  }
   const auto& area = mesh_.land_area();
   if (factors_.model() == ReynoldsModel::average) {
     for (int u = 0; u < nu; ++u) {
@@ -574,7 +640,7 @@ void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
       double sum0 = 0.0, sum1 = 0.0;
       for (int u = 0; u < nu; ++u) {
         const int node = free_nodes_[static_cast<size_t>(u)];
-        const double g = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u];
+        const double g = squeeze_coef_[u];
         sum0 += g * s0[node] * lam[node];
         sum1 += g * s1[node] * lam[node];
       }
@@ -586,16 +652,14 @@ void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
 
 Eigen::VectorXd ReynoldsSolver::discrete_residual(const Eigen::VectorXd& p_nodes) const {
   Eigen::VectorXd w = Eigen::VectorXd::Zero(mesh_.node_count());
-  for (size_t k = 0; k < faces_.size(); ++k) {
-    const Face& f = faces_[k];
-    const double flux = face_k_[static_cast<Eigen::Index>(k)] * (p_nodes[f.a] - p_nodes[f.b]);
+  for (const Face& f : faces_) {
+    const double flux = face_k_[f.s] * (p_nodes[f.a] - p_nodes[f.b]);
     if (f.ua >= 0) w[f.a] += flux;
     if (f.ub >= 0) w[f.b] -= flux;
   }
   // full_rhs_ holds the Dirichlet couplings too; remove them, they are in the flux.
-  for (size_t k = 0; k < faces_.size(); ++k) {
-    const Face& f = faces_[k];
-    const double kf = face_k_[static_cast<Eigen::Index>(k)];
+  for (const Face& f : faces_) {
+    const double kf = face_k_[f.s];
     if (f.ua >= 0 && f.ub < 0) w[f.a] += kf * p_nodes[f.b];
     if (f.ub >= 0 && f.ua < 0) w[f.b] += kf * p_nodes[f.a];
   }

@@ -125,12 +125,39 @@ class ReynoldsSolver {
   const std::vector<int>& free_nodes() const { return free_nodes_; }
 
  private:
+  // A face between nodes a and b (b east of a for axial faces, north for theta
+  // faces) with at least one unknown: the cold paths (active set, residual,
+  // nodal derivatives) go through these.
   struct Face {
-    int a = 0, b = 0;                        // node indices
-    int ua = -1, ub = -1;                    // unknown indices (-1: Dirichlet)
-    double geometry = 0.0;                   // conductance = geometry * phi * h_f^3
-    bool axial = true;                       // xi face (b is the east neighbour of a) or theta face
-    int aa = -1, bb = -1, ab = -1, ba = -1;  // offsets into the matrix values
+    int a = 0, b = 0;      // node indices
+    int ua = -1, ub = -1;  // unknown indices (-1: Dirichlet)
+    int s = 0;             // index into the structured face arrays
+    int ab = -1, ba = -1;  // offsets of the off-diagonal matrix values (both unknowns)
+    bool axial = true;     // xi face or theta face
+  };
+  // A run of structured faces with nodes a = first_node + k, b = a + stride,
+  // k < count, numbered first_face + k: the axial faces (stride n_theta) or the
+  // theta faces (stride 1) of a patch. The face loops of the hot paths run over
+  // these with no indirection; faces between two Dirichlet nodes and the
+  // line-to-line pairs of a theta run are included and contribute exact zeros.
+  struct FaceRun {
+    int first_face = 0, first_node = 0, count = 0, stride = 1;
+  };
+  // Matrix scatter of a face between two unknowns: offsets of the values.
+  struct InteriorFace {
+    int s = 0, aa = 0, bb = 0, ab = 0, ba = 0;
+  };
+  // A face between an unknown and a Dirichlet node: the unknown's diagonal and
+  // the Dirichlet node's fraction of p_head.
+  struct BoundaryFace {
+    int s = 0, diag = 0, u = 0;
+    double fraction = 0.0;
+  };
+  // A wedge term of an axial face on the right-hand side of unknown u:
+  // f_u += sign 6 mu U geometry g_s (sign +1 for the face's west node, -1 east).
+  struct WedgeTerm {
+    int s = 0, u = 0;
+    double geometry = 0.0;
   };
 
   void renumber_fill_reducing();
@@ -151,8 +178,15 @@ class ReynoldsSolver {
   std::vector<Face> faces_;
   std::vector<std::vector<int>> faces_of_unknown_;
   std::vector<double> wedge_geometry_;  // R dtheta_cv per unknown [m]
-  std::vector<double> face_wedge_a_,
-      face_wedge_b_;  // wedge_geometry_ of a face's unknowns, 0 at Dirichlet
+  // Structured faces: the axial ones (all patches) first, then the theta ones.
+  std::vector<FaceRun> face_runs_;
+  int axial_faces_ = 0;
+  std::vector<double> face_geometry_;  // conductance = geometry * phi * h_f^3
+  // wedge_geometry_ of a structured axial face's nodes, 0 at Dirichlet nodes.
+  std::vector<double> face_wedge_a_, face_wedge_b_;
+  std::vector<InteriorFace> interior_faces_;
+  std::vector<BoundaryFace> boundary_faces_;
+  std::vector<WedgeTerm> wedge_west_, wedge_east_;
 
   Eigen::SparseMatrix<double> matrix_;
   std::vector<double> full_values_;  // matrix values before cavitation elimination
@@ -167,8 +201,12 @@ class ReynoldsSolver {
   // p_system_: the linear system's own solution at every node (unclipped for
   // half-Sommerfeld, 0 at eliminated unknowns, the Dirichlet value elsewhere).
   Eigen::VectorXd p_system_, margin_;
-  Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, squeeze_rate_, x_, p_, face_k_, face_dk_,
-      face_wedge_d_, h_eff_, h_eff_d_;
+  // Per unknown: dh_T/dh, the squeeze coefficient -12 mu A dh_T/dh and dh/dt;
+  // per structured face: film hf, conductance, its derivative, the wedge value
+  // g and dg/dhf (axial faces), the adjoint contraction beta of one field.
+  Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, squeeze_coef_, squeeze_rate_, x_, p_, face_hf_,
+      face_k_, face_dk_, face_wedge_g_, face_wedge_d_, h_eff_, h_eff_d_;
+  mutable Eigen::VectorXd face_beta_;
   std::vector<char> cavitated_, active_, new_active_;
   mutable Eigen::MatrixXd work_rhs_, work_x_, work_node_, work_lambda_;
   double U_ = 0.0;
