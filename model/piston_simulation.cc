@@ -92,11 +92,11 @@ constexpr double kCoarsestStepDeg = 2.0;
 // Residual, in periodic tolerances, below which the coarse level's last Newton
 // update is taken unverified.
 constexpr double kUnverifiedBelow = 10.0;
-// The coarse level's crank-step tolerance: 1e-7 against the fine level's 1e-9
-// saves a tenth of the film evaluations there and leaves the fine start's
-// residual as it is (1.5e-6 for the neighbour of the base case, measured for
-// 1e-9, 1e-7 and 1e-6).
-constexpr double kCoarseStepTolerance = 1e-7;
+// The coarse level's crank-step tolerance: 1e-6 against the fine level's 1e-9
+// saves about an eighth of the film evaluations there and leaves the fine
+// start's residual as it is (1.9-2.0e-6 for the neighbour of the base case,
+// measured for 1e-9, 1e-7 and 1e-6).
+constexpr double kCoarseStepTolerance = 1e-6;
 
 SimulationResult simulate_level(const PistonModelOptions& options, const SimulationRequest& request,
                                 const Level& level) {
