@@ -159,14 +159,25 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
   };
 
   const PeriodicMethod method = options.numerics.periodic_method;
+  // Only the fine level's last cycle is reported: the coarse level records no steps.
+  const bool record = level.unverified_below == 0.0;
   auto evaluate = [&](const DynamicsState& start) {
-    CycleResult c = dyn.integrate_cycle(start, false, true, method == PeriodicMethod::shooting);
+    CycleResult c = dyn.integrate_cycle(start, false, record, method == PeriodicMethod::shooting);
     ++sum.cycles;
     sum.newton_iterations += c.newton_iterations;
     return c;
   };
   auto scaled_residual = [&](const CycleResult& c, const DynamicsState& start) {
     return DynamicsState(((c.end - start).array() / scale.array()).matrix());
+  };
+  // One plain repetition: the next cycle from the end of the current one (the
+  // plain method, and the continuation's last resort). false if it failed.
+  auto repeat = [&](DynamicsState& from, CycleResult& cycle, DynamicsState& residual) {
+    from = cycle.end;
+    cycle = evaluate(from);
+    if (!cycle.ok) return false;
+    residual = scaled_residual(cycle, from);
+    return true;
   };
 
   auto read_state = [](const std::vector<double>& v, DynamicsState& out) {
@@ -302,12 +313,9 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
             << sum.cycles << " cycles";
         return finish(SimulationStatus::not_converged, msg.str(), &current, res);
       }
-      y = current.end;
-      current = evaluate(y);
-      if (!current.ok) {
+      if (!repeat(y, current, r)) {
         return finish(SimulationStatus::numerical_failure, current.message, nullptr, NAN);
       }
-      r = scaled_residual(current, y);
       res = pose_residual(r);
       report("plain", res);
     }
@@ -396,12 +404,9 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
       // Smallest pseudo-time step rejected too: one plain repetition, accepted
       // whatever its residual (it is the physical cycle-to-cycle dynamics).
       ++plain_steps;
-      y = current.end;
-      current = evaluate(y);
-      if (!current.ok) {
+      if (!repeat(y, current, r)) {
         return finish(SimulationStatus::numerical_failure, current.message, nullptr, NAN);
       }
-      r = scaled_residual(current, y);
     }
     res = pose_residual(r);
     report(newton_mode ? "newton" : "continuation", res);

@@ -527,12 +527,10 @@ void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixX
     }
   }
   // The squeeze term through dh_T/dh (average model only).
-  const auto& area = mesh_.land_area();
   if (factors_.model() == ReynoldsModel::average) {
     for (int u = 0; u < nu; ++u) {
       const int node = free_nodes_[static_cast<size_t>(u)];
-      const double g = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_rate_[u] *
-                       factors_.mean_gap_curvature(h_eff_[node]) * h_eff_d_[node];
+      const double g = squeeze_gap_term(u);
       for (Eigen::Index c = 0; c < ng; ++c) work_rhs_(u, c) += g * dh(node, c);
     }
   }
@@ -553,6 +551,12 @@ void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixX
     const int node = free_nodes_[static_cast<size_t>(u)];
     if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = work_x_.row(u);
   }
+}
+
+double ReynoldsSolver::squeeze_gap_term(int u) const {
+  const int node = free_nodes_[static_cast<size_t>(u)];
+  return -12.0 * options_.viscosity_Pa_s * mesh_.land_area()[static_cast<size_t>(node)] *
+         squeeze_rate_[u] * factors_.mean_gap_curvature(h_eff_[node]) * h_eff_d_[node];
 }
 
 void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
@@ -616,12 +620,10 @@ void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
       Segment(gamma + b0, count) += 0.5 * ConstSegment(h_eff_d_.data() + b0, count) * beta;
     }
   }
-  const auto& area = mesh_.land_area();
   if (factors_.model() == ReynoldsModel::average) {
     for (int u = 0; u < nu; ++u) {
       const int node = free_nodes_[static_cast<size_t>(u)];
-      const double g = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_rate_[u] *
-                       factors_.mean_gap_curvature(h_eff_[node]) * h_eff_d_[node];
+      const double g = squeeze_gap_term(u);
       for (Eigen::Index i = 0; i < m; ++i) work_node_(node, i) += g * work_lambda_(node, i);
     }
   }

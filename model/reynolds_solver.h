@@ -168,6 +168,9 @@ class ReynoldsSolver {
   void assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U, double p_head);
   bool factorize_with_active_set();
   void expand_solution(double p_head);
+  // d/dh of the squeeze term 12 mu A dh_T/dt at unknown u through dh_T/dh
+  // (average model; the gap derivative and the effective film of the last solve).
+  double squeeze_gap_term(int u) const;
 
   const PistonMesh& mesh_;
   const FilmFactorModel& factors_;

@@ -173,9 +173,13 @@ TEST(PistonSimulation, TwoLevelStartReachesTheSingleLevelOrbit) {
   EXPECT_EQ(one.summary.coarse_cycles, 0);
   EXPECT_GT(two.summary.coarse_cycles, 0);
   EXPECT_EQ(two.summary.coarse_steps_per_cycle, 180);
-  // Cold: 2 deg then 1 deg levels; fewer crank steps than one level.
+  // Cold: 2 deg then 1 deg levels leave the fine start within the tolerance
+  // (README: 1.7e-6), so one fine cycle; fewer crank steps than one level.
   EXPECT_EQ(one.summary.steps_integrated, 720L * one.summary.cycles);
+  EXPECT_EQ(two.summary.cycles - two.summary.coarse_cycles, 1);
   EXPECT_LT(two.summary.steps_integrated, one.summary.steps_integrated);
+  std::printf("cold: one level %d cycles; two levels %d coarse + 1 fine, residual %.2e\n",
+              one.summary.cycles, two.summary.coarse_cycles, two.summary.periodic_residual);
   EXPECT_LE(two.summary.periodic_residual, 1e-5);
   EXPECT_LT(rel(two.summary.power_total_W, one.summary.power_total_W), 1e-5);
   EXPECT_NEAR(two.summary.min_film_m, one.summary.min_film_m, 1e-4 * one.summary.min_film_m);
@@ -204,8 +208,12 @@ TEST(PistonSimulation, TwoLevelStartReachesTheSingleLevelOrbit) {
   const SimulationResult warm_two = run(moved, two_level);
   EXPECT_GT(warm_two.summary.coarse_cycles, 0);
   const int fine_two = warm_two.summary.cycles - warm_two.summary.coarse_cycles;
-  std::printf("warm start: one level %d cycles; two levels %d coarse + %d fine\n",
-              warm_one.summary.cycles, warm_two.summary.coarse_cycles, fine_two);
+  std::printf("warm start: one level %d cycles; two levels %d coarse + %d fine, residual %.2e\n",
+              warm_one.summary.cycles, warm_two.summary.coarse_cycles, fine_two,
+              warm_two.summary.periodic_residual);
+  // The neighbour's defect leaves the fine start within the tolerance (README:
+  // ~2e-6): one fine cycle.
+  EXPECT_EQ(fine_two, 1);
   EXPECT_LT(fine_two, warm_one.summary.cycles);
   EXPECT_LE(warm_two.summary.periodic_residual, 1e-5);
   EXPECT_LT(rel(warm_two.summary.power_total_W, cold.summary.power_total_W), 1e-5);
