@@ -4,10 +4,8 @@
 // allowed, print nothing on stdout and leave no file behind (no --out directory,
 // no temporary file next to the inputs).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -368,15 +366,7 @@ class CliBadInput : public pistonopt_test::CliFixture,
  protected:
   // Runs the command with a time limit; returns the exit code (-1: killed by a
   // signal, 124: timed out).
-  int run_limited(const std::string& args) {
-    const std::string command = "timeout -k 5 60 " + quote(PISTONOPT_BINARY) + " " + args + " > " +
-                                quote((dir_ / "stdout").string()) + " 2> " +
-                                quote((dir_ / "stderr").string());
-    const int status = std::system(command.c_str());
-    stdout_ = read(dir_ / "stdout");
-    stderr_ = read(dir_ / "stderr");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
+  int run_limited(const std::string& args) { return run(args, "timeout -k 5 60 "); }
 
   std::set<std::string> files() const {
     std::set<std::string> names;

@@ -55,8 +55,9 @@ class CliFixture : public ::testing::Test {
   }
 
   // Runs "pistonopt ARGS" with stdout/stderr captured; returns the exit code.
-  int run(const std::string& args) {
-    const std::string command = quote(PISTONOPT_BINARY) + " " + args + " > " +
+  // prefix: a command the binary runs under (e.g. "timeout 60 ").
+  int run(const std::string& args, const std::string& prefix = "") {
+    const std::string command = prefix + quote(PISTONOPT_BINARY) + " " + args + " > " +
                                 quote((dir_ / "stdout").string()) + " 2> " +
                                 quote((dir_ / "stderr").string());
     const int status = std::system(command.c_str());

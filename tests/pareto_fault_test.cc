@@ -23,6 +23,7 @@
 #include "optim/history.h"
 #include "tests/child_process.h"
 #include "tests/cli_fixture.h"
+#include "tests/coarse_pareto.h"
 #include "tests/mini_json.h"
 
 namespace {
@@ -37,15 +38,7 @@ using pistonopt_test::read;
 const std::vector<std::string> kKeys = {"groove.width_mm", "lubricant.viscosity_Pa_s"};
 
 std::string pareto_text() {
-  return "base = \"" + (kSourceDir / "configs/base.toml").string() +
-         "\"\n"
-         "set = [\"numerics.axial_nodes = 9\", \"numerics.circumferential_nodes = 5\",\n"
-         "       \"numerics.step_deg = 2\", \"surface.roughness_um = 0.6\",\n"
-         "       \"surface.piston_roughness_um = 0.4242640687\",\n"
-         "       \"surface.bore_roughness_um = 0.4242640687\"]\n"
-         "[[variable]]\nkey = \"groove.width_mm\"\nlower = 1.0\nupper = 8.0\n"
-         "[[variable]]\nkey = \"lubricant.viscosity_Pa_s\"\nlower = 0.0005\nupper = 0.003\n"
-         "[objective]\nfigure = \"power_total_W\"\n"
+  return pistonopt_test::coarse_pareto_problem() +
          "[driver]\nxtol_rel = 1e-3\nftol_rel = 1e-5\nmax_evaluations = 40\n"
          "[pareto]\nfigure = \"wear_rate_m3_per_s\"\npoints = 3\njobs = 2\n";
 }

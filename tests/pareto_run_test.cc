@@ -24,6 +24,7 @@
 #include "optim/output.h"
 #include "optim/pareto.h"
 #include "optim/pareto_report.h"
+#include "tests/coarse_pareto.h"
 
 namespace pistonopt {
 namespace {
@@ -35,15 +36,7 @@ using pistonopt_test::quote;
 const fs::path kConfigDir = fs::path(PISTONOPT_SOURCE_DIR) / "configs";
 
 std::string coarse_text(const std::string& method, int jobs = 1) {
-  return "base = " + json_quote((kConfigDir / "base.toml").string()) +
-         "\n"
-         "set = [\"numerics.axial_nodes = 9\", \"numerics.circumferential_nodes = 5\",\n"
-         "       \"numerics.step_deg = 2\", \"surface.roughness_um = 0.6\",\n"
-         "       \"surface.piston_roughness_um = 0.4242640687\",\n"
-         "       \"surface.bore_roughness_um = 0.4242640687\"]\n"
-         "[[variable]]\nkey = \"groove.width_mm\"\nlower = 1.0\nupper = 8.0\n"
-         "[[variable]]\nkey = \"lubricant.viscosity_Pa_s\"\nlower = 0.0005\nupper = 0.003\n"
-         "[objective]\nfigure = \"power_total_W\"\n"
+  return pistonopt_test::coarse_pareto_problem() +
          "[driver]\nalgorithm = \"LN_COBYLA\"\nxtol_rel = 1e-3\nftol_rel = 1e-5\n"
          "max_evaluations = 60\n"
          "[pareto]\nfigure = \"wear_rate_m3_per_s\"\nmethod = \"" +
