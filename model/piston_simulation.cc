@@ -49,26 +49,6 @@ double pose_residual(const DynamicsState& r_scaled) {
   return std::max(std::abs(r_scaled[2]), std::abs(r_scaled[3]));
 }
 
-// The multistep state (q_prev, q, v_prev, v) of a fine step from that of a
-// coarse step `coarse_step_s` = `ratio` fine steps: q and v at the end of the
-// cycle are kept; one fine step before it, q and v from the cubic Hermite
-// interpolant of (q, v) between the last two coarse steps.
-DynamicsState fine_from_coarse(const DynamicsState& coarse, int ratio, double coarse_step_s) {
-  const double H = coarse_step_s;
-  const double u = 1.0 - 1.0 / ratio;  // between the last two coarse steps (0 .. 1)
-  const double h00 = (1.0 + 2.0 * u) * (1.0 - u) * (1.0 - u), h10 = u * (1.0 - u) * (1.0 - u);
-  const double h01 = u * u * (3.0 - 2.0 * u), h11 = u * u * (u - 1.0);
-  const double d00 = 6.0 * u * u - 6.0 * u, d10 = 3.0 * u * u - 4.0 * u + 1.0;  // d/du
-  const double d11 = 3.0 * u * u - 2.0 * u;
-  DynamicsState y = coarse;
-  for (int k = 0; k < 2; ++k) {
-    const double q0 = coarse[k], q1 = coarse[2 + k], v0 = coarse[4 + k], v1 = coarse[6 + k];
-    y[k] = h00 * q0 + h10 * H * v0 + h01 * q1 + h11 * H * v1;
-    y[4 + k] = d00 * (q0 - q1) / H + d10 * v0 + d11 * v1;
-  }
-  return y;
-}
-
 // How a level's shooting ends. unverified_below = 0 (the fine level): every
 // state is verified by a cycle to the periodic tolerance. > 0 (the coarse level
 // of a two-level start): at the first cycle whose periodic residual is below it,
@@ -235,7 +215,8 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
         coarsening, warm_two_level ? request.warm_start_coarse_state : std::vector<double>{});
     sum.coarse_steps_per_cycle = c.summary.steps_per_cycle;
     if (read_state(c.periodic_state, coarse_orbit)) {
-      coarse_moved = fine_from_coarse(coarse_orbit, coarsening, dyn.step_s() * coarsening);
+      coarse_moved =
+          multistep_state_at_finer_step(coarse_orbit, coarsening, dyn.step_s() * coarsening);
       have_coarse = coarse_moved.allFinite();
       y = coarse_moved;
       if (warm_two_level) {
@@ -250,7 +231,8 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
         DynamicsState orbit = coarse_orbit;
         int multiple = coarsening;
         while (multiple % 2 == 0 && multiple >= 4) {
-          const DynamicsState half = fine_from_coarse(orbit, 2, dyn.step_s() * multiple);
+          const DynamicsState half =
+              multistep_state_at_finer_step(orbit, 2, dyn.step_s() * multiple);
           DynamicsState finer;
           if (!half.allFinite() ||
               !read_state(run_coarser(multiple / 2, {half.data(), half.data() + 8}).periodic_state,
@@ -260,7 +242,7 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
           orbit = finer;
           multiple /= 2;
         }
-        y = fine_from_coarse(orbit, multiple, dyn.step_s() * multiple);
+        y = multistep_state_at_finer_step(orbit, multiple, dyn.step_s() * multiple);
       }
       if (have_coarse && y.allFinite()) {
         current = evaluate(y);

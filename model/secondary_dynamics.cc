@@ -17,6 +17,23 @@ Eigen::Vector2d seg(const DynamicsState& y, int k) { return y.segment<2>(2 * k);
 
 }  // namespace
 
+DynamicsState multistep_state_at_finer_step(const DynamicsState& coarse, int ratio,
+                                            double coarse_step_s) {
+  const double H = coarse_step_s;
+  const double u = 1.0 - 1.0 / ratio;  // between the last two coarse steps (0 .. 1)
+  const double h00 = (1.0 + 2.0 * u) * (1.0 - u) * (1.0 - u), h10 = u * (1.0 - u) * (1.0 - u);
+  const double h01 = u * u * (3.0 - 2.0 * u), h11 = u * u * (u - 1.0);
+  const double d00 = 6.0 * u * u - 6.0 * u, d10 = 3.0 * u * u - 4.0 * u + 1.0;  // d/du
+  const double d11 = 3.0 * u * u - 2.0 * u;
+  DynamicsState y = coarse;
+  for (int k = 0; k < 2; ++k) {
+    const double q0 = coarse[k], q1 = coarse[2 + k], v0 = coarse[4 + k], v1 = coarse[6 + k];
+    y[k] = h00 * q0 + h10 * H * v0 + h01 * q1 + h11 * H * v1;
+    y[4 + k] = d00 * (q0 - q1) / H + d10 * v0 + d11 * v1;
+  }
+  return y;
+}
+
 CylinderPressure make_cylinder_pressure(const PistonModelOptions& options,
                                         const SliderCrank& crank) {
   if (options.pressure.source == PressureSource::table) {

@@ -134,6 +134,14 @@ class SecondaryDynamics {
   Eigen::VectorXd margin_iterate_;   // and of the previous Newton iterate of this step
 };
 
+// The multistep state (q_prev, q, v_prev, v) at a step `ratio` times finer
+// than the one of `coarse`, whose step is `coarse_step_s`: q and v at the end
+// are kept; one fine step before it, q and v from the cubic Hermite
+// interpolant of (q, v) between the last two coarse steps (exact for a cubic
+// trajectory). Moves an orbit of the two-level start to the finer step.
+DynamicsState multistep_state_at_finer_step(const DynamicsState& coarse, int ratio,
+                                            double coarse_step_s);
+
 // Cylinder pressure of the options (table or ideal cycle).
 CylinderPressure make_cylinder_pressure(const PistonModelOptions& options,
                                         const SliderCrank& crank);

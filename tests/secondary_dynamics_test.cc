@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "optim/config.h"
 
@@ -92,6 +93,51 @@ TEST(SecondaryDynamics, EquationsOfMotionHoldAtEveryStep) {
     max_gap = std::max(max_gap, std::abs(s.pin_force_N + s.film_force_N + s.contact_force_N));
   }
   EXPECT_LT(max_gap, 0.05 * max_pin);
+}
+
+// The two-level start's move of a multistep state to a finer step is the cubic
+// Hermite interpolant of (q, v): exact for a cubic trajectory, and for a smooth
+// one its error falls as H^4 in q and H^3 in v.
+TEST(MultistepStateAtFinerStep, ExactForCubicsAndFourthOrderInThePose) {
+  auto q = [](double t, int k) {
+    return k == 0 ? 1e-6 + 2e-4 * t - 3e-2 * t * t + 0.7 * t * t * t
+                  : -4e-5 + 1e-3 * t + 0.2 * t * t - 5.0 * t * t * t;
+  };
+  auto v = [](double t, int k) {
+    return k == 0 ? 2e-4 - 6e-2 * t + 2.1 * t * t : 1e-3 + 0.4 * t - 15.0 * t * t;
+  };
+  auto state = [](auto&& qf, auto&& vf, double H) {
+    DynamicsState y;
+    for (int k = 0; k < 2; ++k) {
+      y[k] = qf(-H, k);
+      y[2 + k] = qf(0.0, k);
+      y[4 + k] = vf(-H, k);
+      y[6 + k] = vf(0.0, k);
+    }
+    return y;
+  };
+  const double H = 4.0 * 0.5 * std::numbers::pi / 180.0 / 314.16;  // 2 deg at 3000 rpm [s]
+  for (int ratio : {2, 4}) {
+    const DynamicsState fine = multistep_state_at_finer_step(state(q, v, H), ratio, H);
+    const DynamicsState expected = state(q, v, H / ratio);
+    for (int i = 0; i < 8; ++i) {
+      EXPECT_NEAR(fine[i], expected[i], 1e-12 * (std::abs(expected[i]) + 1e-9)) << i;
+    }
+  }
+  // q = sin(w t + 0.3): errors at H and H/2 (2 and 1 deg), ratio 4.
+  const double w = 314.16;
+  auto qs = [w](double t, int) { return std::sin(w * t + 0.3); };
+  auto vs = [w](double t, int) { return w * std::cos(w * t + 0.3); };
+  double eq[2], ev[2];
+  for (int level = 0; level < 2; ++level) {
+    const double h = H * (level == 0 ? 1.0 : 0.5);
+    const DynamicsState fine = multistep_state_at_finer_step(state(qs, vs, h), 4, h);
+    const DynamicsState expected = state(qs, vs, h / 4);
+    eq[level] = std::abs(fine[0] - expected[0]);
+    ev[level] = std::abs(fine[4] - expected[4]);
+  }
+  EXPECT_NEAR(std::log2(eq[0] / eq[1]), 4.0, 0.3);
+  EXPECT_NEAR(std::log2(ev[0] / ev[1]), 3.0, 0.3);
 }
 
 }  // namespace
