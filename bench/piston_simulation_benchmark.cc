@@ -101,10 +101,9 @@ Figures figures_of(const pistonopt::SimulationSummary& s) {
   return {s.power_total_W, s.power_hydrodynamic_W, s.min_film_m};
 }
 
-// Crank steps integrated by a run (coarse-start cycles have fewer steps).
+// Crank steps integrated by a run, at every level of the two-level start.
 double steps_of(const pistonopt::SimulationSummary& s) {
-  return static_cast<double>(s.cycles - s.coarse_cycles) * s.steps_per_cycle +
-         static_cast<double>(s.coarse_cycles) * s.coarse_steps_per_cycle;
+  return static_cast<double>(s.steps_integrated);
 }
 
 // Runs simulate() once per iteration and reports the counters above; `reference`

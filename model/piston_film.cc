@@ -187,7 +187,13 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
   tau_p_.setZero(n);
   dmf_p_.setZero(n);
   poiseuille_coef_.setZero(n);
-  weights_.setZero(n, 2);
+  pressure_weights_.setZero(n, 2);
+  for (int k = 0; k < n; ++k) {
+    if (!(land_area2_[k] > 0.0)) continue;
+    pressure_weights_(k, 0) = land_area2_[k] * direction_(k, 0);
+    pressure_weights_(k, 1) = land_area2_[k] * direction_(k, 1);
+  }
+  weights_ = pressure_weights_;
   functional_.setZero(2, 4);
   h_.setZero(n);
   hdot_.setZero(n);
@@ -343,17 +349,13 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
 
 const FilmLoad& PistonFilm::add_jacobian() {
   if (jacobian_ready_) return load_;
-  const PistonMesh& m = *mesh_;
-  const int n = m.node_count();
-  const auto& area = m.land_area();
   // Functionals of dp: the film force and moment, plus the Poiseuille friction
   // moment through dp/dxi (its nodal weights spread over the gradient stencil).
-  for (int k = 0; k < n; ++k) {
-    const double a = 2.0 * area[static_cast<size_t>(k)];
-    weights_(k, 0) = a > 0.0 ? a * direction_(k, 0) : 0.0;
-    weights_(k, 1) = a > 0.0 ? a * direction_(k, 1) : 0.0;
-  }
   if (options_.model.poiseuille_shear) {
+    const PistonMesh& m = *mesh_;
+    const int n = m.node_count();
+    const auto& area = m.land_area();
+    weights_ = pressure_weights_;
     for (int k = 0; k < n; ++k) {
       const double weight = poiseuille_coef_[k];
       if (weight == 0.0 || !(area[static_cast<size_t>(k)] > 0.0)) continue;

@@ -80,7 +80,9 @@ class PistonFilm {
   std::unique_ptr<ReynoldsSolver> reynolds_;
   Eigen::MatrixXd direction_;  // nodes x 2: dh/d(x_cm, phi) = dhdot/d(x_cm', phi')
   Eigen::VectorXd h_, hdot_, pc_, dpc_;
-  Eigen::MatrixXd weights_;     // nodes x 2: (F, M_h) weights of the nodal pressure, both halves
+  // Nodes x 2: the (F_h, M_h) weights of the nodal pressure, both halves (0 off
+  // the lands), fixed by the mesh; weights_ adds the Poiseuille moment's stencil.
+  Eigen::MatrixXd pressure_weights_, weights_;
   Eigen::MatrixXd functional_;  // 2 x 4: d(F_h, M_h + M_f,poiseuille)/d(pose, rate)
   struct Gradient {             // dp/dxi at a node = w_lo p_lo + w_self p + w_hi p_hi [1/m]
     int lo = -1, hi = -1;

@@ -12,6 +12,9 @@ namespace {
 
 constexpr double kBdf2[3] = {1.5, -2.0, 0.5};
 constexpr double kEuler[3] = {1.0, -1.0, 0.0};
+// A Newton update smaller than this (in clearances, StepNewtonOptions) may be
+// taken without evaluating the film at it.
+constexpr double kSmallUpdate = 1e-5;
 
 Eigen::Vector2d seg(const DynamicsState& y, int k) { return y.segment<2>(2 * k); }
 
@@ -175,7 +178,8 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   t.min_film_m = std::numeric_limits<double>::infinity();
   int contact_steps = 0;
 
-  Eigen::Vector2d qpp = seg(y, 0);  // q_{n-2} for the predictor
+  // q_{n-2}, q_{n-3} for the predictor (valid from steps 3 and 4).
+  Eigen::Vector2d qpp = seg(y, 0), qppp = qpp;
   // Newton matrix of the previous step and the pose it was evaluated at.
   Eigen::Matrix2d J_previous = Eigen::Matrix2d::Zero();
   Eigen::Vector2d q_previous = Eigen::Vector2d::Zero();
@@ -211,7 +215,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       film_jacobians(in, q, v, Gq, Gv);
       return mass_ * (c[0] * c[0] / (dt_ * dt_)) - Gq - Gv * (c[0] / dt_);
     };
-    // Newton from the predictor (quadratic extrapolation of the pose); if that
+    // Newton from the predictor (polynomial extrapolation of the pose); if that
     // fails, once more from the previous pose. Trial points of the line search
     // are evaluated without the Jacobian; it is added only where it is used.
     Eigen::Vector2d q, r, q_jacobian = Eigen::Vector2d::Zero();
@@ -221,7 +225,13 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
     for (int attempt = 0; attempt < 2 && !converged; ++attempt) {
       if (attempt == 1 || from_rest) {
         q = qn;
-      } else if (k >= 3) {
+      } else if (k >= 4) {
+        // Cubic extrapolation: its first Newton update is ~10x smaller than the
+        // quadratic's (0.5 deg, base case: mostly 1e-10..1e-9 c against
+        // 1e-8..1e-7 c), so it is taken unevaluated more often (film
+        // evaluations per step 1.43 -> 1.25); quartic was measured no better.
+        q = 4.0 * qn - 6.0 * qp + 4.0 * qpp - qppp;
+      } else if (k == 3) {
         q = 3.0 * qn - 3.0 * qp + qpp;  // quadratic extrapolation
       } else {
         q = 2.0 * qn - qp;
@@ -242,7 +252,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
         Eigen::Vector2d dq = -J.partialPivLu().solve(r);
         const double size = std::max(std::abs(dq[0]) / cl, std::abs(dq[1]) * L / cl);
         if (!std::isfinite(size)) break;
-        if (newton_.accept_small_update && have_ref && size < 1e-5) {
+        if (newton_.accept_small_update && have_ref && size < kSmallUpdate) {
           // Residual left by the full Newton update, <= (1/2) |dJ/dq| |dq|^2 in the
           // scaled norms (Kantorovich), with the change of the Newton matrix
           // since the reference iterate's as a bound of its derivative (from the
@@ -346,9 +356,16 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
     }
     // The step sensitivity needs the Newton matrix at the accepted pose (after an
     // accepted small update: at the pose before it, |dq| < 1e-5 c away).
+    // The same holds when the last update was evaluated (the line search's
+    // first trial converged) but was that small: the Newton matrix of the
+    // iterate before it serves (no extra Jacobian).
     if (!jacobian_current && sensitivity) {
-      J = jacobian_at(q);
-      q_jacobian = q;
+      const double moved =
+          std::max(std::abs(q[0] - q_jacobian[0]) / cl, std::abs(q[1] - q_jacobian[1]) * L / cl);
+      if (!(newton_.accept_small_update && moved < kSmallUpdate)) {
+        J = jacobian_at(q);
+        q_jacobian = q;
+      }
     }
     const FilmLoad* load = &film_.last_load();
     margin_previous_ = film_.reynolds().complementarity_margin();
@@ -369,6 +386,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       s_vp = s_v;
       s_v = s_vnew;
     }
+    qppp = qpp;
     qpp = qp;
     y.segment<2>(0) = qn;
     y.segment<2>(2) = q;
