@@ -69,6 +69,8 @@ constexpr int kCoarseMaxCycles = 8;
 // The coarsest step [deg]. 4 deg (factor 8) was measured too: the warm start's
 // fine residual rose from 2e-6 to 7e-6, too close to the tolerance to rely on.
 constexpr double kCoarsestStepDeg = 2.0;
+// The coarsest step of a cold start's first level [deg] (see cold_higher).
+constexpr double kColdCoarsestStepDeg = 4.0;
 // Residual, in periodic tolerances, below which the coarse level's last Newton
 // update is taken unverified.
 constexpr double kUnverifiedBelow = 10.0;
@@ -210,26 +212,45 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
     report("coarse", c.summary.periodic_residual);
     return c;
   };
+  // A cold start begins one halving higher while that step is at most
+  // kColdCoarsestStepDeg: the start-up and the first shooting cycles are the
+  // cheapest there, and the halving chain below brings the orbit down.
+  const bool cold_higher = two_level && !warm_two_level && N % (2 * coarsening) == 0 &&
+                           N / (2 * coarsening) >= 3 &&
+                           options.numerics.step_rad * 2 * coarsening <=
+                               kColdCoarsestStepDeg * std::numbers::pi / 180.0 * (1.0 + 1e-12);
+  const int top = cold_higher ? 2 * coarsening : coarsening;
   if (two_level) {
-    const SimulationResult c = run_coarser(
-        coarsening, warm_two_level ? request.warm_start_coarse_state : std::vector<double>{});
+    const SimulationResult c =
+        run_coarser(top, warm_two_level ? request.warm_start_coarse_state : std::vector<double>{});
     sum.coarse_steps_per_cycle = c.summary.steps_per_cycle;
-    if (read_state(c.periodic_state, coarse_orbit)) {
-      coarse_moved =
-          multistep_state_at_finer_step(coarse_orbit, coarsening, dyn.step_s() * coarsening);
-      have_coarse = coarse_moved.allFinite();
-      y = coarse_moved;
+    DynamicsState orbit;
+    bool have_start = false;
+    if (read_state(c.periodic_state, orbit)) {
       if (warm_two_level) {
-        y += warm_defect;
+        coarse_orbit = orbit;
+        coarse_moved =
+            multistep_state_at_finer_step(coarse_orbit, coarsening, dyn.step_s() * coarsening);
+        have_coarse = coarse_moved.allFinite();
+        y = coarse_moved + warm_defect;
+        have_start = have_coarse;
       } else {
         // Cold: the coarse orbit misses the fine one by the step's
         // discretisation difference of the slow tilt mode (periodic residual
         // 2.6e-5 at the fine step for 2 deg against 0.5 deg: a second fine
         // cycle). One cycle at half the coarse step from it, its Newton update
         // unverified, and so on while the multiple halves, starts the fine level
-        // at a quarter of that per halving (1.7e-6 from 1 deg).
-        DynamicsState orbit = coarse_orbit;
-        int multiple = coarsening;
+        // at a quarter of that per halving (1.7e-6 from 1 deg). The orbit at
+        // coarse_start_factor on the way is the one warm starts carry.
+        int multiple = top;
+        auto keep_coarse = [&] {
+          if (multiple != coarsening) return;
+          coarse_orbit = orbit;
+          coarse_moved =
+              multistep_state_at_finer_step(coarse_orbit, coarsening, dyn.step_s() * coarsening);
+          have_coarse = coarse_moved.allFinite();
+        };
+        keep_coarse();
         while (multiple % 2 == 0 && multiple >= 4) {
           const DynamicsState half =
               multistep_state_at_finer_step(orbit, 2, dyn.step_s() * multiple);
@@ -241,10 +262,12 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
           }
           orbit = finer;
           multiple /= 2;
+          keep_coarse();
         }
         y = multistep_state_at_finer_step(orbit, multiple, dyn.step_s() * multiple);
+        have_start = true;
       }
-      if (have_coarse && y.allFinite()) {
+      if (have_start && y.allFinite()) {
         current = evaluate(y);
         started = current.ok;
       }

@@ -172,9 +172,11 @@ TEST(PistonSimulation, TwoLevelStartReachesTheSingleLevelOrbit) {
   const SimulationResult two = run(options());
   EXPECT_EQ(one.summary.coarse_cycles, 0);
   EXPECT_GT(two.summary.coarse_cycles, 0);
-  EXPECT_EQ(two.summary.coarse_steps_per_cycle, 180);
-  // Cold: 2 deg then 1 deg levels leave the fine start within the tolerance
-  // (README: 1.7e-6), so one fine cycle; fewer crank steps than one level.
+  // Cold: the first level at 4 deg (one halving above the factor's 2 deg),
+  // then one cycle each at 2 deg and 1 deg leave the fine start within the
+  // tolerance (README: 1.7e-6), so one fine cycle; fewer crank steps than one
+  // level.
+  EXPECT_EQ(two.summary.coarse_steps_per_cycle, 90);
   EXPECT_EQ(one.summary.steps_integrated, 720L * one.summary.cycles);
   EXPECT_EQ(two.summary.cycles - two.summary.coarse_cycles, 1);
   EXPECT_LT(two.summary.steps_integrated, one.summary.steps_integrated);
@@ -207,6 +209,9 @@ TEST(PistonSimulation, TwoLevelStartReachesTheSingleLevelOrbit) {
   two_level.warm_start_defect = two.coarse_defect;
   const SimulationResult warm_two = run(moved, two_level);
   EXPECT_GT(warm_two.summary.coarse_cycles, 0);
+  // Warm: the coarse level at the factor's 2 deg only, started from the cold
+  // run's 2 deg orbit.
+  EXPECT_EQ(warm_two.summary.coarse_steps_per_cycle, 180);
   const int fine_two = warm_two.summary.cycles - warm_two.summary.coarse_cycles;
   std::printf("warm start: one level %d cycles; two levels %d coarse + %d fine, residual %.2e\n",
               warm_one.summary.cycles, warm_two.summary.coarse_cycles, fine_two,
