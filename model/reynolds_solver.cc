@@ -142,7 +142,11 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   p_.setZero(n);
   p_system_.setZero(n);
   margin_.setConstant(n, std::numeric_limits<double>::max());
-  squeeze_coef_.setZero(nu);
+  squeeze_coef_.resize(nu);
+  for (int u = 0; u < nu; ++u) {
+    squeeze_coef_[u] = -12.0 * options_.viscosity_Pa_s *
+                       mesh.land_area()[static_cast<size_t>(free_nodes_[static_cast<size_t>(u)])];
+  }
   face_hf_.setZero(n_faces);
   face_k_.setZero(n_faces);
   face_dk_.setZero(n_faces);
@@ -358,10 +362,12 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
       wd[s] = gap.derivative - shear.derivative;
     }
   }
-  // Scatter into the matrix values and the right-hand side.
-  double* values = full_values_.data();
+  // Scatter into the matrix values (half-Sommerfeld: straight into the
+  // matrix, which no active set modifies) and the right-hand side.
+  double* values =
+      options_.cavitation == CavitationModel::reynolds ? full_values_.data() : matrix_.valuePtr();
   double* f = full_rhs_.data();
-  std::fill(full_values_.begin(), full_values_.end(), 0.0);
+  std::fill(values, values + matrix_.nonZeros(), 0.0);
   full_rhs_.setZero();
   for (const InteriorFace& face : interior_faces_) {
     const double k = kf[face.s];
@@ -378,13 +384,18 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
   const double six_mu_U = 6.0 * mu * U;
   for (const WedgeTerm& t : wedge_west_) f[t.u] += six_mu_U * t.geometry * wg[t.s];
   for (const WedgeTerm& t : wedge_east_) f[t.u] -= six_mu_U * t.geometry * wg[t.s];
-  const auto& area = mesh_.land_area();
-  const bool standard = factors_.model() == ReynoldsModel::standard;
+  // d(h_T)/dt = (dh_T/dh) dh/dt, the factor taken at the floored film
+  // (standard Reynolds: 1, squeeze_coef_ fixed since construction).
+  if (factors_.model() != ReynoldsModel::standard) {
+    const auto& area = mesh_.land_area();
+    for (int u = 0; u < unknowns(); ++u) {
+      const int node = free_nodes_[static_cast<size_t>(u)];
+      squeeze_factor_[u] = factors_.mean_gap(h_eff_[node]).derivative;
+      squeeze_coef_[u] = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u];
+    }
+  }
   for (int u = 0; u < unknowns(); ++u) {
     const int node = free_nodes_[static_cast<size_t>(u)];
-    // d(h_T)/dt = (dh_T/dh) dh/dt, the factor taken at the floored film.
-    squeeze_factor_[u] = standard ? 1.0 : factors_.mean_gap(h_eff_[node]).derivative;
-    squeeze_coef_[u] = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u];
     squeeze_rate_[u] = hdot[node];
     f[u] += squeeze_coef_[u] * hdot[node];
   }
@@ -401,7 +412,7 @@ bool ReynoldsSolver::factorize_with_active_set() {
   const double ftol = 1e-13 * fscale;
   bool restarted = false;
   for (int it = 0; it < options_.max_active_set_iterations; ++it) {
-    std::copy(full_values_.begin(), full_values_.end(), values);
+    if (lcp) std::copy(full_values_.begin(), full_values_.end(), values);
     rhs_ = full_rhs_;
     for (int u = 0; u < nu; ++u) {
       if (!active_[static_cast<size_t>(u)]) continue;

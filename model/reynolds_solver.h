@@ -192,7 +192,9 @@ class ReynoldsSolver {
   std::vector<WedgeTerm> wedge_west_, wedge_east_;
 
   Eigen::SparseMatrix<double> matrix_;
-  std::vector<double> full_values_;  // matrix values before cavitation elimination
+  // Matrix values before cavitation elimination (Reynolds cavitation; with
+  // half-Sommerfeld the matrix is assembled in place).
+  std::vector<double> full_values_;
   // Upper + natural ordering: Eigen factorises the stored matrix in place (no
   // permuted copy per factorisation); the fill-reducing order is in the unknown
   // numbering (renumber_fill_reducing).
