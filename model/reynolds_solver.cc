@@ -5,8 +5,76 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace pistonopt {
+namespace {
+
+// The adjoint contraction of derivative_functionals over one run of faces
+// (a = first node + k, b = a + stride, face first + k), two faces at a time in
+// the lanes of an SSE2 register (Eigen's fixed-size packet), the odd face last
+// in scalar form: sum[i][c] += beta_i(k) dhf_c(k) with
+//   beta_i = dk (p_a - p_b) (lambda_ib - lambda_ia)
+//            + 6 mu U dg (w_a lambda_ia - w_b lambda_ib)   (axial faces only),
+//   dhf_c  = (h'_a d_ca + h'_b d_cb) / 2.
+// The lane sums reassociate the sum (round-off only).
+using Pair = Eigen::Array2d;
+
+template <class T>
+T load(const double* x, int k);
+template <>
+double load<double>(const double* x, int k) {
+  return x[k];
+}
+template <>
+Pair load<Pair>(const double* x, int k) {
+  return Eigen::Map<const Pair>(x + k);
+}
+
+template <int M, int NG>
+struct FaceRunData {
+  const double *dk = nullptr, *wedge = nullptr, *wa = nullptr, *wb = nullptr;  // at the faces
+  const double *pa = nullptr, *pb = nullptr, *ha = nullptr, *hb = nullptr;     // at a and b
+  const double* la[M] = {};  // lambda_i at a and b
+  const double* lb[M] = {};
+  const double* da[NG] = {};  // direction c at a and b
+  const double* db[NG] = {};
+  double six_mu_U = 0.0;
+};
+
+template <class T, int M, int NG, bool kAxial>
+void add_face_contraction(const FaceRunData<M, NG>& d, int k, T (&sum)[M][NG]) {
+  const T kd = load<T>(d.dk, k) * (load<T>(d.pa, k) - load<T>(d.pb, k));
+  const T ha = 0.5 * load<T>(d.ha, k), hb = 0.5 * load<T>(d.hb, k);
+  T dhf[NG];
+  for (int c = 0; c < NG; ++c) dhf[c] = ha * load<T>(d.da[c], k) + hb * load<T>(d.db[c], k);
+  for (int i = 0; i < M; ++i) {
+    const T la = load<T>(d.la[i], k), lb = load<T>(d.lb[i], k);
+    T beta = kd * (lb - la);
+    if constexpr (kAxial) {
+      const T w = d.six_mu_U * load<T>(d.wedge, k);
+      beta += w * load<T>(d.wa, k) * la - w * load<T>(d.wb, k) * lb;
+    }
+    for (int c = 0; c < NG; ++c) sum[i][c] += beta * dhf[c];
+  }
+}
+
+template <int M, int NG, bool kAxial>
+void add_run_contraction(const FaceRunData<M, NG>& d, int count, double (&sum)[M][NG]) {
+  Pair pairs[M][NG];
+  for (int i = 0; i < M; ++i) {
+    for (int c = 0; c < NG; ++c) pairs[i][c] = Pair::Zero();
+  }
+  int k = 0;
+  for (; k + 2 <= count; k += 2) add_face_contraction<Pair, M, NG, kAxial>(d, k, pairs);
+  double tail[M][NG] = {};
+  for (; k < count; ++k) add_face_contraction<double, M, NG, kAxial>(d, k, tail);
+  for (int i = 0; i < M; ++i) {
+    for (int c = 0; c < NG; ++c) sum[i][c] += pairs[i][c].sum() + tail[i][c];
+  }
+}
+
+}  // namespace
 
 ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& factors,
                                const ReynoldsOptions& options)
@@ -152,7 +220,6 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   face_dk_.setZero(n_faces);
   face_wedge_g_.setZero(axial_faces_);
   face_wedge_d_.setZero(axial_faces_);
-  face_beta_.setZero(n_faces);
   h_eff_.setZero(n);
   h_eff_d_.setZero(n);
   cavitated_.assign(static_cast<size_t>(n), 0);
@@ -599,48 +666,64 @@ void ReynoldsSolver::derivative_functionals(const Eigen::MatrixXd& weights,
     for (int u = 0; u < nu; ++u) lambda[node_of[u]] = active[u] ? 0.0 : x[u];
   }
   // Film directions: the face terms of derivatives() contracted with lambda,
-  //   lambda_a (-dk dpa + w_a dw) + lambda_b (dk dpa - w_b dw),  dk, dw linear in
-  // the face film dhf = (h'_a dh_a + h'_b dh_b) / 2, gathered into nodal weights.
-  work_node_.resize(n, m);
-  work_node_.setZero();
+  //   beta_i = lambda_a (-dk dpa + w_a dw) + lambda_b (dk dpa - w_b dw) per unit
+  // face film, times the face film's change dhf_c = (h'_a dh_a + h'_b dh_b) / 2
+  // of each direction, summed over the faces in one pass (no nodal arrays).
+  out.resize(m, ng + ns);
   const double six_mu_U = 6.0 * mu * U_;
-  using ConstSegment = Eigen::Map<const Eigen::ArrayXd>;
-  using Segment = Eigen::Map<Eigen::ArrayXd>;
-  for (Eigen::Index i = 0; i < m; ++i) {
-    // Per run: the face contractions beta with the neighbours at the run's
-    // stride, then their shares (h'/2) beta added to the faces' west and east
-    // nodes in two separate passes, so no element reads what another writes.
-    const double* lam = work_lambda_.col(i).data();
-    double* gamma = work_node_.col(i).data();
+  auto contract = [&](auto weights_per_pass, auto directions_per_pass, Eigen::Index i0,
+                      Eigen::Index c0) {
+    constexpr int M = decltype(weights_per_pass)::value, NG = decltype(directions_per_pass)::value;
+    double sum[M][NG] = {};
     for (const FaceRun& run : face_runs_) {
       const int a0 = run.first_node, b0 = a0 + run.stride, s0 = run.first_face;
-      const Eigen::Index count = run.count;
-      const ConstSegment la(lam + a0, count), lb(lam + b0, count);
-      const auto kd =
-          ConstSegment(face_dk_.data() + s0, count) *
-          (ConstSegment(p_system_.data() + a0, count) - ConstSegment(p_system_.data() + b0, count));
-      Segment beta(face_beta_.data() + s0, count);
-      if (s0 < axial_faces_) {
-        const auto w = six_mu_U * ConstSegment(face_wedge_d_.data() + s0, count);
-        beta = kd * (lb - la) + w * ConstSegment(face_wedge_a_.data() + s0, count) * la -
-               w * ConstSegment(face_wedge_b_.data() + s0, count) * lb;
-      } else {
-        beta = kd * (lb - la);
+      FaceRunData<M, NG> d;
+      d.dk = face_dk_.data() + s0;
+      d.pa = p_system_.data() + a0;
+      d.pb = p_system_.data() + b0;
+      d.ha = h_eff_d_.data() + a0;
+      d.hb = h_eff_d_.data() + b0;
+      d.wedge = face_wedge_d_.data() + s0;
+      d.wa = face_wedge_a_.data() + s0;
+      d.wb = face_wedge_b_.data() + s0;
+      d.six_mu_U = six_mu_U;
+      for (int i = 0; i < M; ++i) {
+        d.la[i] = work_lambda_.col(i0 + i).data() + a0;
+        d.lb[i] = work_lambda_.col(i0 + i).data() + b0;
       }
-      Segment(gamma + a0, count) += 0.5 * ConstSegment(h_eff_d_.data() + a0, count) * beta;
-      Segment(gamma + b0, count) += 0.5 * ConstSegment(h_eff_d_.data() + b0, count) * beta;
+      for (int c = 0; c < NG; ++c) {
+        d.da[c] = dh.col(c0 + c).data() + a0;
+        d.db[c] = dh.col(c0 + c).data() + b0;
+      }
+      if (s0 < axial_faces_) {
+        add_run_contraction<M, NG, true>(d, run.count, sum);
+      } else {
+        add_run_contraction<M, NG, false>(d, run.count, sum);
+      }
+    }
+    for (int i = 0; i < M; ++i) {
+      for (int c = 0; c < NG; ++c) out(i0 + i, c0 + c) = sum[i][c];
+    }
+  };
+  if (m == 2 && ng == 2) {
+    contract(std::integral_constant<int, 2>{}, std::integral_constant<int, 2>{}, 0, 0);
+  } else {
+    for (Eigen::Index i = 0; i < m; ++i) {
+      for (Eigen::Index c = 0; c < ng; ++c) {
+        contract(std::integral_constant<int, 1>{}, std::integral_constant<int, 1>{}, i, c);
+      }
     }
   }
   if (factors_.model() == ReynoldsModel::average) {
     for (int u = 0; u < nu; ++u) {
       const int node = free_nodes_[static_cast<size_t>(u)];
       const double g = squeeze_gap_term(u);
-      for (Eigen::Index i = 0; i < m; ++i) work_node_(node, i) += g * work_lambda_(node, i);
+      for (Eigen::Index i = 0; i < m; ++i) {
+        for (Eigen::Index c = 0; c < ng; ++c) {
+          out(i, c) += g * work_lambda_(node, i) * dh(node, c);
+        }
+      }
     }
-  }
-  out.resize(m, ng + ns);
-  for (Eigen::Index c = 0; c < ng; ++c) {
-    for (Eigen::Index i = 0; i < m; ++i) out(i, c) = work_node_.col(i).dot(dh.col(c));
   }
   // Squeeze directions: out(i, ng + c) = sum_u g_u dhdot(node, c) lambda_i(node),
   // the two directions of a pass summed side by side (independent chains).

@@ -208,12 +208,11 @@ class ReynoldsSolver {
   Eigen::VectorXd p_system_, margin_;
   // Per unknown: dh_T/dh, the squeeze coefficient -12 mu A dh_T/dh and dh/dt;
   // per structured face: film hf, conductance, its derivative, the wedge value
-  // g and dg/dhf (axial faces), the adjoint contraction beta of one field.
+  // g and dg/dhf (axial faces).
   Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, squeeze_coef_, squeeze_rate_, x_, p_, face_hf_,
       face_k_, face_dk_, face_wedge_g_, face_wedge_d_, h_eff_, h_eff_d_;
-  mutable Eigen::VectorXd face_beta_;
   std::vector<char> cavitated_, active_, new_active_;
-  mutable Eigen::MatrixXd work_rhs_, work_x_, work_node_, work_lambda_;
+  mutable Eigen::MatrixXd work_rhs_, work_x_, work_lambda_;
   double U_ = 0.0;
   int last_iterations_ = 0;
 };

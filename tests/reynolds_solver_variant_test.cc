@@ -275,6 +275,15 @@ TEST_P(ReynoldsLinearSolverTest, SamePressureAndDerivativesAsTheDefault) {
     variant.derivatives(p.direction, p.direction, dp);
     const Eigen::MatrixXd direct = w.transpose() * dp;
     EXPECT_LT((gv - direct).norm(), 1e-9 * direct.norm()) << "adjoint vs direct";
+    // Other shapes than PistonFilm's 2 functionals x 2 film directions take the
+    // general path: 3 functionals, the tilt direction alone, both squeeze ones.
+    Eigen::MatrixXd w3(w.rows(), 3), dh1 = p.direction.rightCols(1);
+    w3 << w, w.col(0) - 3.0 * w.col(1);
+    Eigen::MatrixXd g3, dp3;
+    variant.derivative_functionals(w3, dh1, p.direction, g3);
+    variant.derivatives(dh1, p.direction, dp3);
+    const Eigen::MatrixXd direct3 = w3.transpose() * dp3;
+    EXPECT_LT((g3 - direct3).norm(), 1e-9 * direct3.norm()) << "general shape";
   }
 }
 
