@@ -49,10 +49,9 @@ constexpr std::array<std::array<double, 4>, 7> kShearStress = {{{14.1, 2.45, 2.3
 // lowest edge).
 constexpr double kShearFitMinH = 0.5;
 
-// Evaluates f(H, table index) at the tabulated gammas bracketing gamma and
-// interpolates linearly in ln(gamma).
-template <typename F>
-Value interpolate(double gamma, F&& f) {
+}  // namespace
+
+GammaBracket bracket(double gamma) {
   if (!(gamma >= kGamma.front() * (1 - 1e-12) && gamma <= kGamma.back() * (1 + 1e-12))) {
     throw std::invalid_argument("Patir-Cheng factors: pattern ratio gamma = " +
                                 std::to_string(gamma) + " outside the tabulated [1/9, 9]");
@@ -62,16 +61,27 @@ Value interpolate(double gamma, F&& f) {
   const double t = std::clamp(
       (std::log(gamma) - std::log(kGamma[k])) / (std::log(kGamma[k + 1]) - std::log(kGamma[k])),
       0.0, 1.0);
-  if (t == 0.0) return f(k);  // a tabulated gamma
-  if (t == 1.0) return f(k + 1);
-  const Value a = f(k), b = f(k + 1);
-  return {(1 - t) * a.value + t * b.value, (1 - t) * a.d_dH + t * b.d_dH};
+  return {k, t};
+}
+
+namespace {
+
+// Evaluates f(H, table index) at the tabulated gammas of the bracket and
+// interpolates linearly in ln(gamma).
+template <typename F>
+Value interpolate(const GammaBracket& g, F&& f) {
+  if (g.t == 0.0) return f(g.k);  // a tabulated gamma
+  if (g.t == 1.0) return f(g.k + 1);
+  const Value a = f(g.k), b = f(g.k + 1);
+  return {(1 - g.t) * a.value + g.t * b.value, (1 - g.t) * a.d_dH + g.t * b.d_dH};
 }
 
 }  // namespace
 
-Value pressure_flow(double H, double gamma) {
-  return interpolate(gamma, [&](size_t k) {
+Value pressure_flow(double H, double gamma) { return pressure_flow(H, bracket(gamma)); }
+
+Value pressure_flow(double H, const GammaBracket& g) {
+  return interpolate(g, [&](size_t k) {
     const auto& c = kFlow[k];
     const bool clamped = H < c[2];
     const double x = clamped ? c[2] : H;
@@ -88,8 +98,10 @@ Value pressure_flow(double H, double gamma) {
   });
 }
 
-Value shear_flow(double H, double gamma) {
-  return interpolate(gamma, [&](size_t k) {
+Value shear_flow(double H, double gamma) { return shear_flow(H, bracket(gamma)); }
+
+Value shear_flow(double H, const GammaBracket& g) {
+  return interpolate(g, [&](size_t k) {
     const auto& c = kShearFlow[k];
     const bool clamped = H < kShearFitMinH;
     const double x = clamped ? kShearFitMinH : H;
@@ -107,7 +119,11 @@ Value shear_flow(double H, double gamma) {
 }
 
 Value shear_stress_shear_flow(double H, double gamma) {
-  return interpolate(gamma, [&](size_t k) {
+  return shear_stress_shear_flow(H, bracket(gamma));
+}
+
+Value shear_stress_shear_flow(double H, const GammaBracket& g) {
+  return interpolate(g, [&](size_t k) {
     const auto& c = kShearStress[k];
     const bool clamped = H < kShearFitMinH;
     const double x = clamped ? kShearFitMinH : H;
@@ -118,7 +134,11 @@ Value shear_stress_shear_flow(double H, double gamma) {
 }
 
 Value shear_stress_pressure(double H, double gamma) {
-  return interpolate(gamma, [&](size_t k) {
+  return shear_stress_pressure(H, bracket(gamma));
+}
+
+Value shear_stress_pressure(double H, const GammaBracket& g) {
+  return interpolate(g, [&](size_t k) {
     const auto& c = kPressureShear[k];
     const bool clamped = H < c[2];
     const double x = clamped ? c[2] : H;
@@ -127,26 +147,30 @@ Value shear_stress_pressure(double H, double gamma) {
   });
 }
 
-namespace {
-double sliding_factor(double H) {
-  const double z = H / 3.0;
-  if (z >= 10.0) return 1.0;
-  if (z <= 1.0) {
-    const double poly =
-        -55.0 + z * (132.0 + z * (345.0 + z * (-160.0 + z * (-405.0 + z * (60.0 + 147.0 * z)))));
-    return 35.0 / 32.0 * z * (std::pow(1.0 - z * z, 3) * std::log(300.0 * (1.0 + z)) + poly / 60.0);
-  }
-  return 35.0 / 32.0 * z *
-         (std::pow(1.0 - z * z, 3) * std::log((z + 1.0) / (z - 1.0)) +
-          z / 15.0 * (66.0 + z * z * (30.0 * z * z - 80.0)));
-}
-}  // namespace
-
 Value shear_stress_sliding(double H) {
-  // The closed form has no simple derivative across its branches: central
-  // difference with a step of 1e-6 (truncation ~1e-12, roundoff ~1e-10).
-  const double step = 1e-6 * std::max(1.0, std::abs(H));
-  return {sliding_factor(H), (sliding_factor(H + step) - sliding_factor(H - step)) / (2 * step)};
+  // phi_f = (35/32) z [(1 - z^2)^3 L(z) + P(z)], z = H / 3, with
+  // L = ln(300 (1 + z)), P = poly(z) / 60 for z <= 1 and L = ln((z + 1) / (z - 1)),
+  // P = z (66 + z^2 (30 z^2 - 80)) / 15 above; 1 from z = 10 on.
+  const double z = H / 3.0;
+  if (z >= 10.0) return {1.0, 0.0};
+  const double q = 1.0 - z * z, q2 = q * q, q3 = q2 * q;
+  double L, dL, P, dP;
+  if (z <= 1.0) {
+    L = std::log(300.0 * (1.0 + z));
+    dL = 1.0 / (1.0 + z);
+    P = (-55.0 + z * (132.0 + z * (345.0 + z * (-160.0 + z * (-405.0 + z * (60.0 + 147.0 * z)))))) /
+        60.0;
+    dP = (132.0 + z * (690.0 + z * (-480.0 + z * (-1620.0 + z * (300.0 + 882.0 * z))))) / 60.0;
+  } else {
+    L = std::log((z + 1.0) / (z - 1.0));
+    dL = -2.0 / (z * z - 1.0);
+    P = z / 15.0 * (66.0 + z * z * (30.0 * z * z - 80.0));
+    dP = (66.0 + z * z * (150.0 * z * z - 240.0)) / 15.0;
+  }
+  const double bracket_term = q3 * L + P;
+  const double d_bracket = -6.0 * z * q2 * L + q3 * dL + dP;
+  constexpr double k = 35.0 / 32.0;
+  return {k * z * bracket_term, k * (bracket_term + z * d_bracket) / 3.0};
 }
 
 Value expected_gap(double H) {
@@ -162,6 +186,10 @@ FilmFactorModel::FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surf
       sigma_(surface.roughness_m),
       gamma_(surface.pattern_ratio),
       average_(model == ReynoldsModel::average) {
+  if (average_) {
+    along_ = patir_cheng::bracket(gamma_);
+    across_ = patir_cheng::bracket(1.0 / gamma_);
+  }
   const double sp = surface.piston_roughness_m, sb = surface.bore_roughness_m;
   if (sp > 0.0 || sb > 0.0) {
     const double s2 = sp * sp + sb * sb;
@@ -171,13 +199,13 @@ FilmFactorModel::FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surf
 
 FactorValue FilmFactorModel::pressure_flow_xi(double h_m) const {
   if (!average_) return {};
-  const auto v = patir_cheng::pressure_flow(h_m / sigma_, gamma_);
+  const auto v = patir_cheng::pressure_flow(h_m / sigma_, along_);
   return {v.value, v.d_dH / sigma_};
 }
 
 FactorValue FilmFactorModel::pressure_flow_theta(double h_m) const {
   if (!average_) return {};
-  const auto v = patir_cheng::pressure_flow(h_m / sigma_, 1.0 / gamma_);
+  const auto v = patir_cheng::pressure_flow(h_m / sigma_, across_);
   return {v.value, v.d_dH / sigma_};
 }
 
@@ -195,7 +223,7 @@ double FilmFactorModel::mean_gap_curvature(double h_m) const {
 
 FactorValue FilmFactorModel::shear_flow(double h_m) const {
   if (!average_ || asymmetry_ == 0.0) return {0.0, 0.0};
-  const auto v = patir_cheng::shear_flow(h_m / sigma_, gamma_);
+  const auto v = patir_cheng::shear_flow(h_m / sigma_, along_);
   return {sigma_ * asymmetry_ * v.value, asymmetry_ * v.d_dH};
 }
 
@@ -205,7 +233,7 @@ FactorValue FilmFactorModel::shear_sliding(double h_m) const {
   const auto f = patir_cheng::shear_stress_sliding(H);
   FactorValue out{f.value, f.d_dH / sigma_};
   if (asymmetry_ != 0.0) {
-    const auto fs = patir_cheng::shear_stress_shear_flow(H, gamma_);
+    const auto fs = patir_cheng::shear_stress_shear_flow(H, along_);
     out.value += asymmetry_ * fs.value;
     out.derivative += asymmetry_ * fs.d_dH / sigma_;
   }
@@ -214,7 +242,7 @@ FactorValue FilmFactorModel::shear_sliding(double h_m) const {
 
 FactorValue FilmFactorModel::shear_pressure(double h_m) const {
   if (!average_) return {};
-  const auto v = patir_cheng::shear_stress_pressure(h_m / sigma_, gamma_);
+  const auto v = patir_cheng::shear_stress_pressure(h_m / sigma_, along_);
   return {v.value, v.d_dH / sigma_};
 }
 

@@ -26,6 +26,8 @@
 //   phi = 1, h_T = h, phi_s = phi_fs = 0, phi_f = phi_fp = 1.
 #pragma once
 
+#include <cstddef>
+
 #include "model/piston_options.h"
 
 namespace pistonopt {
@@ -47,6 +49,18 @@ Value shear_flow(double H, double gamma);               // Phi_s
 Value shear_stress_sliding(double H);                   // phi_f (Gaussian)
 Value shear_stress_shear_flow(double H, double gamma);  // Phi_fs
 Value shear_stress_pressure(double H, double gamma);    // phi_fp
+// The tabulated gammas around gamma and the weight t of the upper one in
+// ln(gamma) (throws std::invalid_argument outside [1/9, 9]); the fits above
+// with it, for a gamma fixed by the surface (no logarithms per call).
+struct GammaBracket {
+  std::size_t k = 3;  // gamma = 1
+  double t = 0.0;
+};
+GammaBracket bracket(double gamma);
+Value pressure_flow(double H, const GammaBracket& g);
+Value shear_flow(double H, const GammaBracket& g);
+Value shear_stress_shear_flow(double H, const GammaBracket& g);
+Value shear_stress_pressure(double H, const GammaBracket& g);
 Value expected_gap(double H);  // h_T / sigma = H Phi(H) + phi(H); d/dH = Phi(H)
 }  // namespace patir_cheng
 
@@ -75,6 +89,7 @@ class FilmFactorModel {
  private:
   ReynoldsModel model_;
   double sigma_ = 0.0, gamma_ = 1.0, asymmetry_ = 0.0;
+  patir_cheng::GammaBracket along_, across_;  // gamma_ and 1 / gamma_
   bool average_ = false;
 };
 

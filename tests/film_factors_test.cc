@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -122,6 +123,44 @@ TEST(PatirCheng, ExpectedGapOfAGaussianSurface) {
     }
     EXPECT_NEAR(v.value, q, 1e-7) << H;
   }
+}
+
+// phi_f's derivative is analytic on both branches of the closed form (z = H/3
+// below and above 1): against a central difference (truncation ~1e-10) on a
+// fine sweep, and continuous across z = 1.
+// At large z the closed form cancels terms of ~2 z^6 to a value of ~1, so the
+// difference quotient carries a round-off of ~1e-16 2 z^6 / d: the bound
+// grows with it, and the sweep stops at z = 4 (1.3e-6 against a derivative of
+// 3e-3 there; beyond, the quotient's noise reaches the derivative's size).
+TEST(PatirCheng, SlidingShearFactorDerivativeIsAnalytic) {
+  for (double H = 0.05; H < 12.0; H += 0.0731) {
+    const double d = 1e-5, z = H / 3.0;
+    const double fd = (patir_cheng::shear_stress_sliding(H + d).value -
+                       patir_cheng::shear_stress_sliding(H - d).value) /
+                      (2 * d);
+    const double roundoff = 1.6e-15 * 2.0 * std::pow(std::max(z, 1.0), 6) / d;
+    EXPECT_NEAR(patir_cheng::shear_stress_sliding(H).d_dH, fd, 2e-8 + roundoff) << H;
+  }
+  const auto below = patir_cheng::shear_stress_sliding(3.0 - 1e-9);
+  const auto above = patir_cheng::shear_stress_sliding(3.0 + 1e-9);
+  EXPECT_NEAR(below.value, above.value, 1e-8);
+  EXPECT_NEAR(below.d_dH, above.d_dH, 1e-6);
+}
+
+// The fits with a precomputed gamma bracket are the fits with gamma.
+TEST(PatirCheng, GammaBracketGivesTheSameFactors) {
+  for (double gamma : {1.0 / 9, 0.4, 1.0, 2.0, 9.0}) {
+    const patir_cheng::GammaBracket g = patir_cheng::bracket(gamma);
+    for (double H : {0.3, 1.7, 5.6}) {
+      EXPECT_EQ(patir_cheng::pressure_flow(H, g).value, patir_cheng::pressure_flow(H, gamma).value);
+      EXPECT_EQ(patir_cheng::shear_flow(H, g).d_dH, patir_cheng::shear_flow(H, gamma).d_dH);
+      EXPECT_EQ(patir_cheng::shear_stress_pressure(H, g).value,
+                patir_cheng::shear_stress_pressure(H, gamma).value);
+      EXPECT_EQ(patir_cheng::shear_stress_shear_flow(H, g).value,
+                patir_cheng::shear_stress_shear_flow(H, gamma).value);
+    }
+  }
+  EXPECT_THROW(patir_cheng::bracket(10.0), std::invalid_argument);
 }
 
 TEST(PatirCheng, DerivativesMatchFiniteDifferences) {
