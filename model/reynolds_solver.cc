@@ -85,6 +85,8 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
     if (!mesh.is_dirichlet()[static_cast<size_t>(k)]) {
       unknown_of_[static_cast<size_t>(k)] = static_cast<int>(free_nodes_.size());
       free_nodes_.push_back(k);
+    } else {
+      dirichlet_nodes_.push_back(k);
     }
   }
   const int nu = unknowns();
@@ -475,7 +477,9 @@ bool ReynoldsSolver::factorize_with_active_set() {
   const bool lcp = options_.cavitation == CavitationModel::reynolds;
   if (!lcp) std::fill(active_.begin(), active_.end(), 0);
   double fscale = 0.0;
-  for (int u = 0; u < nu; ++u) fscale = std::max(fscale, std::abs(full_rhs_[u]));
+  if (lcp) {
+    for (int u = 0; u < nu; ++u) fscale = std::max(fscale, std::abs(full_rhs_[u]));
+  }
   const double ftol = 1e-13 * fscale;
   bool restarted = false;
   for (int it = 0; it < options_.max_active_set_iterations; ++it) {
@@ -537,21 +541,22 @@ bool ReynoldsSolver::factorize_with_active_set() {
 }
 
 void ReynoldsSolver::expand_solution(double p_head) {
+  // Dirichlet nodes (never cavitated) and unknowns in separate branch-free passes.
   const auto& frac = mesh_.dirichlet_fraction();
-  std::fill(cavitated_.begin(), cavitated_.end(), 0);
-  for (int k = 0; k < mesh_.node_count(); ++k) {
-    const int u = unknown_of_[static_cast<size_t>(k)];
-    if (u < 0) {
-      p_[k] = frac[static_cast<size_t>(k)] * p_head;
-      p_system_[k] = p_[k];
-    } else if (active_[static_cast<size_t>(u)] || x_[u] < 0.0) {
-      p_[k] = 0.0;
-      p_system_[k] = active_[static_cast<size_t>(u)] ? 0.0 : x_[u];
-      cavitated_[static_cast<size_t>(k)] = 1;
-    } else {
-      p_[k] = x_[u];
-      p_system_[k] = x_[u];
-    }
+  for (int k : dirichlet_nodes_) {
+    p_[k] = frac[static_cast<size_t>(k)] * p_head;
+    p_system_[k] = p_[k];
+  }
+  const int* node_of = free_nodes_.data();
+  const char* active = active_.data();
+  char* cavitated = cavitated_.data();
+  for (int u = 0; u < unknowns(); ++u) {
+    const int k = node_of[u];
+    const double x = active[u] ? 0.0 : x_[u];
+    const bool held = active[u] || x_[u] < 0.0;
+    p_[k] = held ? 0.0 : x;
+    p_system_[k] = x;
+    cavitated[k] = held ? 1 : 0;
   }
 }
 

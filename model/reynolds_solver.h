@@ -178,6 +178,7 @@ class ReynoldsSolver {
 
   std::vector<int> free_nodes_;  // unknown -> node
   std::vector<int> unknown_of_;  // node -> unknown (-1: Dirichlet)
+  std::vector<int> dirichlet_nodes_;
   std::vector<Face> faces_;
   std::vector<std::vector<int>> faces_of_unknown_;
   std::vector<double> wedge_geometry_;  // R dtheta_cv per unknown [m]
