@@ -331,7 +331,7 @@ PlotReport write_pareto_plot(const fs::path& dir, const OptimiseConfig& config,
      << "set key outside right top vertical Left reverse\n"
      << "set lmargin at screen 0.11\nset rmargin at screen 0.70\n";
   if (log_axis) gp << "set logscale y\nset format y '10^{%L}'\n";
-  // The second axis frames the front and the baseline (dominated designs far
+  // The second axis frames the front and the baseline (other designs far
   // above are clipped): a factor 3 (log) or 10 % of the span (linear) around them.
   {
     double lo = std::numeric_limits<double>::infinity();
@@ -359,7 +359,7 @@ PlotReport write_pareto_plot(const fs::path& dir, const OptimiseConfig& config,
        << " left offset 1,1 front\n";
   }
   gp << "plot 'pareto_points.csv' index 0 skip 1 using 2:($4 == 0 ? $3 : 1/0) with points pt 7 "
-        "ps 0.8 lc 'gray70' title 'dominated designs', \\\n"
+        "ps 0.8 lc 'gray70' title 'other designs evaluated', \\\n"
      << "     'pareto_points.csv' index 1 using 2:3 with linespoints pt 7 ps 1.4 lw 2 "
         "lc 'web-blue' title 'front', \\\n";
   if (zeros) {
