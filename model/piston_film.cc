@@ -3,24 +3,16 @@
 #include <cmath>
 #include <limits>
 
+#include "model/lane_pairs.h"
+
 namespace pistonopt {
 namespace {
 
 // The land integrals of evaluate() node by node: two nodes per step in the
-// lanes of an SSE2 register (Eigen's fixed-size packet), the odd node last in
-// scalar form. Lane sums reassociate the integrals (round-off only).
-using Pair = Eigen::Array2d;
-
-template <class T>
-T load(const double* x, int k);
-template <>
-double load<double>(const double* x, int k) {
-  return x[k];
-}
-template <>
-Pair load<Pair>(const double* x, int k) {
-  return Eigen::Map<const Pair>(x + k);
-}
+// lanes of an SSE2 register (model/lane_pairs.h), the odd node last in scalar
+// form. Lane sums reassociate the integrals (round-off only).
+using lanes::load;
+using lanes::Pair;
 double abs_of(double x) { return std::abs(x); }
 Pair abs_of(const Pair& x) { return x.abs(); }
 

@@ -7,29 +7,21 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "model/lane_pairs.h"
+
 namespace pistonopt {
 namespace {
 
 // The adjoint contraction of derivative_functionals over one run of faces
 // (a = first node + k, b = a + stride, face first + k), two faces at a time in
-// the lanes of an SSE2 register (Eigen's fixed-size packet), the odd face last
-// in scalar form: sum[i][c] += beta_i(k) dhf_c(k) with
+// the lanes of an SSE2 register (model/lane_pairs.h), the odd face last in
+// scalar form: sum[i][c] += beta_i(k) dhf_c(k) with
 //   beta_i = dk (p_a - p_b) (lambda_ib - lambda_ia)
 //            + 6 mu U dg (w_a lambda_ia - w_b lambda_ib)   (axial faces only),
 //   dhf_c  = (h'_a d_ca + h'_b d_cb) / 2.
 // The lane sums reassociate the sum (round-off only).
-using Pair = Eigen::Array2d;
-
-template <class T>
-T load(const double* x, int k);
-template <>
-double load<double>(const double* x, int k) {
-  return x[k];
-}
-template <>
-Pair load<Pair>(const double* x, int k) {
-  return Eigen::Map<const Pair>(x + k);
-}
+using lanes::load;
+using lanes::Pair;
 
 template <int M, int NG>
 struct FaceRunData {
