@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -181,6 +184,65 @@ Value expected_gap(double H) {
 
 }  // namespace patir_cheng
 
+namespace patir_cheng {
+
+FactorTable::FactorTable(const std::function<Value(double)>& f) : cubic_(kIntervals) {
+  // Per interval the cubic Hermite of the values and slopes at its ends, each
+  // taken one ulp inside the interval: at a node where a fit changes branch
+  // (a clamp's edge, Phi_s at H = 5, Phi_fs's cut at 7, phi_f's at z = 1 and
+  // 10: all multiples of the step) each side gets its own branch, so kinks and
+  // the jump of Phi_fs stay where they are.
+  for (int i = 0; i < kIntervals; ++i) {
+    const double x0 = i * kStep, x1 = (i + 1) * kStep;
+    const Value a = f(std::nextafter(x0, x1)), b = f(std::nextafter(x1, x0));
+    Cubic& c = cubic_[static_cast<size_t>(i)];
+    c.a0 = a.value;
+    c.a1 = kStep * a.d_dH;
+    c.a2 = 3.0 * (b.value - a.value) - kStep * (2.0 * a.d_dH + b.d_dH);
+    c.a3 = 2.0 * (a.value - b.value) + kStep * (a.d_dH + b.d_dH);
+  }
+}
+
+TableValue FactorTable::at(double H) const {
+  const double s = H * kInverseStep;
+  const auto i = std::min(static_cast<size_t>(s), static_cast<size_t>(kIntervals - 1));
+  const double u = s - static_cast<double>(i);
+  const Cubic& c = cubic_[i];
+  return {c.a0 + u * (c.a1 + u * (c.a2 + u * c.a3)),
+          (c.a1 + u * (2.0 * c.a2 + 3.0 * u * c.a3)) * kInverseStep,
+          (2.0 * c.a2 + 6.0 * u * c.a3) * kInverseStep * kInverseStep};
+}
+
+}  // namespace patir_cheng
+
+namespace {
+
+// The tables of one pattern ratio, built on first use and shared by every
+// model of that ratio (thread-safe).
+std::shared_ptr<const FactorTables> tables_for(double gamma) {
+  static std::mutex mutex;
+  static std::map<double, std::shared_ptr<const FactorTables>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& entry = cache[gamma];
+  if (!entry) {
+    const patir_cheng::GammaBracket along = patir_cheng::bracket(gamma),
+                                    across = patir_cheng::bracket(1.0 / gamma);
+    using patir_cheng::FactorTable;
+    auto t = std::make_shared<FactorTables>(FactorTables{
+        FactorTable([&](double H) { return patir_cheng::pressure_flow(H, along); }),
+        FactorTable([&](double H) { return patir_cheng::pressure_flow(H, across); }),
+        FactorTable([](double H) { return patir_cheng::expected_gap(H); }),
+        FactorTable([&](double H) { return patir_cheng::shear_flow(H, along); }),
+        FactorTable([](double H) { return patir_cheng::shear_stress_sliding(H); }),
+        FactorTable([&](double H) { return patir_cheng::shear_stress_shear_flow(H, along); }),
+        FactorTable([&](double H) { return patir_cheng::shear_stress_pressure(H, along); })});
+    entry = std::move(t);
+  }
+  return entry;
+}
+
+}  // namespace
+
 FilmFactorModel::FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surface)
     : model_(model),
       sigma_(surface.roughness_m),
@@ -189,6 +251,7 @@ FilmFactorModel::FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surf
   if (average_) {
     along_ = patir_cheng::bracket(gamma_);
     across_ = patir_cheng::bracket(1.0 / gamma_);
+    tables_ = tables_for(gamma_);
   }
   const double sp = surface.piston_roughness_m, sb = surface.bore_roughness_m;
   if (sp > 0.0 || sb > 0.0) {
@@ -197,41 +260,77 @@ FilmFactorModel::FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surf
   }
 }
 
+// Each factor: from its table for 0 <= H < kTableMaxH (patir_cheng::FactorTable),
+// from the fit itself beyond (thick films, the smooth-surface limit).
 FactorValue FilmFactorModel::pressure_flow_xi(double h_m) const {
   if (!average_) return {};
-  const auto v = patir_cheng::pressure_flow(h_m / sigma_, along_);
+  const double H = h_m / sigma_;
+  if (in_table(H)) {
+    const auto t = tables_->flow_along.at(H);
+    return {t.value, t.d_dH / sigma_};
+  }
+  const auto v = patir_cheng::pressure_flow(H, along_);
   return {v.value, v.d_dH / sigma_};
 }
 
 FactorValue FilmFactorModel::pressure_flow_theta(double h_m) const {
   if (!average_) return {};
-  const auto v = patir_cheng::pressure_flow(h_m / sigma_, across_);
+  const double H = h_m / sigma_;
+  if (in_table(H)) {
+    const auto t = tables_->flow_across.at(H);
+    return {t.value, t.d_dH / sigma_};
+  }
+  const auto v = patir_cheng::pressure_flow(H, across_);
   return {v.value, v.d_dH / sigma_};
 }
 
 FactorValue FilmFactorModel::mean_gap(double h_m) const {
   if (!average_) return {h_m, 1.0};
-  const auto v = patir_cheng::expected_gap(h_m / sigma_);
+  const double H = h_m / sigma_;
+  if (in_table(H)) {
+    const auto t = tables_->gap.at(H);
+    return {sigma_ * t.value, t.d_dH};
+  }
+  const auto v = patir_cheng::expected_gap(H);
   return {sigma_ * v.value, v.d_dH};
 }
 
 double FilmFactorModel::mean_gap_curvature(double h_m) const {
   if (!average_) return 0.0;
   const double H = h_m / sigma_;
+  // The table's own second derivative, so that it is the derivative of the
+  // mean_gap slope the squeeze term uses.
+  if (in_table(H)) return tables_->gap.at(H).d2_dH2 / sigma_;
   return std::exp(-0.5 * H * H) / std::sqrt(2.0 * std::numbers::pi) / sigma_;
 }
 
 FactorValue FilmFactorModel::shear_flow(double h_m) const {
   if (!average_ || asymmetry_ == 0.0) return {0.0, 0.0};
-  const auto v = patir_cheng::shear_flow(h_m / sigma_, along_);
+  const double H = h_m / sigma_;
+  if (in_table(H)) {
+    const auto t = tables_->shear_flow.at(H);
+    return {sigma_ * asymmetry_ * t.value, asymmetry_ * t.d_dH};
+  }
+  const auto v = patir_cheng::shear_flow(H, along_);
   return {sigma_ * asymmetry_ * v.value, asymmetry_ * v.d_dH};
 }
 
 FactorValue FilmFactorModel::shear_sliding(double h_m) const {
   if (!average_) return {};
   const double H = h_m / sigma_;
+  FactorValue out;
+  if (in_table(H)) {
+    const auto f = tables_->sliding.at(H);
+    out = {f.value, f.d_dH / sigma_};
+    if (asymmetry_ != 0.0) {
+      const auto fs = tables_->sliding_shear_flow.at(H);
+      out.value += asymmetry_ * fs.value;
+      out.derivative += asymmetry_ * fs.d_dH / sigma_;
+    }
+    return out;
+  }
   const auto f = patir_cheng::shear_stress_sliding(H);
-  FactorValue out{f.value, f.d_dH / sigma_};
+  out = {f.value, f.d_dH / sigma_};
   if (asymmetry_ != 0.0) {
     const auto fs = patir_cheng::shear_stress_shear_flow(H, along_);
     out.value += asymmetry_ * fs.value;
@@ -242,7 +341,12 @@ FactorValue FilmFactorModel::shear_sliding(double h_m) const {
 
 FactorValue FilmFactorModel::shear_pressure(double h_m) const {
   if (!average_) return {};
-  const auto v = patir_cheng::shear_stress_pressure(h_m / sigma_, along_);
+  const double H = h_m / sigma_;
+  if (in_table(H)) {
+    const auto t = tables_->pressure_shear.at(H);
+    return {t.value, t.d_dH / sigma_};
+  }
+  const auto v = patir_cheng::shear_stress_pressure(H, along_);
   return {v.value, v.d_dH / sigma_};
 }
 

@@ -27,6 +27,9 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
+#include <memory>
+#include <vector>
 
 #include "model/piston_options.h"
 
@@ -61,9 +64,48 @@ Value pressure_flow(double H, const GammaBracket& g);
 Value shear_flow(double H, const GammaBracket& g);
 Value shear_stress_shear_flow(double H, const GammaBracket& g);
 Value shear_stress_pressure(double H, const GammaBracket& g);
+
+// A fit tabulated on 0 <= H < kTableMaxH in steps of 1/64: per interval the
+// cubic Hermite of the fit's values and slopes at its ends (one-sided, so the
+// branch points and clamps of the fits, all multiples of the step, stay
+// exact). Interpolation error <= step^4 / 384 max|f''''| (slopes: step^3 /
+// (72 sqrt 3) max|f''''|): ~1e-11 for the exponential fits and the expected
+// gap, up to 4e-7 (slope 7e-5) for the power-law flow factor of gamma = 9 at
+// its clamp H = 0.5, 1e-9 from H = 1.5 on (tested). The slopes and the second
+// derivative returned are those of the interpolant, so a Jacobian built from
+// them is exact for the tabulated function.
+constexpr double kTableMaxH = 32.0;
+struct TableValue {
+  double value = 0.0, d_dH = 0.0, d2_dH2 = 0.0;
+};
+class FactorTable {
+ public:
+  explicit FactorTable(const std::function<Value(double)>& f);
+  // 0 <= H < kTableMaxH.
+  TableValue at(double H) const;
+
+ private:
+  static constexpr double kStep = 1.0 / 64.0, kInverseStep = 64.0;
+  static constexpr int kIntervals = 2048;  // kTableMaxH / kStep
+  struct Cubic {
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;  // in u = (H - H_i) / step
+  };
+  std::vector<Cubic> cubic_;
+};
 Value expected_gap(double H);  // h_T / sigma = H Phi(H) + phi(H); d/dH = Phi(H)
 }  // namespace patir_cheng
 
+// The tables of one pattern ratio gamma (the fits along and across it, the
+// expected gap, Phi_s, phi_f, Phi_fs, phi_fp), shared by the models of that
+// ratio.
+struct FactorTables {
+  patir_cheng::FactorTable flow_along, flow_across, gap, shear_flow, sliding, sliding_shear_flow,
+      pressure_shear;
+};
+
+// The factors of a surface at the gap h [m]: average model from the tables of
+// FactorTables for H = h / sigma below patir_cheng::kTableMaxH, from the fits
+// above; standard model the smooth-surface values.
 class FilmFactorModel {
  public:
   FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surface);
@@ -90,7 +132,9 @@ class FilmFactorModel {
   ReynoldsModel model_;
   double sigma_ = 0.0, gamma_ = 1.0, asymmetry_ = 0.0;
   patir_cheng::GammaBracket along_, across_;  // gamma_ and 1 / gamma_
+  std::shared_ptr<const FactorTables> tables_;
   bool average_ = false;
+  static bool in_table(double H) { return H >= 0.0 && H < patir_cheng::kTableMaxH; }
 };
 
 }  // namespace pistonopt

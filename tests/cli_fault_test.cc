@@ -7,7 +7,7 @@
 // with its reason, never a NaN in an output file.
 //
 // The problem is configs/optimise.toml's on a coarse grid (9 x 5 nodes, 2 deg
-// steps: ~0.015 s per design, 30 designs), so each run takes under a second
+// steps: ~3 ms per design, 30 designs), so each run takes under a second
 // (10-20 s under the sanitizers).
 #include <gtest/gtest.h>
 
@@ -169,11 +169,18 @@ TEST_F(CliFault, KilledTwiceAndInterruptedThenResumedGivesTheUninterruptedResult
   SCOPED_TRACE("random seed " + std::to_string(seed));
   std::mt19937 random(seed);
   const int n = static_cast<int>(ref_rows_.size()) - 1;
-  const auto delay_ms = [&random] { return std::uniform_int_distribution<int>(0, 25)(random); };
+  // A design takes ~3 ms here: delays of up to 8 ms still stop a run in the
+  // middle of a row now and then, and the stops fall in the first half of the
+  // run (each at least the row after the last one recorded), so that the
+  // SIGINT run always has a dozen designs left when the signal comes.
+  const auto delay_ms = [&random] { return std::uniform_int_distribution<int>(0, 8)(random); };
+  const auto pick = [&random](int lo, int hi) {
+    return std::uniform_int_distribution<int>(lo, std::max(lo, hi))(random);
+  };
 
   // SIGKILL during the first run: the history is valid and a prefix of the
   // uninterrupted one.
-  const int first = std::uniform_int_distribution<int>(1, n / 4)(random);
+  const int first = pick(1, n / 6);
   ChildExit exit = interrupt(false, first, delay_ms(), SIGKILL);
   ASSERT_FALSE(exit.exited) << "the run ended before it was killed";
   EXPECT_EQ(exit.signal, SIGKILL);
@@ -181,7 +188,7 @@ TEST_F(CliFault, KilledTwiceAndInterruptedThenResumedGivesTheUninterruptedResult
   EXPECT_GE(recorded_first, first);
 
   // SIGKILL during the resumed run.
-  const int second = std::uniform_int_distribution<int>(recorded_first + 1, n / 2)(random);
+  const int second = pick(recorded_first + 1, n / 3);
   exit = interrupt(true, second, delay_ms(), SIGKILL);
   ASSERT_FALSE(exit.exited) << "the resumed run ended before it was killed";
   const int recorded_second = check_history_prefix();
@@ -190,7 +197,7 @@ TEST_F(CliFault, KilledTwiceAndInterruptedThenResumedGivesTheUninterruptedResult
   // SIGINT during the next resumed run: a clean stop (exit code 0, or 3 without
   // a feasible design) with the report of what was done, consistent with the
   // history, and no temporary file left.
-  const int third = std::uniform_int_distribution<int>(recorded_second + 1, 3 * n / 4)(random);
+  const int third = pick(recorded_second + 1, n / 2);
   exit = interrupt(true, third, delay_ms(), SIGINT);
   ASSERT_TRUE(exit.exited) << "SIGINT did not stop the run cleanly (signal " << exit.signal
                            << ", timed out " << exit.timed_out << ")";

@@ -185,6 +185,79 @@ TEST(PatirCheng, DerivativesMatchFiniteDifferences) {
   }
 }
 
+// The tables of the average model against the fits themselves, on a sweep
+// that misses the nodes, for pattern ratios on and between the tabulated ones
+// (both flow-factor forms): values within the interpolation bound, slopes
+// within its step-cubed counterpart, and at the nodes (the fits' branch points
+// among them) the fits' one-sided values exactly; above kTableMaxH the fits.
+TEST(FilmFactorModel, TablesMatchTheFits) {
+  // sigma a power of two, so that h = H sigma and h / sigma = H exactly.
+  const double sigma = std::ldexp(1.0, -20), k = 1.0 / sigma;  // ~0.95 um
+  for (double gamma : {1.0 / 9, 0.5, 1.0, 3.0, 7.5}) {
+    SurfaceOptions s;
+    s.roughness_m = sigma;
+    s.pattern_ratio = gamma;
+    s.piston_roughness_m = 0.8 * sigma;
+    s.bore_roughness_m = 0.6 * sigma;
+    FilmFactorModel m(ReynoldsModel::average, s);
+    const double asym = (0.64 - 0.36) / 1.0;
+    double worst = 0.0;
+    for (double H = 0.003; H < 31.9; H += 0.0117) {
+      const double h = H * sigma;
+      struct Pair {
+        FactorValue table;
+        patir_cheng::Value fit;
+      };
+      const Pair pairs[] = {
+          {m.pressure_flow_xi(h), patir_cheng::pressure_flow(H, gamma)},
+          {m.pressure_flow_theta(h), patir_cheng::pressure_flow(H, 1.0 / gamma)},
+          {m.shear_pressure(h), patir_cheng::shear_stress_pressure(H, gamma)},
+      };
+      for (const Pair& p : pairs) {
+        // Hermite bounds step^4 / 384 M4 (value) and step^3 / (72 sqrt 3) M4
+        // (slope), M4 = max|f''''|: up to ~2400 for the power law 1 + 0.87 H^-1.5
+        // (gamma = 9) at its clamp H = 0.5, ~5 from H = 1.5 on.
+        const bool steep = H < 1.5;
+        EXPECT_NEAR(p.table.value, p.fit.value, steep ? 5e-7 : 2e-9) << gamma << " " << H;
+        EXPECT_NEAR(p.table.derivative, k * p.fit.d_dH, k * (steep ? 1e-4 : 3e-7))
+            << gamma << " " << H;
+        worst = std::max(worst, std::abs(p.table.value - p.fit.value));
+      }
+      const patir_cheng::Value gap = patir_cheng::expected_gap(H);
+      EXPECT_NEAR(m.mean_gap(h).value, sigma * gap.value, sigma * 1e-10);
+      EXPECT_NEAR(m.mean_gap(h).derivative, gap.d_dH, 3e-8);  // M4 <= 0.6
+      const double pdf = std::exp(-0.5 * H * H) / std::sqrt(2.0 * std::numbers::pi);
+      EXPECT_NEAR(m.mean_gap_curvature(h), k * pdf, k * 2e-5);
+      EXPECT_NEAR(m.shear_flow(h).value, sigma * asym * patir_cheng::shear_flow(H, gamma).value,
+                  sigma * 1e-8);
+      // phi_f: (z - 1)^3 ln(z - 1) just above z = 1 (H = 3) has no bounded
+      // fourth derivative, the first interval there is off by 4e-8.
+      const double sliding = patir_cheng::shear_stress_sliding(H).value +
+                             asym * patir_cheng::shear_stress_shear_flow(H, gamma).value;
+      EXPECT_NEAR(m.shear_sliding(h).value, sliding, H > 3.0 && H < 3.1 ? 1e-7 : 1e-8)
+          << gamma << " " << H;
+    }
+    EXPECT_GT(worst, 0.0);  // the tables are in use
+    // Nodes (branch points among them: Phi_s's two pieces do not meet at
+    // H = 5), from the interval above: the fits just above the node.
+    for (double H : {0.5, 0.75, 1.0, 3.0, 5.0, 7.0, 12.0}) {
+      const double h = H * sigma, above = std::nextafter(H, 100.0);
+      EXPECT_NEAR(m.pressure_flow_xi(h).value, patir_cheng::pressure_flow(above, gamma).value,
+                  1e-14);
+      EXPECT_NEAR(m.shear_flow(h).value, sigma * asym * patir_cheng::shear_flow(above, gamma).value,
+                  sigma * 1e-14)
+          << H;
+    }
+    // Phi_fs is cut to 0 at H = 7: the table keeps the jump.
+    EXPECT_GT(std::abs(patir_cheng::shear_stress_shear_flow(6.999, gamma).value), 1e-6);
+    EXPECT_NEAR(m.shear_sliding(6.99999 * sigma).value - m.shear_sliding(7.0 * sigma).value,
+                asym * patir_cheng::shear_stress_shear_flow(6.99999, gamma).value, 1e-6);
+    // Thick films: the fits.
+    EXPECT_EQ(m.pressure_flow_xi(40.0 * sigma).value,
+              patir_cheng::pressure_flow(40.0, gamma).value);
+  }
+}
+
 TEST(FilmFactorModel, StandardModelIsSmooth) {
   FilmFactorModel m(ReynoldsModel::standard, SurfaceOptions{});
   for (double h : {0.1e-6, 1e-6, 3e-6}) {
@@ -203,9 +276,10 @@ TEST(FilmFactorModel, AverageModelUsesTheOrientationAndSigma) {
   s.pattern_ratio = 6.0;
   FilmFactorModel m(ReynoldsModel::average, s);
   const double h = 1.0e-6;  // H = 2
-  EXPECT_NEAR(m.pressure_flow_xi(h).value, flow(kTable[5], 2.0), 1e-12);
-  EXPECT_NEAR(m.pressure_flow_theta(h).value, flow(kTable[1], 2.0), 1e-12);  // 1/gamma = 1/6
-  EXPECT_NEAR(m.mean_gap(h).value, 0.5e-6 * patir_cheng::expected_gap(2.0).value, 1e-20);
+  // (From the tables: within their interpolation error of the fits.)
+  EXPECT_NEAR(m.pressure_flow_xi(h).value, flow(kTable[5], 2.0), 1e-9);
+  EXPECT_NEAR(m.pressure_flow_theta(h).value, flow(kTable[1], 2.0), 1e-9);  // 1/gamma = 1/6
+  EXPECT_NEAR(m.mean_gap(h).value, 0.5e-6 * patir_cheng::expected_gap(2.0).value, 1e-15);
 }
 
 TEST(FilmFactorModel, EqualRoughnessHasNoShearFlowAndSwappingFlipsTheSign) {
@@ -221,18 +295,22 @@ TEST(FilmFactorModel, EqualRoughnessHasNoShearFlowAndSwappingFlipsTheSign) {
   b.piston_roughness_m = 0.4e-6;
   b.bore_roughness_m = 0.3e-6;
   FilmFactorModel ma(ReynoldsModel::average, a), mb(ReynoldsModel::average, b);
+  SurfaceOptions same_sigma = a;  // sigma 0.5 um, no per-surface split: no Phi_fs
+  same_sigma.piston_roughness_m = same_sigma.bore_roughness_m = 0.0;
+  FilmFactorModel mc(ReynoldsModel::average, same_sigma);
   for (double h : {0.3e-6, 0.8e-6, 1.5e-6}) {
     EXPECT_EQ(eq.shear_flow(h).value, 0.0);
     EXPECT_EQ(eq2.shear_flow(h).value, 0.0);
-    EXPECT_EQ(eq.shear_sliding(h).value,
-              patir_cheng::shear_stress_sliding(h / equal.roughness_m).value);
+    EXPECT_NEAR(eq.shear_sliding(h).value,
+                patir_cheng::shear_stress_sliding(h / equal.roughness_m).value, 1e-8);
     EXPECT_NE(ma.shear_flow(h).value, 0.0);
     EXPECT_EQ(ma.shear_flow(h).value, -mb.shear_flow(h).value);
-    const double phi_f = patir_cheng::shear_stress_sliding(h / 0.5e-6).value;
+    const double phi_f = mc.shear_sliding(h).value;  // phi_f alone, from the same table
     EXPECT_NEAR(ma.shear_sliding(h).value - phi_f, -(mb.shear_sliding(h).value - phi_f), 1e-15);
     // V_r,piston - V_r,bore = (0.09 - 0.16) / 0.25 = -0.28.
-    EXPECT_NEAR(ma.shear_flow(h).value,
-                0.5e-6 * -0.28 * patir_cheng::shear_flow(h / 0.5e-6, a.pattern_ratio).value, 1e-20);
+    const double direct =
+        0.5e-6 * -0.28 * patir_cheng::shear_flow(h / 0.5e-6, a.pattern_ratio).value;
+    EXPECT_NEAR(ma.shear_flow(h).value, direct, 1e-8 * std::abs(direct));
   }
 }
 
