@@ -203,16 +203,6 @@ FactorTable::FactorTable(const std::function<Value(double)>& f) : cubic_(kInterv
   }
 }
 
-TableValue FactorTable::at(double H) const {
-  const double s = H * kInverseStep;
-  const auto i = std::min(static_cast<size_t>(s), static_cast<size_t>(kIntervals - 1));
-  const double u = s - static_cast<double>(i);
-  const Cubic& c = cubic_[i];
-  return {c.a0 + u * (c.a1 + u * (c.a2 + u * c.a3)),
-          (c.a1 + u * (2.0 * c.a2 + 3.0 * u * c.a3)) * kInverseStep,
-          (2.0 * c.a2 + 6.0 * u * c.a3) * kInverseStep * kInverseStep};
-}
-
 }  // namespace patir_cheng
 
 namespace {
@@ -260,77 +250,35 @@ FilmFactorModel::FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surf
   }
 }
 
-// Each factor: from its table for 0 <= H < kTableMaxH (patir_cheng::FactorTable),
-// from the fit itself beyond (thick films, the smooth-surface limit).
-FactorValue FilmFactorModel::pressure_flow_xi(double h_m) const {
-  if (!average_) return {};
-  const double H = h_m / sigma_;
-  if (in_table(H)) {
-    const auto t = tables_->flow_along.at(H);
-    return {t.value, t.d_dH / sigma_};
-  }
+// The fits, for H outside the tables (FilmFactorModel's inline methods in the
+// header use the tables inside).
+FactorValue FilmFactorModel::pressure_flow_xi_fit(double H) const {
   const auto v = patir_cheng::pressure_flow(H, along_);
   return {v.value, v.d_dH / sigma_};
 }
 
-FactorValue FilmFactorModel::pressure_flow_theta(double h_m) const {
-  if (!average_) return {};
-  const double H = h_m / sigma_;
-  if (in_table(H)) {
-    const auto t = tables_->flow_across.at(H);
-    return {t.value, t.d_dH / sigma_};
-  }
+FactorValue FilmFactorModel::pressure_flow_theta_fit(double H) const {
   const auto v = patir_cheng::pressure_flow(H, across_);
   return {v.value, v.d_dH / sigma_};
 }
 
-FactorValue FilmFactorModel::mean_gap(double h_m) const {
-  if (!average_) return {h_m, 1.0};
-  const double H = h_m / sigma_;
-  if (in_table(H)) {
-    const auto t = tables_->gap.at(H);
-    return {sigma_ * t.value, t.d_dH};
-  }
+FactorValue FilmFactorModel::mean_gap_fit(double H) const {
   const auto v = patir_cheng::expected_gap(H);
   return {sigma_ * v.value, v.d_dH};
 }
 
-double FilmFactorModel::mean_gap_curvature(double h_m) const {
-  if (!average_) return 0.0;
-  const double H = h_m / sigma_;
-  // The table's own second derivative, so that it is the derivative of the
-  // mean_gap slope the squeeze term uses.
-  if (in_table(H)) return tables_->gap.at(H).d2_dH2 / sigma_;
+double FilmFactorModel::mean_gap_curvature_fit(double H) const {
   return std::exp(-0.5 * H * H) / std::sqrt(2.0 * std::numbers::pi) / sigma_;
 }
 
-FactorValue FilmFactorModel::shear_flow(double h_m) const {
-  if (!average_ || asymmetry_ == 0.0) return {0.0, 0.0};
-  const double H = h_m / sigma_;
-  if (in_table(H)) {
-    const auto t = tables_->shear_flow.at(H);
-    return {sigma_ * asymmetry_ * t.value, asymmetry_ * t.d_dH};
-  }
+FactorValue FilmFactorModel::shear_flow_fit(double H) const {
   const auto v = patir_cheng::shear_flow(H, along_);
   return {sigma_ * asymmetry_ * v.value, asymmetry_ * v.d_dH};
 }
 
-FactorValue FilmFactorModel::shear_sliding(double h_m) const {
-  if (!average_) return {};
-  const double H = h_m / sigma_;
-  FactorValue out;
-  if (in_table(H)) {
-    const auto f = tables_->sliding.at(H);
-    out = {f.value, f.d_dH / sigma_};
-    if (asymmetry_ != 0.0) {
-      const auto fs = tables_->sliding_shear_flow.at(H);
-      out.value += asymmetry_ * fs.value;
-      out.derivative += asymmetry_ * fs.d_dH / sigma_;
-    }
-    return out;
-  }
+FactorValue FilmFactorModel::shear_sliding_fit(double H) const {
   const auto f = patir_cheng::shear_stress_sliding(H);
-  out = {f.value, f.d_dH / sigma_};
+  FactorValue out{f.value, f.d_dH / sigma_};
   if (asymmetry_ != 0.0) {
     const auto fs = patir_cheng::shear_stress_shear_flow(H, along_);
     out.value += asymmetry_ * fs.value;
@@ -339,13 +287,7 @@ FactorValue FilmFactorModel::shear_sliding(double h_m) const {
   return out;
 }
 
-FactorValue FilmFactorModel::shear_pressure(double h_m) const {
-  if (!average_) return {};
-  const double H = h_m / sigma_;
-  if (in_table(H)) {
-    const auto t = tables_->pressure_shear.at(H);
-    return {t.value, t.d_dH / sigma_};
-  }
+FactorValue FilmFactorModel::shear_pressure_fit(double H) const {
   const auto v = patir_cheng::shear_stress_pressure(H, along_);
   return {v.value, v.d_dH / sigma_};
 }

@@ -26,6 +26,7 @@
 //   phi = 1, h_T = h, phi_s = phi_fs = 0, phi_f = phi_fp = 1.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -129,12 +130,95 @@ class FilmFactorModel {
   FactorValue shear_pressure(double h_m) const;
 
  private:
+  // The fits themselves, for H = h / sigma outside the tables.
+  FactorValue pressure_flow_xi_fit(double H) const;
+  FactorValue pressure_flow_theta_fit(double H) const;
+  FactorValue mean_gap_fit(double H) const;
+  double mean_gap_curvature_fit(double H) const;
+  FactorValue shear_flow_fit(double H) const;
+  FactorValue shear_sliding_fit(double H) const;
+  FactorValue shear_pressure_fit(double H) const;
+  static bool in_table(double H) { return H >= 0.0 && H < patir_cheng::kTableMaxH; }
+
   ReynoldsModel model_;
   double sigma_ = 0.0, gamma_ = 1.0, asymmetry_ = 0.0;
   patir_cheng::GammaBracket along_, across_;  // gamma_ and 1 / gamma_
   std::shared_ptr<const FactorTables> tables_;
   bool average_ = false;
-  static bool in_table(double H) { return H >= 0.0 && H < patir_cheng::kTableMaxH; }
 };
+
+// Inline: the Reynolds assembly calls these at every face and node.
+inline patir_cheng::TableValue patir_cheng::FactorTable::at(double H) const {
+  const double s = H * kInverseStep;
+  const auto i = std::min(static_cast<std::size_t>(s), static_cast<std::size_t>(kIntervals - 1));
+  const double u = s - static_cast<double>(i);
+  const Cubic& c = cubic_[i];
+  return {c.a0 + u * (c.a1 + u * (c.a2 + u * c.a3)),
+          (c.a1 + u * (2.0 * c.a2 + 3.0 * u * c.a3)) * kInverseStep,
+          (2.0 * c.a2 + 6.0 * u * c.a3) * kInverseStep * kInverseStep};
+}
+
+inline FactorValue FilmFactorModel::pressure_flow_xi(double h_m) const {
+  if (!average_) return {};
+  const double H = h_m / sigma_;
+  if (!in_table(H)) return pressure_flow_xi_fit(H);
+  const auto t = tables_->flow_along.at(H);
+  return {t.value, t.d_dH / sigma_};
+}
+
+inline FactorValue FilmFactorModel::pressure_flow_theta(double h_m) const {
+  if (!average_) return {};
+  const double H = h_m / sigma_;
+  if (!in_table(H)) return pressure_flow_theta_fit(H);
+  const auto t = tables_->flow_across.at(H);
+  return {t.value, t.d_dH / sigma_};
+}
+
+inline FactorValue FilmFactorModel::mean_gap(double h_m) const {
+  if (!average_) return {h_m, 1.0};
+  const double H = h_m / sigma_;
+  if (!in_table(H)) return mean_gap_fit(H);
+  const auto t = tables_->gap.at(H);
+  return {sigma_ * t.value, t.d_dH};
+}
+
+// The table's own second derivative, so that it is the derivative of the
+// mean_gap slope the squeeze term uses.
+inline double FilmFactorModel::mean_gap_curvature(double h_m) const {
+  if (!average_) return 0.0;
+  const double H = h_m / sigma_;
+  if (!in_table(H)) return mean_gap_curvature_fit(H);
+  return tables_->gap.at(H).d2_dH2 / sigma_;
+}
+
+inline FactorValue FilmFactorModel::shear_flow(double h_m) const {
+  if (!average_ || asymmetry_ == 0.0) return {0.0, 0.0};
+  const double H = h_m / sigma_;
+  if (!in_table(H)) return shear_flow_fit(H);
+  const auto t = tables_->shear_flow.at(H);
+  return {sigma_ * asymmetry_ * t.value, asymmetry_ * t.d_dH};
+}
+
+inline FactorValue FilmFactorModel::shear_sliding(double h_m) const {
+  if (!average_) return {};
+  const double H = h_m / sigma_;
+  if (!in_table(H)) return shear_sliding_fit(H);
+  const auto f = tables_->sliding.at(H);
+  FactorValue out{f.value, f.d_dH / sigma_};
+  if (asymmetry_ != 0.0) {
+    const auto fs = tables_->sliding_shear_flow.at(H);
+    out.value += asymmetry_ * fs.value;
+    out.derivative += asymmetry_ * fs.d_dH / sigma_;
+  }
+  return out;
+}
+
+inline FactorValue FilmFactorModel::shear_pressure(double h_m) const {
+  if (!average_) return {};
+  const double H = h_m / sigma_;
+  if (!in_table(H)) return shear_pressure_fit(H);
+  const auto t = tables_->pressure_shear.at(H);
+  return {t.value, t.d_dH / sigma_};
+}
 
 }  // namespace pistonopt
