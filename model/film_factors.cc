@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -208,11 +209,19 @@ FactorTable::FactorTable(const std::function<Value(double)>& f) : cubic_(kInterv
 namespace {
 
 // The tables of one pattern ratio, built on first use and shared by every
-// model of that ratio (thread-safe).
+// model of that ratio (thread-safe). A ratio no model holds any more is
+// dropped when another is built (458 kB each: a study or optimisation over
+// surface.pattern_ratio must not keep one per design).
+std::mutex cache_mutex;
+std::map<double, std::shared_ptr<const FactorTables>> cache;
+
 std::shared_ptr<const FactorTables> tables_for(double gamma) {
-  static std::mutex mutex;
-  static std::map<double, std::shared_ptr<const FactorTables>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
+  const std::lock_guard<std::mutex> lock(cache_mutex);
+  if (cache.find(gamma) == cache.end()) {
+    for (auto it = cache.begin(); it != cache.end();) {
+      it = it->second.use_count() == 1 ? cache.erase(it) : std::next(it);
+    }
+  }
   auto& entry = cache[gamma];
   if (!entry) {
     const patir_cheng::GammaBracket along = patir_cheng::bracket(gamma),
@@ -232,6 +241,11 @@ std::shared_ptr<const FactorTables> tables_for(double gamma) {
 }
 
 }  // namespace
+
+std::size_t cached_factor_tables() {
+  const std::lock_guard<std::mutex> lock(cache_mutex);
+  return cache.size();
+}
 
 FilmFactorModel::FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surface)
     : model_(model),

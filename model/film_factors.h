@@ -104,6 +104,9 @@ struct FactorTables {
       pressure_shear;
 };
 
+// How many pattern ratios have tables built now (tests).
+std::size_t cached_factor_tables();
+
 // The factors of a surface at the gap h [m]: average model from the tables of
 // FactorTables for H = h / sigma below patir_cheng::kTableMaxH, from the fits
 // above; standard model the smooth-surface values.

@@ -258,6 +258,25 @@ TEST(FilmFactorModel, TablesMatchTheFits) {
   }
 }
 
+// One table set per pattern ratio in use: models of one ratio share it, and
+// ratios no model holds are dropped when another is built, so a sweep over
+// the ratio does not keep a table set per design.
+TEST(FilmFactorModel, TablesAreSharedAndNotKeptPerRatio) {
+  SurfaceOptions s;
+  s.pattern_ratio = 2.5;
+  FilmFactorModel held(ReynoldsModel::average, s), same(ReynoldsModel::average, s);
+  EXPECT_EQ(held.pressure_flow_xi(1e-6).value, same.pressure_flow_xi(1e-6).value);
+  for (int k = 0; k < 20; ++k) {
+    s.pattern_ratio = 0.2 + 0.1 * k;
+    FilmFactorModel m(ReynoldsModel::average, s);
+    EXPECT_GT(m.pressure_flow_xi(1e-6).value, 0.0);
+    EXPECT_LE(cached_factor_tables(), 2u) << k;  // the one held and this one
+  }
+  s.pattern_ratio = 2.5;
+  FilmFactorModel again(ReynoldsModel::average, s);
+  EXPECT_EQ(again.pressure_flow_xi(1e-6).value, held.pressure_flow_xi(1e-6).value);
+}
+
 TEST(FilmFactorModel, StandardModelIsSmooth) {
   FilmFactorModel m(ReynoldsModel::standard, SurfaceOptions{});
   for (double h : {0.1e-6, 1e-6, 3e-6}) {
