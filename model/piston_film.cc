@@ -339,6 +339,13 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   return out;
 }
 
+const Eigen::VectorXd& PistonFilm::system_pressure_change(const Pose& dq, const Pose& drate) {
+  change_dh_ = direction_.col(0) * dq.x_cm_m + direction_.col(1) * dq.tilt_rad;
+  change_dhdot_ = direction_.col(0) * drate.x_cm_m + direction_.col(1) * drate.tilt_rad;
+  reynolds_->system_change(change_dh_, change_dhdot_, change_dp_);
+  return change_dp_;
+}
+
 const FilmLoad& PistonFilm::add_jacobian() {
   if (jacobian_ready_) return load_;
   // Functionals of dp: the film force and moment, plus the Poiseuille friction

@@ -69,6 +69,14 @@ class PistonFilm {
   long jacobians() const { return jacobians_; }
   const PistonMesh& mesh() const { return *mesh_; }
   const ReynoldsSolver& reynolds() const { return *reynolds_; }
+  // Nodes x 2: the film force and moment (F_h, M_h) per unit pressure at each
+  // node [m^2, m^3], both halves (0 off the lands): G_h = W^T p.
+  const Eigen::MatrixXd& pressure_weights() const { return pressure_weights_; }
+  // The change of the Reynolds system's own (unclipped) pressure at every node,
+  // to first order, for a change dq of the pose and drate of the rates from the
+  // last evaluation (ReynoldsSolver::system_change). No heap allocation once
+  // sized.
+  const Eigen::VectorXd& system_pressure_change(const Pose& dq, const Pose& drate);
   // Film at the pose at axial position xi and angle theta [m].
   double film(const Pose& q, double xi, double theta) const;
 
@@ -80,6 +88,7 @@ class PistonFilm {
   std::unique_ptr<ReynoldsSolver> reynolds_;
   Eigen::MatrixXd direction_;  // nodes x 2: dh/d(x_cm, phi) = dhdot/d(x_cm', phi')
   Eigen::VectorXd h_, hdot_, pc_, dpc_;
+  Eigen::VectorXd change_dh_, change_dhdot_, change_dp_;  // system_pressure_change
   // Nodes x 2: the (F_h, M_h) weights of the nodal pressure, both halves (0 off
   // the lands), fixed by the mesh; weights_ adds the Poiseuille moment's stencil.
   Eigen::MatrixXd pressure_weights_, weights_;

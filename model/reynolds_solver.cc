@@ -574,6 +574,70 @@ Eigen::MatrixXd ReynoldsSolver::squeeze_derivative(const Eigen::MatrixXd& dhdot)
 
 void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot,
                                  Eigen::MatrixXd& dp) const {
+  system_derivatives(dh, dhdot);
+  const Eigen::Index nc = dh.cols() + dhdot.cols();
+  dp.resize(mesh_.node_count(), nc);
+  dp.setZero();
+  for (int u = 0; u < unknowns(); ++u) {
+    const int node = free_nodes_[static_cast<size_t>(u)];
+    if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = work_x_.row(u);
+  }
+}
+
+void ReynoldsSolver::system_change(const Eigen::VectorXd& dh, const Eigen::VectorXd& dhdot,
+                                   Eigen::VectorXd& dp) const {
+  // One right-hand side, df - dA p for the film change plus the squeeze
+  // term's change, accumulated at the nodes over the structured face runs
+  // (the a and b sides of a run in separate passes: they overlap), as in
+  // derivatives().
+  const int n = mesh_.node_count(), nu = unknowns();
+  const double six_mu_U = 6.0 * options_.viscosity_Pa_s * U_;
+  using ConstSegment = Eigen::Map<const Eigen::ArrayXd>;
+  using Segment = Eigen::Map<Eigen::ArrayXd>;
+  work_change_node_.setZero(n);
+  work_change_face_.resize(static_cast<Eigen::Index>(face_geometry_.size()));
+  for (const FaceRun& run : face_runs_) {
+    const int a0 = run.first_node, b0 = a0 + run.stride, s0 = run.first_face;
+    const Eigen::Index count = run.count;
+    const auto dhf =
+        0.5 * (ConstSegment(h_eff_d_.data() + a0, count) * ConstSegment(dh.data() + a0, count) +
+               ConstSegment(h_eff_d_.data() + b0, count) * ConstSegment(dh.data() + b0, count));
+    // Flux change into a per face: -dk dpa (+ w_a dw on axial faces), and the
+    // opposite (- w_b dw) into b.
+    Segment flux(work_change_face_.data() + s0, count);
+    flux =
+        ConstSegment(face_dk_.data() + s0, count) * dhf *
+        (ConstSegment(p_system_.data() + a0, count) - ConstSegment(p_system_.data() + b0, count));
+    Segment acc_a(work_change_node_.data() + a0, count);
+    acc_a -= flux;
+    Segment acc_b(work_change_node_.data() + b0, count);
+    acc_b += flux;
+    if (s0 < axial_faces_) {
+      flux = six_mu_U * ConstSegment(face_wedge_d_.data() + s0, count) * dhf;
+      Segment(work_change_node_.data() + a0, count) +=
+          ConstSegment(face_wedge_a_.data() + s0, count) * flux;
+      Segment(work_change_node_.data() + b0, count) -=
+          ConstSegment(face_wedge_b_.data() + s0, count) * flux;
+    }
+  }
+  work_change_x_.resize(nu);
+  const bool average = factors_.model() == ReynoldsModel::average;
+  for (int u = 0; u < nu; ++u) {
+    const int node = free_nodes_[static_cast<size_t>(u)];
+    double r = work_change_node_[node] + squeeze_coef_[u] * dhdot[node];
+    if (average) r += squeeze_gap_term(u) * dh[node];
+    work_change_x_[u] = active_[static_cast<size_t>(u)] ? 0.0 : r;
+  }
+  solve_in_place(work_change_x_);
+  dp.setZero(n);
+  for (int u = 0; u < nu; ++u) {
+    dp[free_nodes_[static_cast<size_t>(u)]] =
+        active_[static_cast<size_t>(u)] ? 0.0 : work_change_x_[u];
+  }
+}
+
+void ReynoldsSolver::system_derivatives(const Eigen::MatrixXd& dh,
+                                        const Eigen::MatrixXd& dhdot) const {
   const int nu = unknowns();
   const Eigen::Index ng = dh.cols(), ns = dhdot.cols(), nc = ng + ns;
   const double mu = options_.viscosity_Pa_s;
@@ -620,12 +684,6 @@ void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixX
   work_x_.resize(nu, nc);
   work_x_ = work_rhs_;
   solve_in_place(work_x_);
-  dp.resize(mesh_.node_count(), nc);
-  dp.setZero();
-  for (int u = 0; u < nu; ++u) {
-    const int node = free_nodes_[static_cast<size_t>(u)];
-    if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = work_x_.row(u);
-  }
 }
 
 double ReynoldsSolver::squeeze_gap_term(int u) const {

@@ -88,6 +88,13 @@ class ReynoldsSolver {
   // heap allocation once the sizes are stable.
   void derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot,
                    Eigen::MatrixXd& dp) const;
+  // The change of the linear system's own solution (unclipped: the
+  // half-Sommerfeld system pressure at cavitated nodes too; 0 at Dirichlet
+  // nodes and eliminated unknowns) for the film change dh and the squeeze-rate
+  // change dhdot together (at every node), at every node: one back-substitution.
+  // No heap allocation once sized.
+  void system_change(const Eigen::VectorXd& dh, const Eigen::VectorXd& dhdot,
+                     Eigen::VectorXd& dp) const;
 
   // Linear functionals of the pressure derivatives by the adjoint method: with
   // weights W (nodes x m; cavitated and Dirichlet nodes do not count)
@@ -166,6 +173,9 @@ class ReynoldsSolver {
   void solve_in_place(Eigen::VectorXd& x) const;
   void solve_in_place(Eigen::MatrixXd& x) const;
   void assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U, double p_head);
+  // work_x_ = the system solution's derivatives for the dh columns then the
+  // dhdot columns, every unknown.
+  void system_derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot) const;
   bool factorize_with_active_set();
   void expand_solution(double p_head);
   // d/dh of the squeeze term 12 mu A dh_T/dt at unknown u through dh_T/dh
@@ -214,6 +224,7 @@ class ReynoldsSolver {
       face_k_, face_dk_, face_wedge_g_, face_wedge_d_, h_eff_, h_eff_d_;
   std::vector<char> cavitated_, active_, new_active_;
   mutable Eigen::MatrixXd work_rhs_, work_x_, work_lambda_;
+  mutable Eigen::VectorXd work_change_node_, work_change_face_, work_change_x_;
   double U_ = 0.0;
   int last_iterations_ = 0;
 };

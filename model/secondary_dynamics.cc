@@ -188,6 +188,8 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   Eigen::Vector2d q_evaluated = Eigen::Vector2d::Zero(), q_margin = Eigen::Vector2d::Zero();
   Eigen::Vector2d load_margin = Eigen::Vector2d::Zero();  // its film load
   bool have_previous = false;
+  const bool clipped_loads = options_.model.cavitation == CavitationModel::half_sommerfeld &&
+                             !options_.model.poiseuille_shear;
   for (int k = 1; k <= steps_; ++k) {
     const StepInput& in = inputs_[static_cast<size_t>(k - 1)];
     const bool from_rest = first_from_rest && k == 1;
@@ -291,9 +293,33 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
           for (Eigen::Index m = 0; smooth && m < margin.size(); ++m) {
             smooth = std::abs(margin[m]) > 2.0 * ratio * std::abs(margin[m] - (*margin_ref)[m]);
           }
-          if (smooth && std::isfinite(estimate) && estimate < newton_.residual_tolerance) {
+          double bound = estimate;
+          if (!smooth && clipped_loads && std::isfinite(estimate) &&
+              estimate < newton_.residual_tolerance) {
+            // Half-Sommerfeld: the margins are the system pressure, clipped at 0
+            // in the loads only. Its change along the update, to first order
+            // (one back-substitution with this pose's factorisation), shows
+            // the nodes that cross 0; each moves the loads off the Jacobian's
+            // prediction by its weights times its pressure after the update
+            // (p1: crossing down the Jacobian counted dp, the loads lose p0;
+            // crossing up it counted nothing, the loads gain p1).
+            const Eigen::VectorXd& dp = film_.system_pressure_change(
+                {dq[0], dq[1]}, {c[0] / dt_ * dq[0], c[0] / dt_ * dq[1]});
+            const Eigen::MatrixXd& weights = film_.pressure_weights();
+            double kink_F = 0.0, kink_M = 0.0;
+            for (Eigen::Index m = 0; m < margin.size(); ++m) {
+              const double p0 = margin[m], p1 = p0 + dp[m];
+              if ((p0 > 0.0) == (p1 > 0.0)) continue;
+              kink_F += std::abs(weights(m, 0) * p1);
+              kink_M += std::abs(weights(m, 1) * p1);
+            }
+            // (A safety factor of 2 on the first-order pressure change.)
+            bound = estimate + 2.0 * std::max(kink_F, kink_M / L) / scale;
+            smooth = std::isfinite(bound);
+          }
+          if (smooth && std::isfinite(bound) && bound < newton_.residual_tolerance) {
             q += dq;
-            norm = estimate;
+            norm = bound;
             converged = true;
             ++it;
             break;

@@ -69,9 +69,14 @@ struct StepNewtonOptions {
   // ones; the Kantorovich bound (1/2) L |dq|^2 with a safety factor 2), is
   // below residual_tolerance, |dq| < 1e-5 c, and no node's cavitation margin
   // could change sign on the way (ReynoldsSolver::complementarity_margin
-  // extrapolated from the reference, safety factor 2). The step's loads are
-  // then those at the pose before the update (|dq| < 1e-5 c away). false:
-  // every update is evaluated.
+  // extrapolated from the reference, safety factor 2). With half-Sommerfeld
+  // cavitation (and no Poiseuille shear) a node that fails the margin test is
+  // looked at closer: the system pressure's first-order change along the
+  // update (PistonFilm::system_pressure_change, one back-substitution) shows
+  // the nodes that cross 0, and their load error (weights times the pressure
+  // after the update, safety factor 2) is added to the bound. The step's
+  // loads are then those at the pose before the update (|dq| < 1e-5 c away).
+  // false: every update is evaluated.
   bool accept_small_update = true;
 };
 

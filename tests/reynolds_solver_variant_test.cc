@@ -295,5 +295,53 @@ INSTANTIATE_TEST_SUITE_P(Kinds, ReynoldsLinearSolverTest,
                                             ::testing::Values(ReynoldsModel::standard,
                                                               ReynoldsModel::average)));
 
+// ReynoldsSolver::system_change (the small-update test's look at the nodes
+// that may cross 0): the first-order change of the half-Sommerfeld system
+// pressure at every node — cavitated ones too — for a film and a squeeze-rate
+// change together, against a central difference of the system pressure (the
+// complementarity margin), and equal to the direct derivatives where no node is
+// clipped. Both Reynolds models.
+TEST(ReynoldsSystemChange, MatchesTheDifferenceOfTheSystemPressure) {
+  for (ReynoldsModel reynolds : {ReynoldsModel::standard, ReynoldsModel::average}) {
+    Piston p(17, 11, reynolds);
+    ReynoldsSolver solver(
+        *p.mesh, *p.factors,
+        solver_options(CavitationModel::half_sommerfeld, LinearSolverKind::banded_ldlt));
+    const double U = 2.5, p_head = 4e5;
+    // A pose change of 1e-3 of the clearance and a rate change of the same
+    // size over 1e-4 s, along both directions of the film.
+    const Eigen::VectorXd dh = 3e-9 * p.direction.col(0) + 1e-7 * p.direction.col(1);
+    const Eigen::VectorXd dhdot = 1e4 * dh;
+    ASSERT_TRUE(solver.solve(p.h, p.hdot, U, p_head));
+    Eigen::VectorXd dp;
+    solver.system_change(dh, dhdot, dp);
+    int cavitated = 0;
+    for (char c : solver.cavitated()) cavitated += c;
+    EXPECT_GT(cavitated, 10);  // a cavitated region, whose system pressure counts too
+    const double e = 1e-3;
+    ASSERT_TRUE(solver.solve(p.h + e * dh, p.hdot + e * dhdot, U, p_head));
+    const Eigen::VectorXd plus = solver.complementarity_margin();
+    ASSERT_TRUE(solver.solve(p.h - e * dh, p.hdot - e * dhdot, U, p_head));
+    const Eigen::VectorXd minus = solver.complementarity_margin();
+    double worst = 0.0, scale = 0.0;
+    for (int u = 0; u < solver.unknowns(); ++u) {
+      const int node = solver.free_nodes()[static_cast<size_t>(u)];
+      const double fd = (plus[node] - minus[node]) / (2 * e);
+      worst = std::max(worst, std::abs(dp[node] - fd));
+      scale = std::max(scale, std::abs(fd));
+    }
+    EXPECT_GT(scale, 1e3);  // [Pa]: a real change
+    EXPECT_LT(worst, 1e-6 * scale) << static_cast<int>(reynolds);
+    // Where no node is clipped the direct derivatives say the same.
+    ASSERT_TRUE(solver.solve(p.h, p.hdot, U, p_head));
+    Eigen::MatrixXd direct;
+    solver.derivatives(Eigen::MatrixXd(dh), Eigen::MatrixXd(dhdot), direct);
+    for (int k = 0; k < p.mesh->node_count(); ++k) {
+      if (solver.cavitated()[static_cast<size_t>(k)]) continue;
+      EXPECT_NEAR(dp[k], direct(k, 0) + direct(k, 1), 1e-9 * scale) << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pistonopt
