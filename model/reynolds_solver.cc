@@ -88,7 +88,7 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   } else {
     renumber_fill_reducing();
   }
-  wedge_geometry_.assign(static_cast<size_t>(nu), 0.0);
+  std::vector<double> wedge_geometry(static_cast<size_t>(nu), 0.0);  // R dtheta_cv per unknown [m]
   faces_of_unknown_.assign(static_cast<size_t>(nu), {});
 
   const double R = mesh.radius_m();
@@ -99,7 +99,7 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
     for (int i = 0; i < nx; ++i) {
       for (int j = 0; j < patch.n_theta; ++j) {
         const int ua = unknown_of_[static_cast<size_t>(mesh.node(p, i, j))];
-        if (ua >= 0) wedge_geometry_[static_cast<size_t>(ua)] = R * mesh.theta_extent(p, j);
+        if (ua >= 0) wedge_geometry[static_cast<size_t>(ua)] = R * mesh.theta_extent(p, j);
       }
     }
   }
@@ -148,8 +148,8 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
       if ((f.ua < 0 && f.ub < 0) || face_geometry_[static_cast<size_t>(f.s)] == 0.0) continue;
       if (f.axial) {
         const auto fs = static_cast<size_t>(f.s);
-        if (f.ua >= 0) face_wedge_a_[fs] = wedge_geometry_[static_cast<size_t>(f.ua)];
-        if (f.ub >= 0) face_wedge_b_[fs] = wedge_geometry_[static_cast<size_t>(f.ub)];
+        if (f.ua >= 0) face_wedge_a_[fs] = wedge_geometry[static_cast<size_t>(f.ua)];
+        if (f.ub >= 0) face_wedge_b_[fs] = wedge_geometry[static_cast<size_t>(f.ub)];
       }
       faces_.push_back(f);
     }
@@ -185,8 +185,8 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
       boundary_faces_.push_back({f.s, offset(f.ub, f.ub), f.ub, frac[static_cast<size_t>(f.a)]});
     }
     if (f.axial) {
-      if (f.ua >= 0) wedge_west_.push_back({f.s, f.ua, wedge_geometry_[static_cast<size_t>(f.ua)]});
-      if (f.ub >= 0) wedge_east_.push_back({f.s, f.ub, wedge_geometry_[static_cast<size_t>(f.ub)]});
+      if (f.ua >= 0) wedge_west_.push_back({f.s, f.ua, wedge_geometry[static_cast<size_t>(f.ua)]});
+      if (f.ub >= 0) wedge_east_.push_back({f.s, f.ub, wedge_geometry[static_cast<size_t>(f.ub)]});
     }
   }
   if (options_.linear_solver == LinearSolverKind::banded_ldlt) {
@@ -572,46 +572,29 @@ Eigen::MatrixXd ReynoldsSolver::squeeze_derivative(const Eigen::MatrixXd& dhdot)
   return dp;
 }
 
-void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot,
-                                 Eigen::MatrixXd& dp) const {
-  system_derivatives(dh, dhdot);
-  const Eigen::Index nc = dh.cols() + dhdot.cols();
-  dp.resize(mesh_.node_count(), nc);
-  dp.setZero();
-  for (int u = 0; u < unknowns(); ++u) {
-    const int node = free_nodes_[static_cast<size_t>(u)];
-    if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = work_x_.row(u);
-  }
-}
-
-void ReynoldsSolver::system_change(const Eigen::VectorXd& dh, const Eigen::VectorXd& dhdot,
-                                   Eigen::VectorXd& dp) const {
-  // One right-hand side, df - dA p for the film change plus the squeeze
-  // term's change, accumulated at the nodes over the structured face runs
-  // (the a and b sides of a run in separate passes: they overlap), as in
-  // derivatives().
-  const int n = mesh_.node_count(), nu = unknowns();
+void ReynoldsSolver::film_change_at_nodes(const double* dh) const {
+  // df - dA p with dA from the face conductances and df from the wedge term,
+  // both through the face film dhf = (h'_a dh_a + h'_b dh_b) / 2: per face a
+  // flux change -dk dpa into a (+ w_a dw on axial faces) and the opposite
+  // (- w_b dw) into b, accumulated at the nodes over the structured face runs
+  // (the a and b sides of a run in separate passes: they overlap).
   const double six_mu_U = 6.0 * options_.viscosity_Pa_s * U_;
   using ConstSegment = Eigen::Map<const Eigen::ArrayXd>;
   using Segment = Eigen::Map<Eigen::ArrayXd>;
-  work_change_node_.setZero(n);
+  work_change_node_.setZero(mesh_.node_count());
   work_change_face_.resize(static_cast<Eigen::Index>(face_geometry_.size()));
   for (const FaceRun& run : face_runs_) {
     const int a0 = run.first_node, b0 = a0 + run.stride, s0 = run.first_face;
     const Eigen::Index count = run.count;
     const auto dhf =
-        0.5 * (ConstSegment(h_eff_d_.data() + a0, count) * ConstSegment(dh.data() + a0, count) +
-               ConstSegment(h_eff_d_.data() + b0, count) * ConstSegment(dh.data() + b0, count));
-    // Flux change into a per face: -dk dpa (+ w_a dw on axial faces), and the
-    // opposite (- w_b dw) into b.
+        0.5 * (ConstSegment(h_eff_d_.data() + a0, count) * ConstSegment(dh + a0, count) +
+               ConstSegment(h_eff_d_.data() + b0, count) * ConstSegment(dh + b0, count));
     Segment flux(work_change_face_.data() + s0, count);
     flux =
         ConstSegment(face_dk_.data() + s0, count) * dhf *
         (ConstSegment(p_system_.data() + a0, count) - ConstSegment(p_system_.data() + b0, count));
-    Segment acc_a(work_change_node_.data() + a0, count);
-    acc_a -= flux;
-    Segment acc_b(work_change_node_.data() + b0, count);
-    acc_b += flux;
+    Segment(work_change_node_.data() + a0, count) -= flux;
+    Segment(work_change_node_.data() + b0, count) += flux;
     if (s0 < axial_faces_) {
       flux = six_mu_U * ConstSegment(face_wedge_d_.data() + s0, count) * dhf;
       Segment(work_change_node_.data() + a0, count) +=
@@ -620,70 +603,59 @@ void ReynoldsSolver::system_change(const Eigen::VectorXd& dh, const Eigen::Vecto
           ConstSegment(face_wedge_b_.data() + s0, count) * flux;
     }
   }
-  work_change_x_.resize(nu);
-  const bool average = factors_.model() == ReynoldsModel::average;
+}
+
+double ReynoldsSolver::film_change_rhs(int u, const double* dh) const {
+  const int node = free_nodes_[static_cast<size_t>(u)];
+  double r = work_change_node_[node];
+  // The squeeze term through dh_T/dh (average model only).
+  if (factors_.model() == ReynoldsModel::average) r += squeeze_gap_term(u) * dh[node];
+  return r;
+}
+
+void ReynoldsSolver::derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot,
+                                 Eigen::MatrixXd& dp) const {
+  const int nu = unknowns();
+  const Eigen::Index ng = dh.cols(), ns = dhdot.cols(), nc = ng + ns;
+  work_x_.resize(nu, nc);
+  for (Eigen::Index c = 0; c < ng; ++c) {
+    film_change_at_nodes(dh.col(c).data());
+    for (int u = 0; u < nu; ++u) work_x_(u, c) = film_change_rhs(u, dh.col(c).data());
+  }
   for (int u = 0; u < nu; ++u) {
     const int node = free_nodes_[static_cast<size_t>(u)];
-    double r = work_change_node_[node] + squeeze_coef_[u] * dhdot[node];
-    if (average) r += squeeze_gap_term(u) * dh[node];
-    work_change_x_[u] = active_[static_cast<size_t>(u)] ? 0.0 : r;
+    for (Eigen::Index c = 0; c < ns; ++c) work_x_(u, ng + c) = squeeze_coef_[u] * dhdot(node, c);
+  }
+  for (int u = 0; u < nu; ++u) {
+    if (active_[static_cast<size_t>(u)]) work_x_.row(u).setZero();
+  }
+  solve_in_place(work_x_);
+  dp.resize(mesh_.node_count(), nc);
+  dp.setZero();
+  for (int u = 0; u < nu; ++u) {
+    const int node = free_nodes_[static_cast<size_t>(u)];
+    if (!cavitated_[static_cast<size_t>(node)]) dp.row(node) = work_x_.row(u);
+  }
+}
+
+void ReynoldsSolver::system_change(const Eigen::VectorXd& dh, const Eigen::VectorXd& dhdot,
+                                   Eigen::VectorXd& dp) const {
+  // One right-hand side: the film change's and the squeeze change's together.
+  const int nu = unknowns();
+  film_change_at_nodes(dh.data());
+  work_change_x_.resize(nu);
+  for (int u = 0; u < nu; ++u) {
+    const int node = free_nodes_[static_cast<size_t>(u)];
+    work_change_x_[u] = active_[static_cast<size_t>(u)]
+                            ? 0.0
+                            : film_change_rhs(u, dh.data()) + squeeze_coef_[u] * dhdot[node];
   }
   solve_in_place(work_change_x_);
-  dp.setZero(n);
+  dp.setZero(mesh_.node_count());
   for (int u = 0; u < nu; ++u) {
     dp[free_nodes_[static_cast<size_t>(u)]] =
         active_[static_cast<size_t>(u)] ? 0.0 : work_change_x_[u];
   }
-}
-
-void ReynoldsSolver::system_derivatives(const Eigen::MatrixXd& dh,
-                                        const Eigen::MatrixXd& dhdot) const {
-  const int nu = unknowns();
-  const Eigen::Index ng = dh.cols(), ns = dhdot.cols(), nc = ng + ns;
-  const double mu = options_.viscosity_Pa_s;
-  work_rhs_.resize(nu, nc);
-  work_rhs_.setZero();
-  // The linear system's own solution (unclipped for half-Sommerfeld).
-  auto system_p = [&](int node) {
-    const int u = unknown_of_[static_cast<size_t>(node)];
-    if (u < 0) return p_[node];
-    return active_[static_cast<size_t>(u)] ? 0.0 : x_[u];
-  };
-  // Film directions: df - dA p, with dA from the face conductances and df from
-  // the wedge term, both through the face film.
-  for (const Face& f : faces_) {
-    const auto s = static_cast<Eigen::Index>(f.s);
-    const double dpa = system_p(f.a) - system_p(f.b);
-    const double dT = f.axial ? face_wedge_d_[s] : 0.0;
-    const double wa = f.ua >= 0 ? wedge_geometry_[static_cast<size_t>(f.ua)] : 0.0;
-    const double wb = f.ub >= 0 ? wedge_geometry_[static_cast<size_t>(f.ub)] : 0.0;
-    for (Eigen::Index c = 0; c < ng; ++c) {
-      const double dhf = 0.5 * (h_eff_d_[f.a] * dh(f.a, c) + h_eff_d_[f.b] * dh(f.b, c));
-      const double dk = face_dk_[s] * dhf;
-      const double dw = f.axial ? 6.0 * mu * U_ * dT * dhf : 0.0;
-      if (f.ua >= 0) work_rhs_(f.ua, c) += -dk * dpa + wa * dw;
-      if (f.ub >= 0) work_rhs_(f.ub, c) += dk * dpa - wb * dw;
-    }
-  }
-  // The squeeze term through dh_T/dh (average model only).
-  if (factors_.model() == ReynoldsModel::average) {
-    for (int u = 0; u < nu; ++u) {
-      const int node = free_nodes_[static_cast<size_t>(u)];
-      const double g = squeeze_gap_term(u);
-      for (Eigen::Index c = 0; c < ng; ++c) work_rhs_(u, c) += g * dh(node, c);
-    }
-  }
-  // Squeeze directions.
-  for (int u = 0; u < nu; ++u) {
-    const int node = free_nodes_[static_cast<size_t>(u)];
-    for (Eigen::Index c = 0; c < ns; ++c) work_rhs_(u, ng + c) = squeeze_coef_[u] * dhdot(node, c);
-  }
-  for (int u = 0; u < nu; ++u) {
-    if (active_[static_cast<size_t>(u)]) work_rhs_.row(u).setZero();
-  }
-  work_x_.resize(nu, nc);
-  work_x_ = work_rhs_;
-  solve_in_place(work_x_);
 }
 
 double ReynoldsSolver::squeeze_gap_term(int u) const {

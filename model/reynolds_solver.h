@@ -173,9 +173,12 @@ class ReynoldsSolver {
   void solve_in_place(Eigen::VectorXd& x) const;
   void solve_in_place(Eigen::MatrixXd& x) const;
   void assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U, double p_head);
-  // work_x_ = the system solution's derivatives for the dh columns then the
-  // dhdot columns, every unknown.
-  void system_derivatives(const Eigen::MatrixXd& dh, const Eigen::MatrixXd& dhdot) const;
+  // The film part of df - dA p for the node film change dh, at the nodes
+  // (work_change_node_), and from it the right-hand side of unknown u (with
+  // the average model's squeeze term through dh_T/dh): the derivatives and
+  // system_change share them.
+  void film_change_at_nodes(const double* dh) const;
+  double film_change_rhs(int u, const double* dh) const;
   bool factorize_with_active_set();
   void expand_solution(double p_head);
   // d/dh of the squeeze term 12 mu A dh_T/dt at unknown u through dh_T/dh
@@ -191,12 +194,12 @@ class ReynoldsSolver {
   std::vector<int> dirichlet_nodes_;
   std::vector<Face> faces_;
   std::vector<std::vector<int>> faces_of_unknown_;
-  std::vector<double> wedge_geometry_;  // R dtheta_cv per unknown [m]
   // Structured faces: the axial ones (all patches) first, then the theta ones.
   std::vector<FaceRun> face_runs_;
   int axial_faces_ = 0;
   std::vector<double> face_geometry_;  // conductance = geometry * phi * h_f^3
-  // wedge_geometry_ of a structured axial face's nodes, 0 at Dirichlet nodes.
+  // R dtheta_cv (the wedge geometry) of a structured axial face's nodes, 0 at
+  // Dirichlet nodes.
   std::vector<double> face_wedge_a_, face_wedge_b_;
   std::vector<InteriorFace> interior_faces_;
   std::vector<BoundaryFace> boundary_faces_;
