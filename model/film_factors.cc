@@ -264,46 +264,4 @@ FilmFactorModel::FilmFactorModel(ReynoldsModel model, const SurfaceOptions& surf
   }
 }
 
-// The fits, for H outside the tables (FilmFactorModel's inline methods in the
-// header use the tables inside).
-FactorValue FilmFactorModel::pressure_flow_xi_fit(double H) const {
-  const auto v = patir_cheng::pressure_flow(H, along_);
-  return {v.value, v.d_dH / sigma_};
-}
-
-FactorValue FilmFactorModel::pressure_flow_theta_fit(double H) const {
-  const auto v = patir_cheng::pressure_flow(H, across_);
-  return {v.value, v.d_dH / sigma_};
-}
-
-FactorValue FilmFactorModel::mean_gap_fit(double H) const {
-  const auto v = patir_cheng::expected_gap(H);
-  return {sigma_ * v.value, v.d_dH};
-}
-
-double FilmFactorModel::mean_gap_curvature_fit(double H) const {
-  return std::exp(-0.5 * H * H) / std::sqrt(2.0 * std::numbers::pi) / sigma_;
-}
-
-FactorValue FilmFactorModel::shear_flow_fit(double H) const {
-  const auto v = patir_cheng::shear_flow(H, along_);
-  return {sigma_ * asymmetry_ * v.value, asymmetry_ * v.d_dH};
-}
-
-FactorValue FilmFactorModel::shear_sliding_fit(double H) const {
-  const auto f = patir_cheng::shear_stress_sliding(H);
-  FactorValue out{f.value, f.d_dH / sigma_};
-  if (asymmetry_ != 0.0) {
-    const auto fs = patir_cheng::shear_stress_shear_flow(H, along_);
-    out.value += asymmetry_ * fs.value;
-    out.derivative += asymmetry_ * fs.d_dH / sigma_;
-  }
-  return out;
-}
-
-FactorValue FilmFactorModel::shear_pressure_fit(double H) const {
-  const auto v = patir_cheng::shear_stress_pressure(H, along_);
-  return {v.value, v.d_dH / sigma_};
-}
-
 }  // namespace pistonopt

@@ -27,9 +27,11 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <vector>
 
 #include "model/piston_options.h"
@@ -133,14 +135,19 @@ class FilmFactorModel {
   FactorValue shear_pressure(double h_m) const;
 
  private:
-  // The fits themselves, for H = h / sigma outside the tables.
-  FactorValue pressure_flow_xi_fit(double H) const;
-  FactorValue pressure_flow_theta_fit(double H) const;
-  FactorValue mean_gap_fit(double H) const;
-  double mean_gap_curvature_fit(double H) const;
-  FactorValue shear_flow_fit(double H) const;
-  FactorValue shear_sliding_fit(double H) const;
-  FactorValue shear_pressure_fit(double H) const;
+  // A factor from its table for H = h / sigma inside it, from its fit (a
+  // callable of H returning patir_cheng::Value) outside: the value times
+  // value_scale, the slope d/dH times slope_scale over slope_divisor.
+  template <class Fit>
+  FactorValue table_or_fit(const patir_cheng::FactorTable& table, double H, const Fit& fit,
+                           double value_scale, double slope_scale, double slope_divisor) const {
+    if (in_table(H)) {
+      const patir_cheng::TableValue t = table.at(H);
+      return {value_scale * t.value, slope_scale * t.d_dH / slope_divisor};
+    }
+    const patir_cheng::Value v = fit(H);
+    return {value_scale * v.value, slope_scale * v.d_dH / slope_divisor};
+  }
   static bool in_table(double H) { return H >= 0.0 && H < patir_cheng::kTableMaxH; }
 
   ReynoldsModel model_;
@@ -163,65 +170,61 @@ inline patir_cheng::TableValue patir_cheng::FactorTable::at(double H) const {
 
 inline FactorValue FilmFactorModel::pressure_flow_xi(double h_m) const {
   if (!average_) return {};
-  const double H = h_m / sigma_;
-  if (!in_table(H)) return pressure_flow_xi_fit(H);
-  const auto t = tables_->flow_along.at(H);
-  return {t.value, t.d_dH / sigma_};
+  return table_or_fit(
+      tables_->flow_along, h_m / sigma_,
+      [this](double H) { return patir_cheng::pressure_flow(H, along_); }, 1.0, 1.0, sigma_);
 }
 
 inline FactorValue FilmFactorModel::pressure_flow_theta(double h_m) const {
   if (!average_) return {};
-  const double H = h_m / sigma_;
-  if (!in_table(H)) return pressure_flow_theta_fit(H);
-  const auto t = tables_->flow_across.at(H);
-  return {t.value, t.d_dH / sigma_};
+  return table_or_fit(
+      tables_->flow_across, h_m / sigma_,
+      [this](double H) { return patir_cheng::pressure_flow(H, across_); }, 1.0, 1.0, sigma_);
 }
 
 inline FactorValue FilmFactorModel::mean_gap(double h_m) const {
   if (!average_) return {h_m, 1.0};
-  const double H = h_m / sigma_;
-  if (!in_table(H)) return mean_gap_fit(H);
-  const auto t = tables_->gap.at(H);
-  return {sigma_ * t.value, t.d_dH};
+  return table_or_fit(tables_->gap, h_m / sigma_, patir_cheng::expected_gap, sigma_, 1.0, 1.0);
 }
 
 // The table's own second derivative, so that it is the derivative of the
-// mean_gap slope the squeeze term uses.
+// mean_gap slope the squeeze term uses; beyond the table the Gaussian density.
 inline double FilmFactorModel::mean_gap_curvature(double h_m) const {
   if (!average_) return 0.0;
   const double H = h_m / sigma_;
-  if (!in_table(H)) return mean_gap_curvature_fit(H);
-  return tables_->gap.at(H).d2_dH2 / sigma_;
+  if (in_table(H)) return tables_->gap.at(H).d2_dH2 / sigma_;
+  return std::exp(-0.5 * H * H) / std::sqrt(2.0 * std::numbers::pi) / sigma_;
 }
 
 inline FactorValue FilmFactorModel::shear_flow(double h_m) const {
   if (!average_ || asymmetry_ == 0.0) return {0.0, 0.0};
-  const double H = h_m / sigma_;
-  if (!in_table(H)) return shear_flow_fit(H);
-  const auto t = tables_->shear_flow.at(H);
-  return {sigma_ * asymmetry_ * t.value, asymmetry_ * t.d_dH};
+  return table_or_fit(
+      tables_->shear_flow, h_m / sigma_,
+      [this](double H) { return patir_cheng::shear_flow(H, along_); }, sigma_ * asymmetry_,
+      asymmetry_, 1.0);
 }
 
 inline FactorValue FilmFactorModel::shear_sliding(double h_m) const {
   if (!average_) return {};
   const double H = h_m / sigma_;
-  if (!in_table(H)) return shear_sliding_fit(H);
-  const auto f = tables_->sliding.at(H);
-  FactorValue out{f.value, f.d_dH / sigma_};
+  FactorValue out =
+      table_or_fit(tables_->sliding, H, patir_cheng::shear_stress_sliding, 1.0, 1.0, sigma_);
   if (asymmetry_ != 0.0) {
-    const auto fs = tables_->sliding_shear_flow.at(H);
-    out.value += asymmetry_ * fs.value;
-    out.derivative += asymmetry_ * fs.d_dH / sigma_;
+    const FactorValue fs = table_or_fit(
+        tables_->sliding_shear_flow, H,
+        [this](double x) { return patir_cheng::shear_stress_shear_flow(x, along_); }, asymmetry_,
+        asymmetry_, sigma_);
+    out.value += fs.value;
+    out.derivative += fs.derivative;
   }
   return out;
 }
 
 inline FactorValue FilmFactorModel::shear_pressure(double h_m) const {
   if (!average_) return {};
-  const double H = h_m / sigma_;
-  if (!in_table(H)) return shear_pressure_fit(H);
-  const auto t = tables_->pressure_shear.at(H);
-  return {t.value, t.d_dH / sigma_};
+  return table_or_fit(
+      tables_->pressure_shear, h_m / sigma_,
+      [this](double H) { return patir_cheng::shear_stress_pressure(H, along_); }, 1.0, 1.0, sigma_);
 }
 
 }  // namespace pistonopt
