@@ -1,6 +1,8 @@
 #include "model/piston_film.h"
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "model/lane_pairs.h"
@@ -28,21 +30,15 @@ struct LandInputs {
 // derivative, the hydrodynamic friction force and int |tau_h| dA.
 template <class T>
 struct LandSums {
-  explicit LandSums(const T& zero)
-      : gh0(zero),
-        gh1(zero),
-        gc0(zero),
-        gc1(zero),
-        dgc00(zero),
-        dgc01(zero),
-        dgc11(zero),
-        pc(zero),
-        mf(zero),
-        dmf0(zero),
-        dmf1(zero),
-        fh(zero),
-        tau_abs(zero) {}
   T gh0, gh1, gc0, gc1, dgc00, dgc01, dgc11, pc, mf, dmf0, dmf1, fh, tau_abs;
+  // Every sum once, for the start and the lane reduction.
+  static constexpr std::array<T LandSums::*, 13> kFields = {
+      &LandSums::gh0,   &LandSums::gh1,   &LandSums::gc0,    &LandSums::gc1, &LandSums::dgc00,
+      &LandSums::dgc01, &LandSums::dgc11, &LandSums::pc,     &LandSums::mf,  &LandSums::dmf0,
+      &LandSums::dmf1,  &LandSums::fh,    &LandSums::tau_abs};
+  explicit LandSums(const T& zero) {
+    for (T LandSums::*f : kFields) this->*f = zero;
+  }
 };
 
 template <class T, bool kStandard, bool kPoiseuille>
@@ -92,19 +88,9 @@ LandSums<double> land_sums(const LandInputs& in, int n) {
   int k = 0;
   for (; k + 2 <= n; k += 2) add_land_node<Pair, kStandard, kPoiseuille>(in, k, pairs);
   LandSums<double> s(0.0);
-  s.gh0 = pairs.gh0.sum();
-  s.gh1 = pairs.gh1.sum();
-  s.gc0 = pairs.gc0.sum();
-  s.gc1 = pairs.gc1.sum();
-  s.dgc00 = pairs.dgc00.sum();
-  s.dgc01 = pairs.dgc01.sum();
-  s.dgc11 = pairs.dgc11.sum();
-  s.pc = pairs.pc.sum();
-  s.mf = pairs.mf.sum();
-  s.dmf0 = pairs.dmf0.sum();
-  s.dmf1 = pairs.dmf1.sum();
-  s.fh = pairs.fh.sum();
-  s.tau_abs = pairs.tau_abs.sum();
+  for (std::size_t i = 0; i < LandSums<double>::kFields.size(); ++i) {
+    s.*LandSums<double>::kFields[i] = (pairs.*LandSums<Pair>::kFields[i]).sum();
+  }
   for (; k < n; ++k) add_land_node<double, kStandard, kPoiseuille>(in, k, s);
   return s;
 }
