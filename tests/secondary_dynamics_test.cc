@@ -61,9 +61,22 @@ TEST_P(MonodromyTest, MatchesFiniteDifferencesOfTheCycleMap) {
 
 INSTANTIATE_TEST_SUITE_P(Inertia, MonodromyTest, ::testing::Bool());
 
-TEST(SecondaryDynamics, EquationsOfMotionHoldAtEveryStep) {
-  PistonModelOptions o = thesis_options();
-  SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
+// Every accepted crank step, also those whose last Newton update was taken
+// without evaluating the film (StepNewtonOptions::accept_small_update: the
+// curvature bound, and for half-Sommerfeld the nodes crossing 0 looked at
+// closer), meets the equations of motion when re-evaluated independently. Two
+// grids and steps: 17 x 11 at 0.5 deg and 33 x 21 at 2 deg (more nodes near
+// the cavitation boundary, larger updates).
+struct StepCase {
+  int axial, circ;
+  const char* step_deg;
+};
+class EquationsOfMotion : public ::testing::TestWithParam<StepCase> {};
+
+TEST_P(EquationsOfMotion, HoldAtEveryStep) {
+  const StepCase sc = GetParam();
+  PistonModelOptions o = thesis_options({std::string("numerics.step_deg=") + sc.step_deg});
+  SecondaryDynamics dyn(o, MeshOptions{sc.axial, sc.circ, 0});
   DynamicsState y = dyn.integrate_cycle(DynamicsState::Zero(), true, false, false).end;
   const CycleResult c = dyn.integrate_cycle(y, false, true, false);
   ASSERT_TRUE(c.ok);
@@ -78,7 +91,15 @@ TEST(SecondaryDynamics, EquationsOfMotionHoldAtEveryStep) {
     const Eigen::Vector2d q(s.x_cm_m, s.tilt_rad);
     const Eigen::Vector2d r = dyn.residual(k, q, hist, false, nullptr);
     const double scale = std::max({std::abs(s.pin_force_N), std::abs(s.film_force_N), floor});
-    worst = std::max({worst, std::abs(r[0]) / scale, std::abs(r[1]) / (scale * o.piston.length_m)});
+    const double res =
+        std::max(std::abs(r[0]) / scale, std::abs(r[1]) / (scale * o.piston.length_m));
+    worst = std::max(worst, res);
+    // The integrator's own figure for the step (its residual, or for an update
+    // taken unevaluated the bound it accepted on) is never below the truth, nor
+    // the truth above the step tolerance 1e-9 where it claims convergence.
+    // (Ignoring the crossing nodes' load error in the half-Sommerfeld bound
+    // breaks this at 17 x 11: 2.4e-8 against a claimed < 1e-9.)
+    EXPECT_LE(res, std::max(s.eom_residual, 1e-9) * (1.0 + 1e-9)) << "step " << k;
     EXPECT_LE(s.eom_residual, 1e-7) << "step " << k;
     hist.segment<2>(0) = hist.segment<2>(2);
     hist.segment<2>(2) = q;
@@ -94,6 +115,9 @@ TEST(SecondaryDynamics, EquationsOfMotionHoldAtEveryStep) {
   }
   EXPECT_LT(max_gap, 0.05 * max_pin);
 }
+
+INSTANTIATE_TEST_SUITE_P(Grids, EquationsOfMotion,
+                         ::testing::Values(StepCase{17, 11, "0.5"}, StepCase{33, 21, "2"}));
 
 // The two-level start's move of a multistep state to a finer step is the cubic
 // Hermite interpolant of (q, v): exact for a cubic trajectory, and for a smooth
