@@ -101,11 +101,6 @@ Figures figures_of(const pistonopt::SimulationSummary& s) {
   return {s.power_total_W, s.power_hydrodynamic_W, s.min_film_m};
 }
 
-// Crank steps integrated by a run, at every level of the two-level start.
-double steps_of(const pistonopt::SimulationSummary& s) {
-  return static_cast<double>(s.steps_integrated);
-}
-
 // Runs simulate() once per iteration and reports the counters above; `reference`
 // (optional) gives the figures to compare with.
 void run_converged_cycles(benchmark::State& state, const pistonopt::PistonModelOptions& options,
@@ -126,7 +121,7 @@ void run_converged_cycles(benchmark::State& state, const pistonopt::PistonModelO
     const pistonopt::SimulationSummary& s = result.summary;
     cycles = s.cycles;
     steps_per_cycle = s.steps_per_cycle;
-    steps += steps_of(s);
+    steps += static_cast<double>(s.steps_integrated);  // every level's
     newton += s.newton_iterations;
     evals += static_cast<double>(s.film_evaluations);
     ++runs;

@@ -229,9 +229,10 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
         q = qn;
       } else if (k >= 4) {
         // Cubic extrapolation: its first Newton update is ~10x smaller than the
-        // quadratic's (0.5 deg, base case: mostly 1e-10..1e-9 c against
-        // 1e-8..1e-7 c), so it is taken unevaluated more often (film
-        // evaluations per step 1.43 -> 1.25); quartic was measured no better.
+        // quadratic's (0.5 deg, base case, instrumented run: mostly
+        // 1e-10..1e-9 c against 1e-8..1e-7 c), so it is taken unevaluated more
+        // often (film evaluations per step 1.43 -> 1.25, cold 17 x 11);
+        // quartic was measured no better.
         q = 4.0 * qn - 6.0 * qp + 4.0 * qpp - qppp;
       } else if (k == 3) {
         q = 3.0 * qn - 3.0 * qp + qpp;  // quadratic extrapolation

@@ -155,7 +155,7 @@ const std::vector<ConfigKeyInfo> kKeys = {
      "Newton iterations on the periodicity map, >= 0"},
     {"numerics.coarse_start_factor", ConfigValueType::integer, "",
      "two-level start: coarse step = this x step_deg (used when <= 2 deg and it divides the "
-     "cycle), in [1, 8]; 1 = off"},
+     "cycle; a cold start begins at twice that while <= 4 deg), in [1, 8]; 1 = off"},
     {"numerics.film_floor_fraction", ConfigValueType::real, "",
      "smooth floor of the film in Reynolds and shear, as a fraction of c [-], in (0, 0.5]"},
     {"numerics.linear_solver", ConfigValueType::string, "",
