@@ -197,7 +197,6 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   full_values_.assign(static_cast<size_t>(matrix_.nonZeros()), 0.0);
 
   rhs_.setZero(nu);
-  squeeze_factor_.setOnes(nu);
   squeeze_rate_.setZero(nu);
   full_rhs_.setZero(nu);
   x_.setZero(nu);
@@ -451,8 +450,8 @@ void ReynoldsSolver::assemble(const Eigen::VectorXd& h, const Eigen::VectorXd& h
     const auto& area = mesh_.land_area();
     for (int u = 0; u < unknowns(); ++u) {
       const int node = free_nodes_[static_cast<size_t>(u)];
-      squeeze_factor_[u] = factors_.mean_gap(h_eff_[node]).derivative;
-      squeeze_coef_[u] = -12.0 * mu * area[static_cast<size_t>(node)] * squeeze_factor_[u];
+      const double factor = factors_.mean_gap(h_eff_[node]).derivative;
+      squeeze_coef_[u] = -12.0 * mu * area[static_cast<size_t>(node)] * factor;
     }
   }
   for (int u = 0; u < unknowns(); ++u) {

@@ -220,11 +220,11 @@ class ReynoldsSolver {
   // p_system_: the linear system's own solution at every node (unclipped for
   // half-Sommerfeld, 0 at eliminated unknowns, the Dirichlet value elsewhere).
   Eigen::VectorXd p_system_, margin_;
-  // Per unknown: dh_T/dh, the squeeze coefficient -12 mu A dh_T/dh and dh/dt;
+  // Per unknown: the squeeze coefficient -12 mu A dh_T/dh and dh/dt;
   // per structured face: film hf, conductance, its derivative, the wedge value
   // g and dg/dhf (axial faces).
-  Eigen::VectorXd rhs_, full_rhs_, squeeze_factor_, squeeze_coef_, squeeze_rate_, x_, p_, face_hf_,
-      face_k_, face_dk_, face_wedge_g_, face_wedge_d_, h_eff_, h_eff_d_;
+  Eigen::VectorXd rhs_, full_rhs_, squeeze_coef_, squeeze_rate_, x_, p_, face_hf_, face_k_,
+      face_dk_, face_wedge_g_, face_wedge_d_, h_eff_, h_eff_d_;
   std::vector<char> cavitated_, active_, new_active_;
   mutable Eigen::MatrixXd work_rhs_, work_x_, work_lambda_;
   mutable Eigen::VectorXd work_change_node_, work_change_face_, work_change_x_;
