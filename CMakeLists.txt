@@ -12,7 +12,7 @@ option(PISTONOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PISTONOPT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(PISTONOPT_WERROR "Treat warnings as errors" OFF)
 
-# --- Sanitizers (issue #7): `make test` runs the unit tests in such a build. ---
+# --- Sanitizers: `make test` runs the unit tests in such a build. ---
 option(PISTONOPT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 if(PISTONOPT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
@@ -21,7 +21,7 @@ if(PISTONOPT_SANITIZE)
 endif()
 # --- end sanitizers ---
 
-# --- Fuzzing (issue #7): libFuzzer targets tests/fuzz/*_fuzzer.cc, needs clang
+# --- Fuzzing: libFuzzer targets tests/fuzz/*_fuzzer.cc, needs clang
 # (cmake -DCMAKE_CXX_COMPILER=clang++ -DPISTONOPT_FUZZ=ON, usually with
 # PISTONOPT_SANITIZE=ON); every target gets the coverage instrumentation. ---
 option(PISTONOPT_FUZZ "Build the libFuzzer targets (clang only)" OFF)
@@ -57,7 +57,8 @@ function(pistonopt_warnings target)
   endif()
 endfunction()
 
-# The simulator: pure numerics, no TOML, no CLI.
+# Three libraries, dependencies one way: app -> optim -> model.
+# pistonopt_model: the simulator, pure numerics on SI structs (no files, no keys).
 file(GLOB PISTONOPT_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cc)
 add_library(pistonopt_model ${PISTONOPT_MODEL_SOURCES})
 add_library(pistonopt::model ALIAS pistonopt_model)
@@ -66,37 +67,49 @@ target_compile_features(pistonopt_model PUBLIC cxx_std_20)
 target_link_libraries(pistonopt_model PUBLIC Eigen3::Eigen)
 pistonopt_warnings(pistonopt_model)
 
-# The edge: config loading, outputs, drivers. Depends on the model only.
+# pistonopt_optim: key registry, figures, design problem, drivers, Pareto; the
+# optimisation libraries are private, no file format is read or written here.
 file(GLOB PISTONOPT_OPTIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/optim/*.cc)
-list(FILTER PISTONOPT_OPTIM_SOURCES EXCLUDE REGEX ".*/pistonopt_main\\.cc$")
 add_library(pistonopt_optim ${PISTONOPT_OPTIM_SOURCES})
 add_library(pistonopt::optim ALIAS pistonopt_optim)
-target_include_directories(pistonopt_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pistonopt_optim PUBLIC pistonopt::model tomlplusplus::tomlplusplus
+target_link_libraries(pistonopt_optim PUBLIC pistonopt::model
                                       PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres Pagmo::pagmo)
 pistonopt_warnings(pistonopt_optim)
 
-if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/optim/pistonopt_main.cc)
-  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/placeholder_main.cc "int main() { return 1; }\n")
-  set(PISTONOPT_MAIN ${CMAKE_CURRENT_BINARY_DIR}/placeholder_main.cc)
-else()
-  set(PISTONOPT_MAIN optim/pistonopt_main.cc)
-endif()
-add_executable(pistonopt ${PISTONOPT_MAIN})
-target_link_libraries(pistonopt PRIVATE pistonopt::optim CLI11::CLI11)
+# pistonopt_app: TOML, CSV and JSON, reports and plots, the commands of the CLI.
+file(GLOB_RECURSE PISTONOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
+list(FILTER PISTONOPT_APP_SOURCES EXCLUDE REGEX ".*/app/main\\.cc$")
+add_library(pistonopt_app ${PISTONOPT_APP_SOURCES})
+add_library(pistonopt::app ALIAS pistonopt_app)
+target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus::tomlplusplus)
+pistonopt_warnings(pistonopt_app)
+
+add_executable(pistonopt app/main.cc)
+target_link_libraries(pistonopt PRIVATE pistonopt::app CLI11::CLI11)
 pistonopt_warnings(pistonopt)
 
 if(PISTONOPT_BUILD_TESTS)
   enable_testing()
   find_package(GTest 1.12 REQUIRED)
   include(GoogleTest)
-  # One executable per test file. Files named *_verification_test.cc are the
-  # slower convergence/verification studies and get the "verification" label;
-  # the rest are "unit".
+  # One executable per test file, linked against the lowest layer it includes
+  # (a physics test links pistonopt_model only). Files named
+  # *_verification_test.cc are the slower convergence/verification studies and
+  # get the "verification" label, the rest "unit", but for the tests whose
+  # suite name ends in "Slow" (whole optimisations and fronts): label "slow".
   function(pistonopt_add_test source)
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
-    target_link_libraries(${name} PRIVATE pistonopt::optim GTest::gtest GTest::gtest_main)
+    file(STRINGS ${source} app_includes REGEX "#include \"(app/|tests/cli_|tests/child_process)")
+    file(STRINGS ${source} optim_includes REGEX "#include \"(optim/|tests/coarse_pareto)")
+    if(app_includes)
+      set(layer pistonopt::app)
+    elseif(optim_includes)
+      set(layer pistonopt::optim)
+    else()
+      set(layer pistonopt::model)
+    endif()
+    target_link_libraries(${name} PRIVATE ${layer} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
       PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       PISTONOPT_BINARY="$<TARGET_FILE:pistonopt>")
@@ -106,10 +119,13 @@ if(PISTONOPT_BUILD_TESTS)
     else()
       set(label unit)
     endif()
-    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} TEST_FILTER "-*Slow.*" PROPERTIES LABELS ${label}
+                         DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} TEST_FILTER "*Slow.*" PROPERTIES LABELS slow
+                         DISCOVERY_TIMEOUT 60)
   endfunction()
   file(GLOB PISTONOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cc)
-  if(PISTONOPT_SANITIZE)  # issue #7: make check-sanitize runs the unit tests only
+  if(PISTONOPT_SANITIZE)  # make check-sanitize runs the unit tests only
     list(FILTER PISTONOPT_TEST_SOURCES EXCLUDE REGEX ".*_verification_test\\.cc$")
   endif()
   foreach(source ${PISTONOPT_TEST_SOURCES})
@@ -128,7 +144,7 @@ if(PISTONOPT_BUILD_BENCHMARKS)
   foreach(source ${PISTONOPT_BENCH_SOURCES})
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
-    target_link_libraries(${name} PRIVATE pistonopt::optim benchmark::benchmark)
+    target_link_libraries(${name} PRIVATE pistonopt::app benchmark::benchmark)
     target_compile_definitions(${name} PRIVATE PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     pistonopt_warnings(${name})
   endforeach()
@@ -155,7 +171,7 @@ if(PISTONOPT_BUILD_BENCHMARKS)
   endif()
 endif()
 
-# --- Fuzz targets (issue #7). In every build, <name>_replay runs a target once
+# --- Fuzz targets. In every build, <name>_replay runs a target once
 # on each seed and regression input (ctest fuzz_<name>_regressions, label unit);
 # with PISTONOPT_FUZZ the libFuzzer executable <name> too (make test runs it for
 # a bounded time, see the Makefile). ---
@@ -173,7 +189,7 @@ if(PISTONOPT_BUILD_TESTS)
       list(APPEND fuzz_targets ${name})
     endif()
     foreach(target ${fuzz_targets})
-      target_link_libraries(${target} PRIVATE pistonopt::optim)
+      target_link_libraries(${target} PRIVATE pistonopt::app)
       target_compile_definitions(${target} PRIVATE
         PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
       pistonopt_warnings(${target})

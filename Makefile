@@ -5,8 +5,7 @@
 #               out/optimise, with plots
 #   make test   build and run every test (ctest), then the unit tests again under
 #               AddressSanitizer + UndefinedBehaviorSanitizer (clang, $(SAN_BUILD_DIR)) and
-#               each libFuzzer target for $(FUZZ_TIME) s (see README, Limits and failure
-#               behaviour); make check is the same
+#               each libFuzzer target for $(FUZZ_TIME) s (docs/robustness.md); make check is the same
 #   make check-sanitize   only the sanitizer build and its unit tests
 #   make fuzz   only the fuzzing (FUZZ_TIME=600 make fuzz for a longer session)
 #   make bench  build and run every benchmark
@@ -60,16 +59,12 @@ san-build: deps
 	cmake -S . -B $(SAN_BUILD_DIR) $(SAN_CMAKE_FLAGS)
 	cmake --build $(SAN_BUILD_DIR) -j $(JOBS)
 
-# The unit-label tests under ASan + UBSan, but for those that run whole
-# optimisations or Pareto fronts of the piston (30-300 simulations each) and
-# the bitwise-determinism tests: the simulations run ~10x slower here, these
-# would take most of the time, and they exercise no code that the other tests
-# under the sanitizers leave out (CliFault kills, interrupts and resumes an
-# optimisation; drivers_test runs every driver). The release build runs them
-# all, and the verification studies.
-SAN_EXCLUDE = ^ParetoRun\.|^ParetoFault\.|PistonOptimum\.|^OptimiseRun\.|^OptimiseCli\.WritesTheResultsAndBestTomlRunsAsIs|^Reproducibility\.Optimise
+# The unit-label tests under ASan + UBSan; not the "slow" label's: whole
+# optimisations and Pareto fronts of the piston (30-300 simulations each) and the
+# bitwise-determinism runs. The simulations run ~10x slower here and exercise no
+# code the other tests leave out; the release build runs them all.
 check-sanitize: san-build
-	cd $(SAN_BUILD_DIR) && $(SAN_ENV) ctest -L unit -E '$(SAN_EXCLUDE)' --output-on-failure -j $(JOBS)
+	cd $(SAN_BUILD_DIR) && $(SAN_ENV) ctest -L unit --output-on-failure -j $(JOBS)
 
 # Each fuzz target for FUZZ_TIME seconds from the seeds (configs/ and
 # tests/fuzz/seeds/); a crash stops make with the input saved as

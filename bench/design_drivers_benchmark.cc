@@ -49,8 +49,8 @@
 
 #include "bench/bench_main.h"
 #include "optim/drivers.h"
-#include "optim/optimise.h"
-#include "optim/optimise_config.h"
+#include "app/commands/optimise.h"
+#include "app/optimise_config.h"
 
 namespace {
 

@@ -26,7 +26,7 @@
 
 #include "bench/bench_main.h"
 #include "model/piston_film.h"
-#include "optim/config.h"
+#include "app/config.h"
 
 namespace {
 

@@ -44,7 +44,7 @@
 #include "model/banded_ldlt.h"
 #include "model/piston_film.h"
 #include "model/piston_simulation.h"
-#include "optim/config.h"
+#include "app/config.h"
 
 namespace {
 

@@ -40,7 +40,7 @@
 #include "bench/bench_main.h"
 #include "model/banded_ldlt.h"
 #include "model/piston_film.h"
-#include "optim/config.h"
+#include "app/config.h"
 
 #ifdef PISTONOPT_HAVE_SUITESPARSE
 #include <Eigen/CholmodSupport>

@@ -1,4 +1,5 @@
 #include "model/piston_options.h"
+#include "model/number_format.h"
 
 #include <charconv>
 #include <cmath>
@@ -9,15 +10,8 @@
 namespace pistonopt {
 namespace {
 
-// Shortest representation that reads back to the same double.
-std::string format_number(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 [[noreturn]] void throw_field(const std::string& field, double value, const std::string& allowed) {
-  throw std::invalid_argument("PistonModelOptions." + field + " = " + format_number(value) +
+  throw std::invalid_argument("PistonModelOptions." + field + " = " + shortest(value) +
                               " is invalid: must be " + allowed);
 }
 
@@ -34,7 +28,7 @@ void require_inside(const std::string& field, double value, double upper,
                     const std::string& upper_name) {
   if (!std::isfinite(value) || !(value > 0.0) || !(value < upper)) {
     throw_field(field, value,
-                "strictly inside (0, " + upper_name + " = " + format_number(upper) + ")");
+                "strictly inside (0, " + upper_name + " = " + shortest(upper) + ")");
   }
 }
 
@@ -63,7 +57,7 @@ void PistonModelOptions::validate() const {
   require_positive("piston.clearance_m", piston.clearance_m);
   if (!(piston.clearance_m < 0.5 * piston.diameter_m)) {
     throw_field("piston.clearance_m", piston.clearance_m,
-                "< piston radius = " + format_number(0.5 * piston.diameter_m));
+                "< piston radius = " + shortest(0.5 * piston.diameter_m));
   }
 
   // Groove: both lands must have positive length, so the groove touches neither end.
@@ -74,8 +68,8 @@ void PistonModelOptions::validate() const {
     if (!(head_edge < length)) {
       throw std::invalid_argument(
           "PistonModelOptions.groove.edge_from_skirt_m + groove.width_m = " +
-          format_number(head_edge) + " is invalid: must be < piston.length_m = " +
-          format_number(length) + " (the groove must not reach the head end)");
+          shortest(head_edge) + " is invalid: must be < piston.length_m = " +
+          shortest(length) + " (the groove must not reach the head end)");
     }
     require_positive("groove.depth_m", groove.depth_m);
   }
@@ -126,7 +120,7 @@ void PistonModelOptions::validate() const {
   const double steps_per_cycle = 2.0 * std::numbers::pi / step;
   if (std::abs(steps_per_cycle - std::round(steps_per_cycle)) > 1e-9 * steps_per_cycle) {
     throw_field("numerics.step_rad", step,
-                "a divisor of 2 pi (360 deg / step = " + format_number(steps_per_cycle) +
+                "a divisor of 2 pi (360 deg / step = " + shortest(steps_per_cycle) +
                     " is not an integer)");
   }
   // Intervals on the skirt land: 0 (proportional to the land lengths) or leaving at

@@ -1,4 +1,5 @@
 #include "optim/design_problem.h"
+#include "model/number_format.h"
 
 #include <algorithm>
 #include <charconv>
@@ -11,12 +12,6 @@
 
 namespace pistonopt {
 namespace {
-
-std::string number(double value) {
-  char buffer[64];
-  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
-  return std::string(buffer, end);
-}
 
 // One "limit's worth" of a figure constraint: |limit|, or 1 for a zero limit.
 double limit_scale(double limit) { return limit != 0.0 ? std::abs(limit) : 1.0; }
@@ -37,12 +32,12 @@ DesignProblem::DesignProblem(std::vector<DesignVariable> variables, std::string 
   for (const auto& v : variables_) {
     if (!(std::isfinite(v.lower) && std::isfinite(v.upper) && v.lower < v.upper)) {
       throw std::invalid_argument("DesignProblem: variable " + v.key + ": bounds [" +
-                                  number(v.lower) + ", " + number(v.upper) +
+                                  shortest(v.lower) + ", " + shortest(v.upper) +
                                   "] must be finite with lower < upper");
     }
     if (!(v.initial >= v.lower && v.initial <= v.upper)) {
       throw std::invalid_argument("DesignProblem: variable " + v.key + ": initial " +
-                                  number(v.initial) + " is outside its bounds");
+                                  shortest(v.initial) + " is outside its bounds");
     }
   }
   if (objective_figure_.empty()) throw std::invalid_argument("DesignProblem: no objective figure");
@@ -103,7 +98,7 @@ Evaluation DesignProblem::complete(const std::vector<double>& x, EvaluatorResult
       } else if (!std::isfinite(it->second)) {
         r.ok = false;
         r.status = "non_finite";
-        r.reason = figure + " is not finite (" + number(it->second) + ")";
+        r.reason = figure + " is not finite (" + shortest(it->second) + ")";
       }
     };
     check(objective_figure_);

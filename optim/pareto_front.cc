@@ -17,7 +17,7 @@
 #include <thread>
 #include <utility>
 
-#include "optim/output.h"
+#include "model/number_format.h"
 #include "optim/parallel.h"
 #include "optim/pareto.h"
 

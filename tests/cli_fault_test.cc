@@ -21,7 +21,7 @@
 #include <thread>
 #include <vector>
 
-#include "optim/history.h"
+#include "app/history.h"
 #include "tests/child_process.h"
 #include "tests/cli_fixture.h"
 #include "tests/csv_rows.h"

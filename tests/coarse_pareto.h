@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "optim/output.h"
+#include "app/output.h"
 
 namespace pistonopt_test {
 

@@ -1,4 +1,4 @@
-#include "optim/config.h"
+#include "app/config.h"
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>

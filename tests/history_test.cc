@@ -1,4 +1,4 @@
-#include "optim/history.h"
+#include "app/history.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "optim/optimise_config.h"
+#include "app/optimise_config.h"
 
 namespace pistonopt {
 namespace {

@@ -26,7 +26,7 @@
 #include <string>
 
 #include "model/piston_simulation.h"
-#include "optim/config.h"
+#include "app/config.h"
 
 namespace pistonopt {
 namespace {

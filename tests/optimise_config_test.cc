@@ -1,4 +1,4 @@
-#include "optim/optimise_config.h"
+#include "app/optimise_config.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "optim/config.h"
+#include "app/config.h"
 
 namespace pistonopt {
 namespace {

@@ -1,4 +1,4 @@
-#include "optim/optimise_report.h"
+#include "app/report/optimise_report.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,9 +12,9 @@
 
 #include "mini_json.h"
 #include "model/piston_simulation.h"
-#include "optim/config.h"
-#include "optim/optimise_config.h"
-#include "optim/piston_evaluator.h"
+#include "app/config.h"
+#include "app/optimise_config.h"
+#include "app/piston_evaluator.h"
 
 namespace pistonopt {
 namespace {

@@ -1,6 +1,6 @@
 // `pistonopt optimise` end to end on the piston, on a coarse grid (9 x 5 nodes,
 // 2 degree steps: ~0.02 s per design): resume, determinism, the optimum, the CLI.
-#include "optim/optimise.h"
+#include "app/commands/optimise.h"
 
 #include <gtest/gtest.h>
 
@@ -18,11 +18,11 @@
 
 #include "cli_fixture.h"
 #include "mini_json.h"
-#include "optim/config.h"
-#include "optim/history.h"
-#include "optim/optimise_config.h"
-#include "optim/output.h"
-#include "optim/piston_evaluator.h"
+#include "app/config.h"
+#include "app/history.h"
+#include "app/optimise_config.h"
+#include "app/output.h"
+#include "app/piston_evaluator.h"
 
 namespace pistonopt {
 namespace {
@@ -56,7 +56,7 @@ OptimiseConfig coarse(const std::string& driver, int budget, int starts = 1) {
                                      "coarse.toml");
 }
 
-class OptimiseRun : public CliFixture {};
+class OptimiseRunSlow : public CliFixture {};
 
 // The PistonEvaluator of run_optimise (warm-started from the baseline's orbit),
 // recording every design it simulates.
@@ -104,7 +104,7 @@ std::vector<Row> rows(const fs::path& history, const OptimiseConfig& config) {
   return out;
 }
 
-TEST_F(OptimiseRun, AResumedRunEndsWhereAnUninterruptedOneDoesWithoutResimulating) {
+TEST_F(OptimiseRunSlow, AResumedRunEndsWhereAnUninterruptedOneDoesWithoutResimulating) {
   const int n = 24;
   const int k = 9;
   const OptimiseConfig full = coarse("LN_COBYLA", n);
@@ -141,7 +141,7 @@ TEST_F(OptimiseRun, AResumedRunEndsWhereAnUninterruptedOneDoesWithoutResimulatin
   EXPECT_EQ(rows(part.history, full), expected);  // the same history, row by row
 }
 
-TEST_F(OptimiseRun, AKilledRunsTruncatedHistoryResumesToTheSameResult) {
+TEST_F(OptimiseRunSlow, AKilledRunsTruncatedHistoryResumesToTheSameResult) {
   const OptimiseConfig config = coarse("LN_COBYLA", 20);
   OptimiseRunOptions options;
   options.history = dir_ / "history.csv";
@@ -168,7 +168,7 @@ TEST_F(OptimiseRun, AKilledRunsTruncatedHistoryResumesToTheSameResult) {
   EXPECT_EQ(rows(options.history, config), expected);
 }
 
-TEST_F(OptimiseRun, TheSameSeedGivesTheSameHistory) {
+TEST_F(OptimiseRunSlow, TheSameSeedGivesTheSameHistory) {
   const OptimiseConfig config = coarse("LN_COBYLA", 8, 3);  // multi-start: 3 starts
   OptimiseRunOptions a, b;
   a.history = dir_ / "a.csv";
@@ -197,9 +197,9 @@ TEST_F(OptimiseRun, TheSameSeedGivesTheSameHistory) {
 // almost proportional to the land area (README), so the widest groove allowed,
 // 8 mm, is part of the optimum; the lands and the wristpin then trade film for
 // power only in the fourth digit.
-class PistonOptimum : public ::testing::TestWithParam<std::string> {};
+class PistonOptimumSlow : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(PistonOptimum, IsFeasibleAndBeatsTheBaseline) {
+TEST_P(PistonOptimumSlow, IsFeasibleAndBeatsTheBaseline) {
   const OptimiseConfig config = coarse(GetParam(), 40);
   const OptimiseOutcome o = run_optimise(config, {});
   ASSERT_TRUE(o.baseline.feasible);
@@ -217,7 +217,7 @@ TEST_P(PistonOptimum, IsFeasibleAndBeatsTheBaseline) {
   EXPECT_LE(o.simulations, 41);  // the budget and the baseline
 }
 
-INSTANTIATE_TEST_SUITE_P(Drivers, PistonOptimum, ::testing::Values("LN_COBYLA", "ceres"));
+INSTANTIATE_TEST_SUITE_P(Drivers, PistonOptimumSlow, ::testing::Values("LN_COBYLA", "ceres"));
 
 class OptimiseCli : public CliFixture {
  protected:
@@ -227,8 +227,10 @@ class OptimiseCli : public CliFixture {
     return path;
   }
 };
+// A suite whose name ends in Slow gets the ctest label slow (a long CLI run).
+using OptimiseCliSlow = OptimiseCli;
 
-TEST_F(OptimiseCli, WritesTheResultsAndBestTomlRunsAsIs) {
+TEST_F(OptimiseCliSlow, WritesTheResultsAndBestTomlRunsAsIs) {
   const fs::path config = write_config("opt.toml", coarse_text("LN_COBYLA", 15));
   const fs::path out = dir_ / "out";
   ASSERT_EQ(run("optimise " + quote(config.string()) + " --out " + quote(out.string()) +

@@ -1,4 +1,4 @@
-#include "optim/output.h"
+#include "app/output.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "optim/history.h"
+#include "app/history.h"
 #include "tests/child_process.h"
 #include "tests/cli_fixture.h"
 #include "tests/coarse_pareto.h"
@@ -62,7 +62,7 @@ std::vector<std::pair<double, double>> front_of(const std::string& json) {
   return out;
 }
 
-class ParetoFault : public pistonopt_test::CliFixture {
+class ParetoFaultSlow : public pistonopt_test::CliFixture {
  protected:
   void SetUp() override {
     CliFixture::SetUp();
@@ -90,7 +90,7 @@ class ParetoFault : public pistonopt_test::CliFixture {
   }
 };
 
-TEST_F(ParetoFault, KilledAndInterruptedRunsResumeToTheUninterruptedFront) {
+TEST_F(ParetoFaultSlow, KilledAndInterruptedRunsResumeToTheUninterruptedFront) {
   // The uninterrupted run.
   const ChildExit ref = run_to_end("ref", false);
   ASSERT_TRUE(ref.exited && ref.code == 0) << read(dir_ / "ref.stderr");

@@ -5,7 +5,7 @@
 // monotone, it contains the optimiser's single-objective optimum, both methods agree on it, a
 // resumed run re-simulates nothing, the thread count changes nothing, and the `pistonopt pareto`
 // command writes its files and rejects bad input.
-#include "optim/pareto_run.h"
+#include "app/commands/pareto_run.h"
 
 #include <gtest/gtest.h>
 
@@ -18,12 +18,12 @@
 
 #include "cli_fixture.h"
 #include "mini_json.h"
-#include "optim/history.h"
-#include "optim/optimise.h"
-#include "optim/optimise_config.h"
-#include "optim/output.h"
+#include "app/history.h"
+#include "app/commands/optimise.h"
+#include "app/optimise_config.h"
+#include "app/output.h"
 #include "optim/pareto.h"
-#include "optim/pareto_report.h"
+#include "app/report/pareto_report.h"
 #include "tests/coarse_pareto.h"
 
 namespace pistonopt {
@@ -57,13 +57,13 @@ std::vector<std::vector<double>> objectives(const ParetoOutcome& outcome) {
   return points;
 }
 
-class ParetoRun : public CliFixture {};
+class ParetoRunSlow : public CliFixture {};
 
 // The front is non-dominated (no point of it dominates another, nor does any
 // feasible evaluation dominate a front point by more than the solver
 // tolerance), monotone (less wear costs more power), and its least-power end is
 // the single-objective optimum of `pistonopt optimise` on the same problem.
-TEST_F(ParetoRun, EpsilonFrontIsMonotoneAndContainsTheOptimum) {
+TEST_F(ParetoRunSlow, EpsilonFrontIsMonotoneAndContainsTheOptimum) {
   const OptimiseConfig config = coarse("epsilon");
   OptimiseRunOptions run;
   run.history = dir_ / "evaluations.csv";
@@ -126,7 +126,7 @@ TEST_F(ParetoRun, EpsilonFrontIsMonotoneAndContainsTheOptimum) {
 // levels are local COBYLA solves: one has been seen to end 1.6 % above an
 // NSGA-II point of the same wear (a local optimum of this two-variable
 // problem), after a change of the simulation at the 1e-8 level.
-TEST_F(ParetoRun, Nsga2AgreesWithEpsilon) {
+TEST_F(ParetoRunSlow, Nsga2AgreesWithEpsilon) {
   const ParetoOutcome eps = run_pareto(coarse("epsilon"), {});
   const ParetoOutcome nsga = run_pareto(coarse("nsga2"), {});
   const auto e = objectives(eps);
@@ -147,7 +147,7 @@ TEST_F(ParetoRun, Nsga2AgreesWithEpsilon) {
   }
 }
 
-TEST_F(ParetoRun, ResumeSimulatesNothingAndJobsChangeNothing) {
+TEST_F(ParetoRunSlow, ResumeSimulatesNothingAndJobsChangeNothing) {
   OptimiseRunOptions run;
   run.history = dir_ / "evaluations.csv";
   const ParetoOutcome first = run_pareto(coarse("epsilon", 1), run);
@@ -163,7 +163,7 @@ TEST_F(ParetoRun, ResumeSimulatesNothingAndJobsChangeNothing) {
   EXPECT_EQ(objectives(nsga1), objectives(nsga2));
 }
 
-TEST_F(ParetoRun, CommandWritesTheFrontAndRejectsBadInput) {
+TEST_F(ParetoRunSlow, CommandWritesTheFrontAndRejectsBadInput) {
   const fs::path config = dir_ / "pareto.toml";
   std::ofstream(config) << coarse_text("epsilon");
   const fs::path out = dir_ / "out";

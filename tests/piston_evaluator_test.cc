@@ -1,4 +1,4 @@
-#include "optim/piston_evaluator.h"
+#include "app/piston_evaluator.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "model/piston_simulation.h"
-#include "optim/config.h"
-#include "optim/optimise_config.h"
+#include "app/config.h"
+#include "app/optimise_config.h"
 
 namespace pistonopt {
 namespace {

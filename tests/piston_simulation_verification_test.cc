@@ -11,7 +11,7 @@
 
 #include "model/piston_simulation.h"
 #include "model/secondary_dynamics.h"
-#include "optim/config.h"
+#include "app/config.h"
 
 namespace pistonopt {
 namespace {
@@ -32,15 +32,75 @@ SimulationResult run(const PistonModelOptions& o, const SimulationRequest& r = {
 
 double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
+// The converged state is periodic: one cycle from it, integrated again by a
+// fresh SecondaryDynamics that evaluates every Newton update (no shooting, no
+// state carried over from the run), ends where it started to the periodic
+// tolerance, passes through the reported cycle's poses and gives its figures.
 TEST(PistonSimulation, BaseCaseIsPeriodicAndSatisfiesTheEquationsOfMotion) {
-  const SimulationResult r = run(options());
-  EXPECT_LE(r.summary.periodic_residual, 1e-5);
+  const PistonModelOptions o = options();
+  const SimulationResult r = run(o);
+  const double tol = o.numerics.periodic_tolerance;
+  EXPECT_LE(r.summary.periodic_residual, tol);
   ASSERT_EQ(static_cast<int>(r.steps.size()), r.summary.steps_per_cycle);
   for (const StepRecord& s : r.steps) EXPECT_LE(s.eom_residual, 1e-7) << s.crank_deg;
-  // The end of the cycle meets its start: compare the last step with the state
-  // one cycle later by integrating once more from the periodic state.
   EXPECT_GT(r.summary.min_film_m, 0.0);
-  EXPECT_TRUE(std::isfinite(r.summary.power_total_W));
+  ASSERT_EQ(r.periodic_state.size(), 8u);
+  DynamicsState start;
+  for (int k = 0; k < 8; ++k) start[k] = r.periodic_state[static_cast<size_t>(k)];
+  const double c = o.piston.clearance_m, L = o.piston.length_m, w = o.crank.speed_rad_s;
+  // The reported cycle ends at the pose it starts from (x_cm, phi at crank 0).
+  EXPECT_NEAR(r.steps.back().x_cm_m, start[2], tol * c);
+  EXPECT_NEAR(r.steps.back().tilt_rad, start[3], tol * c / L);
+
+  PistonModelOptions every_update = o;
+  every_update.numerics.accept_small_newton_update = false;
+  SecondaryDynamics dyn(every_update,
+                        MeshOptions{o.numerics.axial_nodes, o.numerics.circumferential_nodes,
+                                    o.numerics.skirt_land_intervals});
+  ASSERT_EQ(dyn.steps_per_cycle(), r.summary.steps_per_cycle);
+  const CycleResult cycle = dyn.integrate_cycle(start, false, true, false);
+  ASSERT_TRUE(cycle.ok) << cycle.message;
+  ASSERT_EQ(cycle.steps.size(), r.steps.size());
+  // End against start: the poses in clearances to the periodic tolerance, and
+  // the residual the run reports is this cycle's; the rates in clearances per
+  // step, a BDF2 rate being a difference of poses over a step with
+  // coefficients summing to 4 in magnitude.
+  const DynamicsState scale =
+      (DynamicsState() << c, c / L, c, c / L, c * w, c * w / L, c * w, c * w / L).finished();
+  const DynamicsState mismatch = ((cycle.end - start).array() / scale.array()).matrix();
+  const double poses = mismatch.head<4>().cwiseAbs().maxCoeff();
+  const double rates = mismatch.tail<4>().cwiseAbs().maxCoeff() * o.numerics.step_rad;
+  std::printf(
+      "re-integrated cycle: end - start %.2e (poses), %.2e (rates, per step); reported "
+      "residual %.2e\n",
+      poses, rates, r.summary.periodic_residual);
+  EXPECT_LE(poses, tol);
+  EXPECT_NEAR(std::max(std::abs(mismatch[2]), std::abs(mismatch[3])), r.summary.periodic_residual,
+              1e-3 * tol);
+  EXPECT_LE(rates, 4.0 * tol);
+  // The re-integrated cycle against the reported one, step by step and in its figures.
+  double worst = 0.0;
+  for (size_t k = 0; k < r.steps.size(); ++k) {
+    const StepRecord &a = cycle.steps[k], &b = r.steps[k];
+    ASSERT_EQ(a.crank_deg, b.crank_deg);
+    worst = std::max(
+        {worst, std::abs(a.x_cm_m - b.x_cm_m) / c, std::abs(a.tilt_rad - b.tilt_rad) * L / c});
+  }
+  const CycleTotals& t = cycle.totals;
+  const SimulationSummary& s = r.summary;
+  std::printf("re-integrated cycle: poses within %.2e c, P_total within %.2e (relative)\n", worst,
+              rel(t.power_hyd_W + t.power_bdy_W, s.power_total_W));
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(rel(t.power_hyd_W, s.power_hydrodynamic_W), 1e-8);
+  EXPECT_NEAR(t.power_bdy_W, s.power_boundary_W, 1e-8 * s.power_total_W);
+  EXPECT_LT(rel(t.power_hyd_W + t.power_bdy_W, s.power_total_W), 1e-8);
+  EXPECT_LT(rel(t.min_film_m, s.min_film_m), 1e-8);
+  EXPECT_EQ(t.min_film_crank_deg, s.min_film_crank_deg);
+  EXPECT_EQ(t.contact_fraction, s.contact_fraction);
+  // The run takes the loads of an update it accepts unevaluated from a pose up
+  // to 1e-5 c away; the net head-land flow, a difference of larger flows, feels
+  // that most.
+  EXPECT_LT(rel(t.head_land_flow_m3_s, s.head_land_flow_m3_per_s), 1e-5);
 }
 
 TEST(PistonSimulation, TwoInitialStatesReachTheSameOrbit) {

@@ -43,6 +43,8 @@ std::string without_wall_time(const std::string& json) {
 }
 
 class Reproducibility : public pistonopt_test::CliFixture {};
+// A suite whose name ends in Slow gets the ctest label slow (the optimiser runs).
+using ReproducibilitySlow = Reproducibility;
 
 TEST_F(Reproducibility, SimulateTwiceGivesIdenticalSummaryAndCycle) {
   const std::string config = quote((kSourceDir / "configs/base.toml").string());
@@ -91,7 +93,7 @@ TEST_F(Reproducibility, StudyWithOneAndTwoJobsAndTwiceIsIdentical) {
 }
 
 // A seeded multi-start (3 starts: the initial design and two Sobol' points).
-TEST_F(Reproducibility, OptimiseWithOneAndTwoJobsAndTwiceIsIdentical) {
+TEST_F(ReproducibilitySlow, OptimiseWithOneAndTwoJobsAndTwiceIsIdentical) {
   std::ofstream(dir_ / "o.toml")
       << "base = \"" << (kSourceDir / "configs/base.toml").string() << "\"\n"
       << "[[variable]]\nkey = \"groove.edge_from_skirt_mm\"\nlower = 2.0\nupper = 12.0\n"

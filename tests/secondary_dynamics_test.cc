@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "optim/config.h"
+#include "app/config.h"
 
 namespace pistonopt {
 namespace {

@@ -1,4 +1,4 @@
-#include "optim/study_output.h"
+#include "app/report/study_output.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

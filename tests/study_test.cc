@@ -1,4 +1,4 @@
-#include "optim/study.h"
+#include "app/study.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "model/piston_simulation.h"
-#include "optim/config.h"
-#include "optim/output.h"
+#include "app/config.h"
+#include "app/output.h"
 
 namespace pistonopt {
 namespace {

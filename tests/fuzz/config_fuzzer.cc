@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <string>
 
-#include "optim/config.h"
-#include "optim/optimise_config.h"
-#include "optim/study.h"
+#include "app/config.h"
+#include "app/optimise_config.h"
+#include "app/study.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

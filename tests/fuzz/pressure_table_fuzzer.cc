@@ -17,7 +17,7 @@
 #include <string>
 
 #include "model/cylinder_pressure.h"
-#include "optim/config.h"
+#include "app/config.h"
 
 namespace {
 

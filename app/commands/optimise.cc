@@ -1,12 +1,12 @@
-#include "optim/optimise.h"
+#include "app/commands/optimise.h"
 
 #include <chrono>
 #include <memory>
 #include <utility>
 
 #include "optim/drivers.h"
-#include "optim/history.h"
-#include "optim/piston_evaluator.h"
+#include "app/history.h"
+#include "app/piston_evaluator.h"
 
 namespace pistonopt {
 

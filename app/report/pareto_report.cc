@@ -1,4 +1,4 @@
-#include "optim/pareto_report.h"
+#include "app/report/pareto_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "optim/history.h"
-#include "optim/optimise_report.h"
+#include "app/history.h"
+#include "app/report/optimise_report.h"
 
 namespace pistonopt {
 namespace {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "model/piston_options.h"
+#include "model/number_format.h"
 #include "model/piston_simulation.h"
 
 namespace pistonopt {
@@ -94,7 +95,6 @@ PlotReport run_gnuplot(const std::filesystem::path& dir, const std::string& scri
                        const std::string& script, const std::vector<std::string>& outputs);
 
 // Small text helpers shared by the reports (simulate, study, optimise).
-std::string shortest(double value);                  // shortest round-trip decimal form
 std::string one_line(const std::string& text);       // newlines and tabs to spaces
 std::string markdown_cell(const std::string& text);  // one line, '|' escaped
 // Rows as aligned text columns two spaces apart: the first left_columns columns

@@ -1,4 +1,5 @@
-#include "optim/output.h"
+#include "app/output.h"
+#include "model/number_format.h"
 
 #include <unistd.h>
 
@@ -18,14 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string format_number(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 std::string json_number(double value) {
-  return std::isfinite(value) ? format_number(value) : "null";
+  return std::isfinite(value) ? shortest(value) : "null";
 }
 
 std::string json_string(const std::string& text) {
@@ -160,8 +155,8 @@ std::string plot_script(const SimulationResult& result, const PistonModelOptions
      << "set xrange [0:360]\n"
      << "set xtics 0,45,360\n"
      << "set xlabel 'crank angle α [deg] (0 = top dead centre)'\n"
-     << "contact = " << format_number(contact_um) << "  # 3 sigma [µm]\n"
-     << "clearance = " << format_number(clearance_um) << "  # c [µm]\n"
+     << "contact = " << shortest(contact_um) << "  # 3 sigma [µm]\n"
+     << "clearance = " << shortest(clearance_um) << "  # c [µm]\n"
      << "heading = " << gnuplot_quote(heading) << "\n\n";
 
   const auto output = [&gp, &outputs](const std::string& name) {
@@ -436,7 +431,7 @@ std::string cycle_csv(const std::vector<StepRecord>& steps) {
     for (std::size_t i = 0; i < kColumns.size(); ++i) {
       if (i > 0) out += ',';
       const double value = to_unit(step.*kColumns[i].field, kColumns[i].exponent);
-      out += std::isfinite(value) ? format_number(value) : "nan";
+      out += std::isfinite(value) ? shortest(value) : "nan";
     }
     out += '\n';
   }
@@ -527,12 +522,6 @@ std::filesystem::path write_pressure_field(const std::filesystem::path& dir,
   const std::filesystem::path path = dir / name.str();
   write_file_atomic(path, pressure_field_csv(snapshot));
   return path;
-}
-
-std::string shortest(double value) {
-  char buffer[64];
-  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
-  return std::string(buffer, end);
 }
 
 std::string one_line(const std::string& text) {

@@ -1,4 +1,4 @@
-#include "optim/history.h"
+#include "app/history.h"
 
 #include <algorithm>
 #include <charconv>
@@ -9,8 +9,8 @@
 #include <sstream>
 #include <system_error>
 
-#include "optim/optimise_config.h"
-#include "optim/output.h"
+#include "app/optimise_config.h"
+#include "app/output.h"
 
 namespace pistonopt {
 namespace {

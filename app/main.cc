@@ -30,18 +30,18 @@
 #include <vector>
 
 #include "model/piston_simulation.h"
-#include "optim/config.h"
+#include "app/config.h"
 #include "optim/design_problem.h"
-#include "optim/history.h"
-#include "optim/optimise.h"
-#include "optim/optimise_config.h"
-#include "optim/optimise_report.h"
-#include "optim/output.h"
-#include "optim/pareto_report.h"
-#include "optim/pareto_run.h"
-#include "optim/piston_evaluator.h"
-#include "optim/study.h"
-#include "optim/study_output.h"
+#include "app/history.h"
+#include "app/commands/optimise.h"
+#include "app/optimise_config.h"
+#include "app/report/optimise_report.h"
+#include "app/output.h"
+#include "app/report/pareto_report.h"
+#include "app/commands/pareto_run.h"
+#include "app/piston_evaluator.h"
+#include "app/study.h"
+#include "app/report/study_output.h"
 
 namespace {
 

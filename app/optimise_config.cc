@@ -1,4 +1,4 @@
-#include "optim/optimise_config.h"
+#include "app/optimise_config.h"
 
 #include <toml++/toml.h>
 
@@ -18,11 +18,11 @@
 #include <utility>
 #include <variant>
 
-#include "optim/config.h"
-#include "optim/output.h"
-#include "optim/piston_evaluator.h"
-#include "optim/study.h"
-#include "optim/text_file.h"
+#include "app/config.h"
+#include "app/output.h"
+#include "app/piston_evaluator.h"
+#include "app/study.h"
+#include "app/text_file.h"
 
 namespace pistonopt {
 namespace {

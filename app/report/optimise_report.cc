@@ -1,4 +1,4 @@
-#include "optim/optimise_report.h"
+#include "app/report/optimise_report.h"
 
 #include <toml++/toml.h>
 
@@ -12,7 +12,7 @@
 #include <system_error>
 #include <variant>
 
-#include "optim/config.h"
+#include "app/config.h"
 
 namespace pistonopt {
 namespace {

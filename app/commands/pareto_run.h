@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "optim/optimise.h"
-#include "optim/optimise_config.h"
+#include "app/commands/optimise.h"
+#include "app/optimise_config.h"
 #include "optim/pareto_front.h"
 
 namespace pistonopt {

@@ -1,4 +1,4 @@
-#include "optim/pareto_run.h"
+#include "app/commands/pareto_run.h"
 
 #include <chrono>
 

@@ -1,4 +1,4 @@
-#include "optim/study_output.h"
+#include "app/report/study_output.h"
 
 #include <charconv>
 #include <cmath>

@@ -16,9 +16,9 @@
 #include <string>
 
 #include "optim/design_problem.h"
-#include "optim/history.h"
-#include "optim/optimise_config.h"
-#include "optim/optimise_report.h"
+#include "app/history.h"
+#include "app/optimise_config.h"
+#include "app/report/optimise_report.h"
 
 namespace pistonopt {
 

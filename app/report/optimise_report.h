@@ -23,9 +23,9 @@
 #include <vector>
 
 #include "optim/design_problem.h"
-#include "optim/optimise_config.h"
-#include "optim/output.h"
-#include "optim/piston_evaluator.h"
+#include "app/optimise_config.h"
+#include "app/output.h"
+#include "app/piston_evaluator.h"
 
 namespace pistonopt {
 

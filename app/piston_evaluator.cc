@@ -1,4 +1,4 @@
-#include "optim/piston_evaluator.h"
+#include "app/piston_evaluator.h"
 
 #include <charconv>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <utility>
 #include <variant>
 
-#include "optim/config.h"
-#include "optim/output.h"
+#include "app/config.h"
+#include "app/output.h"
 
 namespace pistonopt {
 namespace {}  // namespace

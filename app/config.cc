@@ -1,4 +1,4 @@
-#include "optim/config.h"
+#include "app/config.h"
 
 #include <toml++/toml.h>
 
@@ -20,7 +20,8 @@
 
 #include "model/cylinder_pressure.h"
 #include "model/kinematics.h"
-#include "optim/text_file.h"
+#include "app/text_file.h"
+#include "model/number_format.h"
 
 namespace pistonopt {
 namespace {
@@ -204,19 +205,6 @@ bool known_section(std::string_view section) {
   return false;
 }
 
-std::string format_number(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
-// Values computed from several keys: a few significant digits are clearer.
-std::string format_derived(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
-}
-
 std::vector<std::string> all_key_names() {
   std::vector<std::string> names;
   for (const auto& info : kKeys) names.emplace_back(info.key);
@@ -297,7 +285,7 @@ RawValue raw_value(const toml::node& node) {
 std::string describe(const RawValue& value) {
   switch (value.type) {
     case toml::node_type::floating_point:
-      return format_number(value.real);
+      return shortest(value.real);
     case toml::node_type::integer:
       return std::to_string(value.integer);
     case toml::node_type::boolean:
@@ -533,13 +521,13 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
   const double mass = r.required_real("piston.mass_kg");
   r.check("piston.mass_kg", mass > 0, "> 0");
   const double cm = r.required_real("piston.cm_from_skirt_mm");
-  const std::string inside_piston = "inside (0, piston.length_mm = " + format_number(length) + ")";
+  const std::string inside_piston = "inside (0, piston.length_mm = " + shortest(length) + ")";
   r.check("piston.cm_from_skirt_mm", cm > 0 && cm < length, inside_piston);
   const double pin = r.required_real("piston.wristpin_from_skirt_mm");
   r.check("piston.wristpin_from_skirt_mm", pin > 0 && pin < length, inside_piston);
   const double clearance = r.required_real("piston.clearance_um");
   r.check("piston.clearance_um", clearance > 0 && clearance < 500.0 * diameter,
-          "> 0 and < the piston radius (" + format_derived(500.0 * diameter) + " um)");
+          "> 0 and < the piston radius (" + ten_digits(500.0 * diameter) + " um)");
   o.piston.diameter_m = diameter * kMm;
   o.piston.length_m = length * kMm;
   o.piston.mass_kg = mass;
@@ -569,8 +557,8 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
       r.fail("groove.width_mm",
              "puts the head-side edge of the groove at groove.edge_from_skirt_mm + "
              "groove.width_mm = " +
-                 format_derived(edge + width) + ", which must be < piston.length_mm = " +
-                 format_number(length) + " (the groove must not reach the head end)");
+                 ten_digits(edge + width) + ", which must be < piston.length_mm = " +
+                 shortest(length) + " (the groove must not reach the head end)");
     }
     o.groove.edge_from_skirt_m = edge * kMm;
     o.groove.width_m = width * kMm;
@@ -588,7 +576,7 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
   const double offset = r.required_real("crank.offset_mm");
   const double rod_length = r.required_real("crank.rod_length_mm");
   r.check("crank.rod_length_mm", rod_length > radius + std::abs(offset),
-          "> crank.radius_mm + |crank.offset_mm| = " + format_derived(radius + std::abs(offset)) +
+          "> crank.radius_mm + |crank.offset_mm| = " + ten_digits(radius + std::abs(offset)) +
               " (the crank must turn through 360 deg)");
   const double rod_mass = r.required_real("crank.rod_mass_kg");
   r.check("crank.rod_mass_kg", rod_mass >= 0, ">= 0");
@@ -599,7 +587,7 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
   o.crank.rod_mass_kg = rod_mass;
   if (const auto rod_cm = r.real("crank.rod_cm_from_big_end_mm")) {
     r.check("crank.rod_cm_from_big_end_mm", *rod_cm >= 0 && *rod_cm <= rod_length,
-            "in [0, crank.rod_length_mm = " + format_number(rod_length) + "]");
+            "in [0, crank.rod_length_mm = " + shortest(rod_length) + "]");
     o.crank.rod_cm_from_big_end_m = *rod_cm * kMm;
   } else {
     o.crank.rod_cm_from_big_end_m = o.crank.rod_length_m / 3.0;
@@ -631,7 +619,7 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
               "> 0 when surface.piston_roughness_um = 0 (the combined roughness must be > 0)");
       if (const auto s_given = r.real("surface.roughness_um")) {
         r.check("surface.roughness_um", std::abs(*s_given - combined) <= 1e-3 * combined,
-                "sqrt(piston_roughness_um^2 + bore_roughness_um^2) = " + format_number(combined) +
+                "sqrt(piston_roughness_um^2 + bore_roughness_um^2) = " + shortest(combined) +
                     " within 0.1 % (or leave it out)");
       }
       o.surface.piston_roughness_m = *sp * kUm;
@@ -736,7 +724,7 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
     r.check("numerics.step_deg", *v > 0 && *v <= 10, "in (0, 10]");
     const double steps = 360.0 / *v;
     r.check("numerics.step_deg", std::abs(steps - std::round(steps)) <= 1e-9 * steps,
-            "a divisor of 360 (360 / step_deg = " + format_number(steps) +
+            "a divisor of 360 (360 / step_deg = " + shortest(steps) +
                 " is not an integer; e.g. 0.25, 0.5, 1, 2)");
     o.numerics.step_rad = *v * kDeg;
   }
@@ -817,7 +805,7 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
     if (const std::string gap = pressure_table_gap(resolved); !gap.empty()) {
       r.fail("pressure.table", "does not cover the whole cycle (" + shown + "): " + gap +
                                    "; the points must be at most " +
-                                   format_number(kMaxTableGapDeg) +
+                                   shortest(kMaxTableGapDeg) +
                                    " deg apart, the last to the first + 360 deg included");
     }
     o.pressure.table_path = shown;
@@ -826,7 +814,7 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
     const double discharge =
         r.required_real("pressure.discharge_bar", "when pressure.source = \"ideal\"");
     r.check("pressure.discharge_bar", discharge > shell,
-            "> pressure.shell_bar = " + format_number(shell));
+            "> pressure.shell_bar = " + shortest(shell));
     ideal.discharge_Pa = discharge * kBar;
     if (const auto v = r.real("pressure.polytropic_exponent")) {
       r.check("pressure.polytropic_exponent", *v >= 1 && *v <= 5.0 / 3.0,
@@ -839,7 +827,7 @@ PistonModelOptions build_options(const Reader& r, const fs::path& base_dir) {
     }
     if (const auto v = r.real("pressure.suction_valve_drop_bar")) {
       r.check("pressure.suction_valve_drop_bar", *v >= 0 && *v < shell,
-              "in [0, pressure.shell_bar = " + format_number(shell) + ")");
+              "in [0, pressure.shell_bar = " + shortest(shell) + ")");
       ideal.suction_valve_drop_Pa = *v * kBar;
     }
     if (const auto v = r.real("pressure.discharge_valve_overpressure_bar")) {

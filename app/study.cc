@@ -1,4 +1,4 @@
-#include "optim/study.h"
+#include "app/study.h"
 
 #include <toml++/toml.h>
 
@@ -15,9 +15,9 @@
 #include <system_error>
 #include <thread>
 
-#include "optim/config.h"
-#include "optim/output.h"
-#include "optim/text_file.h"
+#include "app/config.h"
+#include "app/output.h"
+#include "app/text_file.h"
 
 namespace pistonopt {
 namespace {

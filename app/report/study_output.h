@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "optim/output.h"
-#include "optim/study.h"
+#include "app/output.h"
+#include "app/study.h"
 
 namespace pistonopt {
 
