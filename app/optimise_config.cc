@@ -23,6 +23,7 @@
 #include "app/piston_evaluator.h"
 #include "app/study.h"
 #include "app/text_file.h"
+#include "optim/figures.h"
 
 namespace pistonopt {
 namespace {
@@ -273,10 +274,13 @@ const ConfigKeyInfo* config_key(const std::string& key) {
 
 std::string check_figure(const TableReader& reader, std::string_view key,
                          const std::string& figure) {
-  const std::vector<std::string> names = summary_figure_names();
+  const std::vector<std::string> names = physical_figure_names();
   if (std::find(names.begin(), names.end(), figure) == names.end()) {
-    reader.fail(key, "figure \"" + figure + "\" is not a numeric summary figure" +
-                         suggestion(figure, names) + "; one of: " + join(names));
+    const auto known = find_figure(figure);
+    const std::string what =
+        known ? " is a solver counter, not a physical figure of the design"
+              : " is not a figure of the simulation" + suggestion(figure, names);
+    reader.fail(key, "figure \"" + figure + "\"" + what + "; one of: " + join(names));
   }
   return figure;
 }
@@ -285,11 +289,7 @@ std::string check_figure(const TableReader& reader, std::string_view key,
 
 std::vector<std::string> summary_figure_names() {
   std::vector<std::string> names;
-  for (const auto& field : summary_fields(SimulationSummary{})) {
-    if (std::holds_alternative<double>(field.value) || std::holds_alternative<int>(field.value)) {
-      names.push_back(field.key);
-    }
-  }
+  for (const auto& spec : figure_table()) names.emplace_back(spec.name);
   return names;
 }
 

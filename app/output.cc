@@ -1,4 +1,6 @@
 #include "app/output.h"
+
+#include "optim/figures.h"
 #include "model/number_format.h"
 
 #include <unistd.h>
@@ -317,10 +319,6 @@ std::string json_value(const SummaryField::Value& value) {
 // figures are the summary's defaults, not results (the model returns them only
 // for converged and not_converged runs), and are reported as NaN (JSON null).
 namespace {
-bool has_cycle_figures(const SimulationSummary& s) {
-  return s.status == SimulationStatus::converged || s.status == SimulationStatus::not_converged;
-}
-
 // The work line of the text summary: crank steps over all levels of the
 // two-level start and film evaluations.
 std::string work_text(const SimulationSummary& s) {
@@ -337,35 +335,20 @@ std::string work_text(const SimulationSummary& s) {
 }  // namespace
 
 std::vector<SummaryField> summary_fields(const SimulationSummary& s) {
-  const bool figures = has_cycle_figures(s);
-  const auto figure = [figures](double value) {
-    return figures ? value : std::numeric_limits<double>::quiet_NaN();
-  };
-  return {
+  std::vector<SummaryField> fields = {
       {"status", std::string(to_string(s.status))},
       {"converged", s.converged()},
       {"message", s.message},
-      {"power_hydrodynamic_W", figure(s.power_hydrodynamic_W)},
-      {"power_boundary_W", figure(s.power_boundary_W)},
-      {"power_total_W", figure(s.power_total_W)},
-      {"wear_rate_m3_per_s", figure(s.wear_rate_m3_per_s)},
-      {"min_film_um", figure(s.min_film_m * 1e6)},
-      {"min_film_crank_deg", figure(s.min_film_crank_deg)},
-      {"min_film_xi_mm", figure(s.min_film_xi_m * 1e3)},
-      {"min_film_theta_deg", figure(s.min_film_theta_deg)},
-      {"contact_fraction", figure(s.contact_fraction)},
-      {"head_land_flow_mm3_per_s", figure(s.head_land_flow_m3_per_s * 1e9)},
-      {"cycles", s.cycles},
-      {"shooting_iterations", s.shooting_iterations},
-      {"newton_iterations", s.newton_iterations},
-      {"steps_per_cycle", s.steps_per_cycle},
-      {"coarse_cycles", s.coarse_cycles},
-      {"steps_integrated", static_cast<double>(s.steps_integrated)},
-      {"film_evaluations", static_cast<double>(s.film_evaluations)},
-      {"film_jacobians", static_cast<double>(s.film_jacobians)},
-      {"periodic_residual", s.periodic_residual},
-      {"wall_time_s", s.wall_time_s},
   };
+  for (const FigureSpec& spec : figure_table()) {
+    const double value = figure_value(spec.id, s);
+    if (spec.integer) {
+      fields.push_back({spec.name, static_cast<int>(value)});
+    } else {
+      fields.push_back({spec.name, value});
+    }
+  }
+  return fields;
 }
 
 std::string summary_json(const SimulationSummary& s) {

@@ -9,6 +9,7 @@
 
 #include "app/config.h"
 #include "app/output.h"
+#include "optim/figures.h"
 
 namespace pistonopt {
 namespace {}  // namespace
@@ -25,18 +26,6 @@ std::vector<std::string> design_overrides(const std::vector<DesignVariable>& var
     out.push_back(variables[i].key + " = " + shortest(x[i]));
   }
   return out;
-}
-
-std::map<std::string, double> summary_figures(const SimulationSummary& summary) {
-  std::map<std::string, double> figures;
-  for (const auto& field : summary_fields(summary)) {
-    if (const double* value = std::get_if<double>(&field.value)) {
-      figures[field.key] = *value;
-    } else if (const int* count = std::get_if<int>(&field.value)) {
-      figures[field.key] = static_cast<double>(*count);
-    }
-  }
-  return figures;
 }
 
 PistonEvaluator::PistonEvaluator(std::string base_config, std::vector<std::string> overrides,

@@ -29,9 +29,6 @@ namespace pistonopt {
 std::vector<std::string> design_overrides(const std::vector<DesignVariable>& variables,
                                           const std::vector<double>& x);
 
-// The numeric summary fields as figures (integers as doubles).
-std::map<std::string, double> summary_figures(const SimulationSummary& summary);
-
 // One design run in full: the evaluator's result and, when the config loaded,
 // the options and the simulation with its last cycle (for plots).
 struct DesignRun {
