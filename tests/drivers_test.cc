@@ -168,12 +168,15 @@ TEST_P(Drivers, ActiveFigureConstraint) {
   DesignProblem problem(square(1.2, 1.6), "f", {c}, {}, analytic(disc));
   const OptimiserResult r = run_driver(problem, options_for(GetParam()), problem.initial());
   expect_constrained_optimum(r, problem, GetParam().constrained_tol);
-  if (r.best && std::abs(r.best->constraints[0]) <= 1e-3) {
-    ASSERT_EQ(r.active_constraints.size(), 1u);
-    EXPECT_EQ(r.active_constraints[0], "s");
-    ASSERT_EQ(r.sensitivities.size(), 1u);
-    EXPECT_TRUE(std::isnan(r.sensitivities[0]));  // no driver gives multipliers
-  }
+  ASSERT_TRUE(r.best.has_value()) << r.status << ": " << r.message;
+  ASSERT_EQ(r.best->constraints.size(), 1u);
+  // The best point is on the constraint (within the 1e-3 the drivers report
+  // active constraints at), so s is reported active, without a multiplier.
+  EXPECT_LE(std::abs(r.best->constraints[0]), 1e-3);
+  ASSERT_EQ(r.active_constraints.size(), 1u);
+  EXPECT_EQ(r.active_constraints[0], "s");
+  ASSERT_EQ(r.sensitivities.size(), 1u);
+  EXPECT_TRUE(std::isnan(r.sensitivities[0]));  // no driver gives multipliers
 }
 
 TEST_P(Drivers, ActiveLinearConstraint) {

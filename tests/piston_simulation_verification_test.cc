@@ -90,7 +90,7 @@ TEST(PistonSimulation, BaseCaseIsPeriodicAndSatisfiesTheEquationsOfMotion) {
   const SimulationSummary& s = r.summary;
   std::printf("re-integrated cycle: poses within %.2e c, P_total within %.2e (relative)\n", worst,
               rel(t.power_hyd_W + t.power_bdy_W, s.power_total_W));
-  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst, 1e-3 * tol);
   EXPECT_LT(rel(t.power_hyd_W, s.power_hydrodynamic_W), 1e-8);
   EXPECT_NEAR(t.power_bdy_W, s.power_boundary_W, 1e-8 * s.power_total_W);
   EXPECT_LT(rel(t.power_hyd_W + t.power_bdy_W, s.power_total_W), 1e-8);
@@ -98,8 +98,10 @@ TEST(PistonSimulation, BaseCaseIsPeriodicAndSatisfiesTheEquationsOfMotion) {
   EXPECT_EQ(t.min_film_crank_deg, s.min_film_crank_deg);
   EXPECT_EQ(t.contact_fraction, s.contact_fraction);
   // The run takes the loads of an update it accepts unevaluated from a pose up
-  // to 1e-5 c away; the net head-land flow, a difference of larger flows, feels
-  // that most.
+  // to 1e-5 c away; the wear (asperity contact, steep in the film) and the net
+  // head-land flow (a difference of larger flows) feel that most.
+  const double wear = o.surface.wear_coefficient / o.surface.hardness_Pa * t.contact_work_rate_W;
+  EXPECT_LT(rel(wear, s.wear_rate_m3_per_s), 1e-6);
   EXPECT_LT(rel(t.head_land_flow_m3_s, s.head_land_flow_m3_per_s), 1e-5);
 }
 
