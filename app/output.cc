@@ -8,6 +8,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -16,46 +17,12 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "app/report/json_output.h"
+
 namespace pistonopt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string json_number(double value) {
-  return std::isfinite(value) ? shortest(value) : "null";
-}
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
-          out += buffer;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 std::string fixed(const char* format, double value) {
   char buffer[64];
@@ -306,13 +273,32 @@ PlotReport run_gnuplot(const fs::path& dir, const std::string& script_name,
   return report;
 }
 
-std::string json_quote(const std::string& text) { return json_string(text); }
+OrderedJson json_number_value(double value) {
+  constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
+  if (!std::isfinite(value)) return nullptr;
+  // -0 stays a double ("-0.0"): as an integer it would read back as +0.
+  const bool whole = std::trunc(value) == value && std::abs(value) < kExactIntegers;
+  if (whole && !(value == 0.0 && std::signbit(value))) return static_cast<std::int64_t>(value);
+  return value;
+}
+
+OrderedJson json_field_value(const SummaryField::Value& value) {
+  if (const double* number = std::get_if<double>(&value)) return json_number_value(*number);
+  if (const int* integer = std::get_if<int>(&value)) return *integer;
+  if (const bool* flag = std::get_if<bool>(&value)) return *flag;
+  return std::get<std::string>(value);
+}
+
+std::string json_document(const OrderedJson& document) {
+  return document.dump(2, ' ', false, OrderedJson::error_handler_t::replace) + "\n";
+}
+
+std::string json_quote(const std::string& text) {
+  return OrderedJson(text).dump(-1, ' ', false, OrderedJson::error_handler_t::replace);
+}
 
 std::string json_value(const SummaryField::Value& value) {
-  if (const double* number = std::get_if<double>(&value)) return json_number(*number);
-  if (const int* integer = std::get_if<int>(&value)) return std::to_string(*integer);
-  if (const bool* flag = std::get_if<bool>(&value)) return *flag ? "true" : "false";
-  return json_string(std::get<std::string>(value));
+  return json_field_value(value).dump(-1, ' ', false, OrderedJson::error_handler_t::replace);
 }
 
 // A run that failed numerically (or never ran) completed no cycle: its cycle
@@ -352,13 +338,11 @@ std::vector<SummaryField> summary_fields(const SimulationSummary& s) {
 }
 
 std::string summary_json(const SimulationSummary& s) {
-  const std::vector<SummaryField> fields = summary_fields(s);
-  std::string out = "{\n";
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    out += "  \"" + fields[i].key + "\": " + json_value(fields[i].value);
-    out += i + 1 < fields.size() ? ",\n" : "\n";
+  OrderedJson document = OrderedJson::object();
+  for (const SummaryField& field : summary_fields(s)) {
+    document[field.key] = json_field_value(field.value);
   }
-  return out + "}\n";
+  return json_document(document);
 }
 
 std::string summary_text(const SimulationSummary& s) {

@@ -36,8 +36,9 @@ struct SummaryField {
 };
 std::vector<SummaryField> summary_fields(const SimulationSummary& summary);
 
-// JSON text of a string (quoted, escaped) and of a field value (numbers in the
-// shortest form that round-trips, non-finite numbers as null).
+// JSON text of a string (quoted, escaped) and of a field value (whole numbers
+// below 2^53 without a fraction, other numbers in a form that reads back
+// exactly, non-finite numbers as null), as summary_json writes them.
 std::string json_quote(const std::string& text);
 std::string json_value(const SummaryField::Value& value);
 

@@ -15,6 +15,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
@@ -25,7 +26,6 @@
 #include "tests/child_process.h"
 #include "tests/cli_fixture.h"
 #include "tests/csv_rows.h"
-#include "tests/mini_json.h"
 
 namespace {
 
@@ -140,14 +140,15 @@ class CliFault : public pistonopt_test::CliFixture {
     const auto body = [](const std::string& text) { return text.substr(text.find('\n')); };
     EXPECT_EQ(body(read(dir_ / "out/best.toml")), body(read(*ref_dir_ / "out/best.toml")));
     EXPECT_EQ(complete_rows(dir_ / "out/history.csv"), ref_rows_);
-    const mini_json::Value json = mini_json::parse(read(dir_ / "stdout"));
-    const mini_json::Value ref = mini_json::parse(read(*ref_dir_ / "stdout"));
-    EXPECT_EQ(json.at("preloaded").number, recorded);
-    EXPECT_EQ(json.at("designs").number, ref.at("designs").number);
-    EXPECT_EQ(json.at("evaluations").number, ref.at("designs").number - recorded)
+    const nlohmann::json json = nlohmann::json::parse(read(dir_ / "stdout"));
+    const nlohmann::json ref = nlohmann::json::parse(read(*ref_dir_ / "stdout"));
+    EXPECT_EQ(json.at("preloaded").get<int>(), recorded);
+    EXPECT_EQ(json.at("designs").get<int>(), ref.at("designs").get<int>());
+    EXPECT_EQ(json.at("evaluations").get<int>(), ref.at("designs").get<int>() - recorded)
         << "recorded designs were simulated again";
-    EXPECT_EQ(json.at("status").string, ref.at("status").string);
-    EXPECT_EQ(json.at("best").at("objective").number, ref.at("best").at("objective").number);
+    EXPECT_EQ(json.at("status").get<std::string>(), ref.at("status").get<std::string>());
+    EXPECT_EQ(json.at("best").at("objective").get<double>(),
+              ref.at("best").at("objective").get<double>());
     check_no_temporaries();
   }
 
@@ -205,9 +206,9 @@ TEST_F(CliFault, KilledTwiceAndInterruptedThenResumedGivesTheUninterruptedResult
   const int recorded_third = check_history_prefix();
   EXPECT_GE(recorded_third, third);
   EXPECT_LT(recorded_third, n);
-  const mini_json::Value json = mini_json::parse(read(dir_ / "out/optimise.json"));
-  EXPECT_EQ(json.at("status").string, "forced_stop");
-  EXPECT_EQ(json.at("designs").number, recorded_third);
+  const nlohmann::json json = nlohmann::json::parse(read(dir_ / "out/optimise.json"));
+  EXPECT_EQ(json.at("status").get<std::string>(), "forced_stop");
+  EXPECT_EQ(json.at("designs").get<int>(), recorded_third);
   EXPECT_NE(read(dir_ / "out/report.md").find("forced_stop"), std::string::npos);
   EXPECT_EQ(fs::exists(dir_ / "out/best.toml"), exit.code == 0);
   check_no_temporaries();
@@ -235,10 +236,10 @@ TEST_F(CliFault, NonConvergedSimulationIsAStatusWithAReason) {
   const ChildExit exit = child.wait(60);
   ASSERT_TRUE(exit.exited) << "signal " << exit.signal;
   EXPECT_EQ(exit.code, 3) << read(dir_ / "stderr");
-  const mini_json::Value json = mini_json::parse(read(dir_ / "stdout"));
-  EXPECT_EQ(json.at("status").string, "not_converged");
-  EXPECT_FALSE(json.at("converged").boolean);
-  const std::string message = json.at("message").string;
+  const nlohmann::json json = nlohmann::json::parse(read(dir_ / "stdout"));
+  EXPECT_EQ(json.at("status").get<std::string>(), "not_converged");
+  EXPECT_FALSE(json.at("converged").get<bool>());
+  const std::string message = json.at("message").get<std::string>();
   EXPECT_NE(message.find("residual"), std::string::npos) << message;
   EXPECT_NE(message.find("tolerance 1e-05"), std::string::npos) << message;
   EXPECT_NE(message.find(" cycles"), std::string::npos) << message;
@@ -268,16 +269,16 @@ TEST_F(CliFault, NumericalFailureIsAStatusWithTheCrankAngleAndNoFigures) {
   const ChildExit exit = child.wait(60);
   ASSERT_TRUE(exit.exited) << "signal " << exit.signal;
   EXPECT_EQ(exit.code, 3) << read(dir_ / "stderr");
-  const mini_json::Value json = mini_json::parse(read(dir_ / "stdout"));
-  EXPECT_EQ(json.at("status").string, "numerical_failure");
-  const std::string message = json.at("message").string;
+  const nlohmann::json json = nlohmann::json::parse(read(dir_ / "stdout"));
+  EXPECT_EQ(json.at("status").get<std::string>(), "numerical_failure");
+  const std::string message = json.at("message").get<std::string>();
   EXPECT_NE(message.find("at crank angle "), std::string::npos) << message;
   EXPECT_NE(message.find("residual"), std::string::npos) << message;
   for (const char* figure : {"power_total_W", "min_film_um", "min_film_crank_deg",
                              "wear_rate_m3_per_s", "contact_fraction", "periodic_residual"}) {
-    EXPECT_EQ(json.at(figure).type, mini_json::Value::Type::null) << figure;
+    EXPECT_TRUE(json.at(figure).is_null()) << figure;
   }
-  EXPECT_GE(json.at("cycles").number, 1);
+  EXPECT_GE(json.at("cycles").get<int>(), 1);
   for (const char* file : {"summary.json", "cycle.csv"}) {
     const std::string text = read(dir_ / "out" / file);
     EXPECT_FALSE(text.empty()) << file;

@@ -4,11 +4,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "tests/cli_fixture.h"
-#include "tests/mini_json.h"
 
 namespace {
 
@@ -56,10 +56,11 @@ TEST_F(CliStudyTest, OneCaseNotConvergedExitsWith3AndWritesEverything) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
   EXPECT_EQ(read(out / "base/cycle.csv").rfind("crank_deg,", 0), 0u);
-  const mini_json::Value base = mini_json::parse(read(out / "base/summary.json"));
-  EXPECT_TRUE(base.at("converged").boolean);
-  EXPECT_EQ(mini_json::parse(read(out / "one_cycle/summary.json")).at("status").string,
-            "not_converged");
+  const nlohmann::json base = nlohmann::json::parse(read(out / "base/summary.json"));
+  EXPECT_TRUE(base.at("converged").get<bool>());
+  EXPECT_EQ(
+      nlohmann::json::parse(read(out / "one_cycle/summary.json")).at("status").get<std::string>(),
+      "not_converged");
   for (const auto& entry : fs::recursive_directory_iterator(out)) {
     EXPECT_NE(entry.path().filename().string().front(), '.') << "left behind: " << entry.path();
   }
@@ -68,14 +69,14 @@ TEST_F(CliStudyTest, OneCaseNotConvergedExitsWith3AndWritesEverything) {
 TEST_F(CliStudyTest, JsonParsesAndHasTheCases) {
   const fs::path study = write_study(kTwoCases);
   EXPECT_EQ(run("study " + quote(study.string()) + " --json"), 3) << stderr_;
-  const mini_json::Value doc = mini_json::parse(stdout_);
-  const auto& cases = doc.at("cases").array;
+  const nlohmann::json doc = nlohmann::json::parse(stdout_);
+  const auto& cases = doc.at("cases");
   ASSERT_EQ(cases.size(), 2u);
-  EXPECT_EQ(cases[0].at("name").string, "base");
-  EXPECT_EQ(cases[0].at("group").string, "g");
-  EXPECT_TRUE(cases[0].at("converged").boolean);
-  EXPECT_GT(cases[0].at("power_total_W").number, 2.0);
-  EXPECT_FALSE(cases[1].at("converged").boolean);
+  EXPECT_EQ(cases[0].at("name").get<std::string>(), "base");
+  EXPECT_EQ(cases[0].at("group").get<std::string>(), "g");
+  EXPECT_TRUE(cases[0].at("converged").get<bool>());
+  EXPECT_GT(cases[0].at("power_total_W").get<double>(), 2.0);
+  EXPECT_FALSE(cases[1].at("converged").get<bool>());
   EXPECT_EQ(stderr_.find("[1/2]"), std::string::npos) << "no progress with --json";
 }
 
@@ -92,12 +93,12 @@ set = ["lubricant.viscosity_Pa_s = 0.001"]
   EXPECT_EQ(run("study " + quote(study.string()) + " --json --set lubricant.viscosity_Pa_s=0.004"),
             0)
       << stderr_;
-  const mini_json::Value doc = mini_json::parse(stdout_);
-  const auto& cases = doc.at("cases").array;
+  const nlohmann::json doc = nlohmann::json::parse(stdout_);
+  const auto& cases = doc.at("cases");
   ASSERT_EQ(cases.size(), 2u);
   // 4 mPa s (--set) against the case's own 1 mPa s: about 4 times the viscous loss.
-  const double ratio =
-      cases[0].at("power_hydrodynamic_W").number / cases[1].at("power_hydrodynamic_W").number;
+  const double ratio = cases[0].at("power_hydrodynamic_W").get<double>() /
+                       cases[1].at("power_hydrodynamic_W").get<double>();
   EXPECT_GT(ratio, 3.5);
   EXPECT_LT(ratio, 4.5);
 }

@@ -6,15 +6,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "mini_json.h"
-#include "model/piston_simulation.h"
 #include "app/config.h"
 #include "app/optimise_config.h"
 #include "app/piston_evaluator.h"
+#include "model/piston_simulation.h"
 
 namespace pistonopt {
 namespace {
@@ -153,31 +153,31 @@ TEST_F(OptimiseReport, JsonHasTheBaselineTheBestAndTheCounts) {
   const OptimiseConfig c = config("base = \"base.toml\"\n" + kCoarseSet);
   const OptimiseOutcome o = outcome(c, {5.0, 4.0});
   ASSERT_TRUE(o.result.best);
-  const mini_json::Value doc = mini_json::parse(optimise_json(c, o));
+  const nlohmann::json doc = nlohmann::json::parse(optimise_json(c, o));
   for (const char* key : {"baseline", "best", "evaluations", "status", "message"}) {
-    EXPECT_TRUE(doc.has(key)) << key;
+    EXPECT_TRUE(doc.contains(key)) << key;
   }
-  EXPECT_EQ(doc.at("evaluations").number, 3);
-  EXPECT_EQ(doc.at("status").string, "converged");
-  EXPECT_EQ(doc.at("message").string, "a message");
+  EXPECT_EQ(doc.at("evaluations").get<int>(), 3);
+  EXPECT_EQ(doc.at("status").get<std::string>(), "converged");
+  EXPECT_EQ(doc.at("message").get<std::string>(), "a message");
   for (const char* which : {"baseline", "best"}) {
-    const mini_json::Value& e = doc.at(which);
+    const nlohmann::json& e = doc.at(which);
     for (const auto& field : summary_fields(SimulationSummary{})) {
-      EXPECT_TRUE(e.has(field.key)) << which << " " << field.key;
+      EXPECT_TRUE(e.contains(field.key)) << which << " " << field.key;
     }
-    EXPECT_EQ(e.at("feasible").type, mini_json::Value::Type::boolean);
-    EXPECT_TRUE(e.at("feasible").boolean);
-    EXPECT_EQ(e.at("converged").type, mini_json::Value::Type::boolean);
-    ASSERT_EQ(e.at("design").object.size(), 2u);
+    EXPECT_TRUE(e.at("feasible").is_boolean());
+    EXPECT_TRUE(e.at("feasible").get<bool>());
+    EXPECT_TRUE(e.at("converged").is_boolean());
+    ASSERT_EQ(e.at("design").size(), 2u);
   }
-  EXPECT_EQ(doc.at("baseline").at("design").at("groove.edge_from_skirt_mm").number, 7.04);
-  EXPECT_EQ(doc.at("best").at("design").at("groove.width_mm").number, 4.0);
-  EXPECT_EQ(doc.at("best").at("power_total_W").number, o.result.best->objective);
+  EXPECT_EQ(doc.at("baseline").at("design").at("groove.edge_from_skirt_mm").get<double>(), 7.04);
+  EXPECT_EQ(doc.at("best").at("design").at("groove.width_mm").get<double>(), 4.0);
+  EXPECT_EQ(doc.at("best").at("power_total_W").get<double>(), o.result.best->objective);
 
   OptimiseOutcome none = o;
   none.result.best.reset();
   none.result.status = "no_feasible_point";
-  EXPECT_EQ(mini_json::parse(optimise_json(c, none)).at("best").type, mini_json::Value::Type::null);
+  EXPECT_TRUE(nlohmann::json::parse(optimise_json(c, none)).at("best").is_null());
 }
 
 TEST_F(OptimiseReport, TableAndReportNameEveryVariableFigureAndConstraint) {

@@ -10,19 +10,19 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
 #include <vector>
 
-#include "cli_fixture.h"
-#include "mini_json.h"
 #include "app/config.h"
 #include "app/history.h"
 #include "app/optimise_config.h"
 #include "app/output.h"
 #include "app/piston_evaluator.h"
+#include "cli_fixture.h"
 
 namespace pistonopt {
 namespace {
@@ -240,18 +240,20 @@ TEST_F(OptimiseCliSlow, WritesTheResultsAndBestTomlRunsAsIs) {
   for (const char* name : {"history.csv", "best.toml", "report.md", "optimise.json"}) {
     EXPECT_TRUE(fs::exists(out / name)) << name;
   }
-  const mini_json::Value doc = mini_json::parse(stdout_);
+  const nlohmann::json doc = nlohmann::json::parse(stdout_);
   for (const char* key : {"baseline", "best", "evaluations", "status", "message"}) {
-    EXPECT_TRUE(doc.has(key)) << key;
+    EXPECT_TRUE(doc.contains(key)) << key;
   }
   // The baseline is the driver's first design: at most the budget.
-  EXPECT_LE(doc.at("evaluations").number, 15);
-  EXPECT_GE(doc.at("evaluations").number, 8);
-  EXPECT_TRUE(doc.at("best").at("feasible").boolean);
-  EXPECT_TRUE(doc.at("baseline").has("design"));
-  EXPECT_EQ(
-      mini_json::parse(pistonopt_test::read(out / "optimise.json")).at("best").at("index").number,
-      doc.at("best").at("index").number);
+  EXPECT_LE(doc.at("evaluations").get<int>(), 15);
+  EXPECT_GE(doc.at("evaluations").get<int>(), 8);
+  EXPECT_TRUE(doc.at("best").at("feasible").get<bool>());
+  EXPECT_TRUE(doc.at("baseline").contains("design"));
+  EXPECT_EQ(nlohmann::json::parse(pistonopt_test::read(out / "optimise.json"))
+                .at("best")
+                .at("index")
+                .get<int>(),
+            doc.at("best").at("index").get<int>());
   EXPECT_TRUE(stderr_.empty() || stderr_.find("[") == std::string::npos)
       << "no progress with --json: " << stderr_;
   if (gnuplot_available()) {
@@ -262,18 +264,19 @@ TEST_F(OptimiseCliSlow, WritesTheResultsAndBestTomlRunsAsIs) {
   ASSERT_EQ(run("simulate " + quote((out / "best.toml").string()) + " --json"), 0) << stderr_;
   // `simulate` starts cold, the optimiser's evaluation from the baseline's orbit:
   // the same periodic orbit to the shooting tolerance.
-  EXPECT_NEAR(mini_json::parse(stdout_).at("power_total_W").number,
-              doc.at("best").at("power_total_W").number,
-              1e-5 * doc.at("best").at("power_total_W").number);
+  EXPECT_NEAR(nlohmann::json::parse(stdout_).at("power_total_W").get<double>(),
+              doc.at("best").at("power_total_W").get<double>(),
+              1e-5 * doc.at("best").at("power_total_W").get<double>());
 
   // Resumed with the same budget: nothing left to simulate, the same answer.
   ASSERT_EQ(run("optimise " + quote(config.string()) + " --out " + quote(out.string()) +
                 " --resume --json"),
             0)
       << stderr_;
-  const mini_json::Value again = mini_json::parse(stdout_);
-  EXPECT_EQ(again.at("evaluations").number, 0);
-  EXPECT_EQ(again.at("best").at("power_total_W").number, doc.at("best").at("power_total_W").number);
+  const nlohmann::json again = nlohmann::json::parse(stdout_);
+  EXPECT_EQ(again.at("evaluations").get<int>(), 0);
+  EXPECT_EQ(again.at("best").at("power_total_W").get<double>(),
+            doc.at("best").at("power_total_W").get<double>());
 
   // The text output: the table, the driver status and the progress on stderr.
   ASSERT_EQ(run("optimise " + quote(config.string()) + " --jobs 2"), 0) << stderr_;
@@ -321,9 +324,9 @@ TEST_F(OptimiseCli, NoFeasibleDesignIsExitCodeThree) {
   EXPECT_EQ(run("optimise " + quote(config.string()) + " --out " + quote(out.string()) + " --json"),
             3)
       << stderr_;
-  const mini_json::Value doc = mini_json::parse(stdout_);
-  EXPECT_EQ(doc.at("best").type, mini_json::Value::Type::null);
-  EXPECT_FALSE(doc.at("baseline").at("feasible").boolean);
+  const nlohmann::json doc = nlohmann::json::parse(stdout_);
+  EXPECT_TRUE(doc.at("best").is_null());
+  EXPECT_FALSE(doc.at("baseline").at("feasible").get<bool>());
   EXPECT_FALSE(fs::exists(out / "best.toml"));
   EXPECT_TRUE(fs::exists(out / "report.md"));
   EXPECT_NE(stderr_.find("no feasible design"), std::string::npos) << stderr_;

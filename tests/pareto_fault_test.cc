@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <thread>
@@ -24,7 +25,6 @@
 #include "tests/child_process.h"
 #include "tests/cli_fixture.h"
 #include "tests/coarse_pareto.h"
-#include "tests/mini_json.h"
 
 namespace {
 
@@ -55,9 +55,10 @@ std::map<std::vector<double>, double> designs(const fs::path& history) {
 // The front of a pareto.json: (power, wear) pairs.
 std::vector<std::pair<double, double>> front_of(const std::string& json) {
   std::vector<std::pair<double, double>> out;
-  const mini_json::Value doc = mini_json::parse(json);  // outlives the loop
-  for (const auto& point : doc.at("front").array) {
-    out.emplace_back(point.at("power_total_W").number, point.at("wear_rate_m3_per_s").number);
+  const nlohmann::json doc = nlohmann::json::parse(json);  // outlives the loop
+  for (const auto& point : doc.at("front")) {
+    out.emplace_back(point.at("power_total_W").get<double>(),
+                     point.at("wear_rate_m3_per_s").get<double>());
   }
   return out;
 }
@@ -126,22 +127,22 @@ TEST_F(ParetoFaultSlow, KilledAndInterruptedRunsResumeToTheUninterruptedFront) {
   ASSERT_TRUE(exit.exited) << "SIGINT did not stop the run cleanly (signal " << exit.signal
                            << ", timed out " << exit.timed_out << ")";
   EXPECT_TRUE(exit.code == 0 || exit.code == 3) << read(dir_ / "run.stderr");
-  const mini_json::Value stopped = mini_json::parse(read(dir_ / "run/pareto.json"));
-  EXPECT_TRUE(stopped.at("stopped").boolean);
+  const nlohmann::json stopped = nlohmann::json::parse(read(dir_ / "run/pareto.json"));
+  EXPECT_TRUE(stopped.at("stopped").get<bool>());
   const int after_stop = static_cast<int>(designs(dir_ / "run/evaluations.csv").size());
-  EXPECT_EQ(stopped.at("evaluations").number, after_stop);
+  EXPECT_EQ(stopped.at("evaluations").get<int>(), after_stop);
 
   // Resumed to the end: the uninterrupted front, bitwise, without simulating a
   // recorded design again.
   exit = run_to_end("run", true);
   ASSERT_TRUE(exit.exited && exit.code == 0) << read(dir_ / "run.stderr");
-  const mini_json::Value done = mini_json::parse(read(dir_ / "run/pareto.json"));
+  const nlohmann::json done = nlohmann::json::parse(read(dir_ / "run/pareto.json"));
   EXPECT_EQ(front_of(read(dir_ / "run/pareto.json")), ref_front);
-  EXPECT_EQ(done.at("preloaded").number, after_stop);
-  EXPECT_EQ(done.at("evaluations").number, n);
-  EXPECT_EQ(done.at("simulations").number, n - after_stop)
+  EXPECT_EQ(done.at("preloaded").get<int>(), after_stop);
+  EXPECT_EQ(done.at("evaluations").get<int>(), n);
+  EXPECT_EQ(done.at("simulations").get<int>(), n - after_stop)
       << "recorded designs were simulated again";
-  EXPECT_FALSE(done.at("stopped").boolean);
+  EXPECT_FALSE(done.at("stopped").get<bool>());
   for (const auto& entry : fs::directory_iterator(dir_ / "run")) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
   }

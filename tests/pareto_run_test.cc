@@ -13,17 +13,17 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "cli_fixture.h"
-#include "mini_json.h"
-#include "app/history.h"
 #include "app/commands/optimise.h"
+#include "app/history.h"
 #include "app/optimise_config.h"
 #include "app/output.h"
-#include "optim/pareto.h"
 #include "app/report/pareto_report.h"
+#include "cli_fixture.h"
+#include "optim/pareto.h"
 #include "tests/coarse_pareto.h"
 
 namespace pistonopt {
@@ -177,17 +177,16 @@ TEST_F(ParetoRunSlow, CommandWritesTheFrontAndRejectsBadInput) {
   if (gnuplot_available()) {
     EXPECT_TRUE(fs::exists(out / "pareto.png")) << stderr_;
   }
-  const mini_json::Value doc = mini_json::parse(stdout_);
-  EXPECT_EQ(doc.at("method").string, "epsilon");
-  EXPECT_GE(doc.at("points").number, 3);
-  EXPECT_GT(doc.at("hypervolume").number, 0);
-  EXPECT_EQ(doc.at("front").array.size(), static_cast<std::size_t>(doc.at("points").number));
+  const nlohmann::json doc = nlohmann::json::parse(stdout_);
+  EXPECT_EQ(doc.at("method").get<std::string>(), "epsilon");
+  EXPECT_GE(doc.at("points").get<int>(), 3);
+  EXPECT_GT(doc.at("hypervolume").get<double>(), 0);
+  EXPECT_EQ(doc.at("front").size(), doc.at("points").get<std::size_t>());
   // pareto.csv: a header and one row per front design, the columns of evaluations.csv.
   const std::string csv = pistonopt_test::read(out / "pareto.csv");
   const std::string history = pistonopt_test::read(out / "evaluations.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), history.substr(0, history.find('\n')));
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'),
-            static_cast<long>(doc.at("points").number) + 1);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), doc.at("points").get<long>() + 1);
   EXPECT_NE(csv.find("power_total_W"), std::string::npos);
 
   // Text output: the table with the knee named, the summary.

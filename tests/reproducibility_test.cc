@@ -8,12 +8,12 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "tests/cli_fixture.h"
 #include "tests/csv_rows.h"
-#include "tests/mini_json.h"
 
 namespace {
 
@@ -123,11 +123,12 @@ TEST_F(ReproducibilitySlow, OptimiseWithOneAndTwoJobsAndTwiceIsIdentical) {
   EXPECT_EQ(unordered(csv_rows(dir_ / "j2/history.csv")), unordered(rows));
   // The same optimum, bitwise: the report figures and the config of the optimum.
   const auto best = [&](const char* out) {
-    const mini_json::Value json = mini_json::parse(read(dir_ / out / "stdout.json"));
-    const mini_json::Value& b = json.at("best");
-    std::vector<double> figures = {b.at("objective").number, b.at("power_total_W").number,
-                                   b.at("min_film_um").number};
-    for (const auto& [key, value] : b.at("design").object) figures.push_back(value.number);
+    const nlohmann::json json = nlohmann::json::parse(read(dir_ / out / "stdout.json"));
+    const nlohmann::json& b = json.at("best");
+    std::vector<double> figures = {b.at("objective").get<double>(),
+                                   b.at("power_total_W").get<double>(),
+                                   b.at("min_film_um").get<double>()};
+    for (const auto& [key, value] : b.at("design").items()) figures.push_back(value.get<double>());
     return figures;
   };
   EXPECT_EQ(best("j2"), best("j1"));

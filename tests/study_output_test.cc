@@ -5,11 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include "tests/mini_json.h"
 
 namespace pistonopt {
 namespace {
@@ -96,10 +95,11 @@ Sample sample() {
 
 TEST(StudyOutputTest, JsonHasEveryCaseWithTheSummaryKeysOfSimulate) {
   const Sample s = sample();
-  const mini_json::Value doc = mini_json::parse(study_json(s.study, s.result));
-  EXPECT_EQ(doc.at("base").string, "configs/base.toml");
-  ASSERT_EQ(doc.at("set").array.size(), 1u);
-  const auto& cases = doc.at("cases").array;
+  // ordered_json: the keys in document order.
+  const nlohmann::ordered_json doc = nlohmann::ordered_json::parse(study_json(s.study, s.result));
+  EXPECT_EQ(doc.at("base").get<std::string>(), "configs/base.toml");
+  ASSERT_EQ(doc.at("set").size(), 1u);
+  const auto& cases = doc.at("cases");
   ASSERT_EQ(cases.size(), 3u);
 
   // Keys: the case's own, then exactly summary_json's, in its order.
@@ -107,31 +107,32 @@ TEST(StudyOutputTest, JsonHasEveryCaseWithTheSummaryKeysOfSimulate) {
   for (const auto& field : summary_fields(SimulationSummary{})) expected.push_back(field.key);
   for (const auto& c : cases) {
     std::vector<std::string> keys;
-    for (const auto& member : c.object) keys.push_back(member.first);
+    for (const auto& member : c.items()) keys.push_back(member.key());
     EXPECT_EQ(keys, expected);
   }
-  EXPECT_EQ(cases[0].at("name").string, "base");
-  EXPECT_EQ(cases[0].at("group").string, "base | first");
-  EXPECT_TRUE(cases[0].at("converged").boolean);
-  EXPECT_EQ(cases[0].at("power_hydrodynamic_W").number, 2.682311);
-  EXPECT_EQ(cases[0].at("min_film_um").number, 2.2919e-6 * 1e6);
+  EXPECT_EQ(cases[0].at("name").get<std::string>(), "base");
+  EXPECT_EQ(cases[0].at("group").get<std::string>(), "base | first");
+  EXPECT_TRUE(cases[0].at("converged").get<bool>());
+  EXPECT_EQ(cases[0].at("power_hydrodynamic_W").get<double>(), 2.682311);
+  EXPECT_EQ(cases[0].at("min_film_um").get<double>(), 2.2919e-6 * 1e6);
 
-  EXPECT_EQ(cases[1].at("status").string, "invalid_config");
-  EXPECT_FALSE(cases[1].at("converged").boolean);
-  EXPECT_EQ(cases[1].at("message").string, "piston.clearance_um = -1 is out of range");
-  EXPECT_EQ(cases[1].at("description").string, "clearance \"negative\"");
-  EXPECT_EQ(cases[1].at("power_total_W").type, mini_json::Value::Type::null)
+  EXPECT_EQ(cases[1].at("status").get<std::string>(), "invalid_config");
+  EXPECT_FALSE(cases[1].at("converged").get<bool>());
+  EXPECT_EQ(cases[1].at("message").get<std::string>(), "piston.clearance_um = -1 is out of range");
+  EXPECT_EQ(cases[1].at("description").get<std::string>(), "clearance \"negative\"");
+  EXPECT_TRUE(cases[1].at("power_total_W").is_null())
       << "a case that was not simulated has no numbers";
-  EXPECT_EQ(cases[1].at("set").array.at(0).string, "piston.clearance_um=-1");
+  EXPECT_EQ(cases[1].at("set").at(0).get<std::string>(), "piston.clearance_um=-1");
 
-  EXPECT_EQ(cases[2].at("status").string, "not_converged");
-  EXPECT_EQ(cases[2].at("power_total_W").number, 2.5) << "the last cycle's figures are kept";
-  EXPECT_EQ(cases[2].at("set").array.size(), 2u);
+  EXPECT_EQ(cases[2].at("status").get<std::string>(), "not_converged");
+  EXPECT_EQ(cases[2].at("power_total_W").get<double>(), 2.5) << "the last cycle's figures are kept";
+  EXPECT_EQ(cases[2].at("set").size(), 2u);
 
   // The per-case summary.json is the same object.
-  const mini_json::Value one = mini_json::parse(study_case_json(s.study, s.result, 2));
-  EXPECT_EQ(one.at("name").string, "short");
-  EXPECT_EQ(one.object.size(), expected.size());
+  const nlohmann::ordered_json one =
+      nlohmann::ordered_json::parse(study_case_json(s.study, s.result, 2));
+  EXPECT_EQ(one.at("name").get<std::string>(), "short");
+  EXPECT_EQ(one.size(), expected.size());
 }
 
 TEST(StudyOutputTest, TextTableIsAlignedAndGrouped) {

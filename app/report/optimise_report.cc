@@ -13,6 +13,7 @@
 #include <variant>
 
 #include "app/config.h"
+#include "app/report/json_output.h"
 
 namespace pistonopt {
 namespace {
@@ -152,8 +153,6 @@ std::string format_number(const char* format, double value) {
   return buffer;
 }
 
-std::string json_number(double value) { return std::isfinite(value) ? shortest(value) : "null"; }
-
 double figure_of(const Evaluation& e, const std::string& figure) {
   const auto it = e.result.figures.find(figure);
   return it == e.result.figures.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
@@ -163,38 +162,28 @@ std::string with_unit(const std::string& name, const std::string& unit) {
   return unit.empty() ? name : name + " [" + unit + "]";
 }
 
-std::string evaluation_json(const OptimiseConfig& config, const Evaluation& e,
-                            const std::string& indent) {
-  std::vector<std::pair<std::string, std::string>> members;
+OrderedJson evaluation_json(const OptimiseConfig& config, const Evaluation& e) {
+  OrderedJson object = OrderedJson::object();
   for (const auto& field : summary_fields(SimulationSummary{})) {
     if (field.key == "status") {
-      members.emplace_back(field.key, json_quote(e.result.status));
+      object[field.key] = e.result.status;
     } else if (field.key == "converged") {
-      members.emplace_back(field.key,
-                           e.result.status == "converged" || e.result.ok ? "true" : "false");
+      object[field.key] = e.result.status == "converged" || e.result.ok;
     } else if (field.key == "message") {
-      members.emplace_back(field.key, json_quote(e.result.reason));
+      object[field.key] = e.result.reason;
     } else {
-      members.emplace_back(field.key, json_number(figure_of(e, field.key)));
+      object[field.key] = json_number_value(figure_of(e, field.key));
     }
   }
-  std::string design = "{";
+  OrderedJson design = OrderedJson::object();
   for (std::size_t i = 0; i < config.variables.size(); ++i) {
-    if (i > 0) design += ", ";
-    design += json_quote(config.variables[i].key);
-    design += ": ";
-    design += json_number(i < e.x.size() ? e.x[i] : NAN);
+    design[config.variables[i].key] = json_number_value(i < e.x.size() ? e.x[i] : NAN);
   }
-  members.emplace_back("design", design + "}");
-  members.emplace_back("feasible", e.feasible ? "true" : "false");
-  members.emplace_back("objective", json_number(e.objective));
-  members.emplace_back("index", std::to_string(e.index));
-  std::string out = "{\n";
-  for (std::size_t k = 0; k < members.size(); ++k) {
-    out += indent + "  " + json_quote(members[k].first) + ": " + members[k].second;
-    out += k + 1 < members.size() ? ",\n" : "\n";
-  }
-  return out + indent + "}";
+  object["design"] = std::move(design);
+  object["feasible"] = e.feasible;
+  object["objective"] = json_number_value(e.objective);
+  object["index"] = e.index;
+  return object;
 }
 
 std::vector<std::string> constraint_names(const OptimiseConfig& config) {
@@ -246,26 +235,19 @@ std::string comparison_table_markdown(const OptimiseConfig& config,
 
 std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
   const OptimiserResult& r = outcome.result;
-  std::string active = "[";
-  for (std::size_t i = 0; i < r.active_constraints.size(); ++i) {
-    if (i > 0) active += ", ";
-    active += json_quote(r.active_constraints[i]);
-  }
-  active += "]";
-  std::string out = "{\n";
-  out += "  \"baseline\": " + evaluation_json(config, outcome.baseline, "  ") + ",\n";
-  out += "  \"best\": " + (r.best ? evaluation_json(config, *r.best, "  ") : std::string("null")) +
-         ",\n";
-  out += "  \"evaluations\": " + std::to_string(outcome.simulations) + ",\n";
-  out += "  \"status\": " + json_quote(r.status) + ",\n";
-  out += "  \"message\": " + json_quote(r.message) + ",\n";
-  out += "  \"driver\": " + json_quote(r.driver) + ",\n";
-  out += "  \"objective\": " + json_quote(config.objective) + ",\n";
-  out += "  \"designs\": " + std::to_string(outcome.evaluations.size()) + ",\n";
-  out += "  \"preloaded\": " + std::to_string(outcome.preloaded) + ",\n";
-  out += "  \"active_constraints\": " + active + ",\n";
-  out += "  \"wall_time_s\": " + json_number(outcome.wall_time_s) + "\n";
-  return out + "}\n";
+  OrderedJson document = OrderedJson::object();
+  document["baseline"] = evaluation_json(config, outcome.baseline);
+  document["best"] = r.best ? evaluation_json(config, *r.best) : OrderedJson(nullptr);
+  document["evaluations"] = outcome.simulations;
+  document["status"] = r.status;
+  document["message"] = r.message;
+  document["driver"] = r.driver;
+  document["objective"] = config.objective;
+  document["designs"] = outcome.evaluations.size();
+  document["preloaded"] = outcome.preloaded;
+  document["active_constraints"] = r.active_constraints;
+  document["wall_time_s"] = json_number_value(outcome.wall_time_s);
+  return json_document(document);
 }
 
 std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
@@ -458,8 +440,8 @@ std::string best_config_toml(const OptimiseConfig& config, const std::vector<dou
   out << ".\n# Run it with: pistonopt simulate best.toml\n";
   // Sections and keys in the order of the config documentation (README, base.toml).
   std::string section;
-  for (const auto& info : config_keys()) {
-    const std::string key = info.key;
+  for (const auto& spec : key_registry()) {
+    const std::string& key = spec.name;
     const toml::node* value = root.at_path(key).node();
     if (value == nullptr) continue;
     const std::string this_section = key.substr(0, key.find('.'));

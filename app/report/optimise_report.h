@@ -25,7 +25,7 @@
 #include "optim/design_problem.h"
 #include "app/optimise_config.h"
 #include "app/output.h"
-#include "app/piston_evaluator.h"
+#include "optim/piston_evaluator.h"
 
 namespace pistonopt {
 
@@ -58,19 +58,11 @@ std::string comparison_table_text(const OptimiseConfig& config, const OptimiseOu
 std::string comparison_table_markdown(const OptimiseConfig& config, const OptimiseOutcome& outcome);
 std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& outcome);
 // Small formatting helpers shared with the Pareto report: a printf-formatted
-// number ("–" for NaN, "inf" / "-inf"); the shortest round-trip form, or "null"
-// when not finite (JSON); a figure of an evaluation (NaN when it has none);
-// "name [unit]" (name alone for an empty unit).
+// number ("–" for NaN, "inf" / "-inf"); a figure of an evaluation (NaN when it
+// has none); "name [unit]" (name alone for an empty unit).
 std::string format_number(const char* format, double value);
-std::string json_number(double value);
 double figure_of(const Evaluation& e, const std::string& figure);
 std::string with_unit(const std::string& name, const std::string& unit);
-
-// One evaluation as a JSON object: every summary key (null where it has none),
-// "design" {key: value}, "feasible", "objective", "index"; `indent` prefixes
-// its lines after the first.
-std::string evaluation_json(const OptimiseConfig& config, const Evaluation& e,
-                            const std::string& indent);
 std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome& outcome);
 
 // The TOML text of best.toml for design x, to be written into out_dir (a relative

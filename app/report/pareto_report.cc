@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/history.h"
+#include "app/report/json_output.h"
 #include "app/report/optimise_report.h"
 
 namespace pistonopt {
@@ -167,54 +168,47 @@ std::string pareto_summary_text(const OptimiseConfig& config, const ParetoOutcom
 std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outcome) {
   const ParetoFront& f = outcome.front;
   const ParetoOptions& p = config.pareto;
-  std::string out = "{\n";
-  out += "  \"method\": " + json_quote(f.method) + ",\n";
-  out +=
-      "  \"objectives\": [" + json_quote(config.objective) + ", " + json_quote(p.figure) + "],\n";
-  out += "  \"goals\": [\"min\", " + json_quote(p.maximise ? "max" : "min") + "],\n";
-  out += "  \"points\": " + std::to_string(f.front.size()) + ",\n";
-  out += "  \"hypervolume\": " + json_number(f.hypervolume) + ",\n";
-  out += "  \"reference\": [";
+  OrderedJson document = OrderedJson::object();
+  document["method"] = f.method;
+  document["objectives"] = {config.objective, p.figure};
+  document["goals"] = {"min", p.maximise ? "max" : "min"};
+  document["points"] = f.front.size();
+  document["hypervolume"] = json_number_value(f.hypervolume);
+  document["reference"] = OrderedJson::array();
   if (f.reference.size() == 2) {
-    out += json_number(f.reference[0]) + ", " +
-           json_number(p.maximise ? -f.reference[1] : f.reference[1]);
+    document["reference"].push_back(json_number_value(f.reference[0]));
+    document["reference"].push_back(
+        json_number_value(p.maximise ? -f.reference[1] : f.reference[1]));
   }
-  out += "],\n";
-  out +=
-      "  \"knee\": " + (f.front.empty() ? std::string("null") : std::to_string(f.knee + 1)) + ",\n";
-  out += "  \"dominating_baseline\": [";
-  for (std::size_t k = 0; k < outcome.dominating.size(); ++k) {
-    out += (k == 0 ? "" : ", ") + std::to_string(outcome.dominating[k] + 1);
+  document["knee"] = f.front.empty() ? OrderedJson(nullptr) : OrderedJson(f.knee + 1);
+  document["dominating_baseline"] = OrderedJson::array();
+  for (const std::size_t k : outcome.dominating) document["dominating_baseline"].push_back(k + 1);
+  document["evaluations"] = outcome.evaluations.size();
+  document["simulations"] = outcome.simulations;
+  document["preloaded"] = outcome.preloaded;
+  document["wall_time_s"] = json_number_value(outcome.wall_time_s);
+  document["generations"] = f.generations;
+  document["stopped"] = f.stopped;
+  document["note"] = f.note;
+  document["solves"] = OrderedJson::array();
+  for (const EpsilonSolve& s : f.solves) {
+    document["solves"].push_back({
+        {"name", s.name},
+        {"epsilon", json_number_value(s.epsilon)},
+        {"round", s.round},
+        {"restarts", s.restarts},
+        {"status", s.status},
+        {"message", one_line(s.message)},
+        {"best", s.best ? OrderedJson(s.best->index) : OrderedJson(nullptr)},
+        {"evaluations", s.evaluations},
+        {"simulations", s.simulations},
+        {"wall_time_s", json_number_value(s.wall_time_s)},
+    });
   }
-  out += "],\n";
-  out += "  \"evaluations\": " + std::to_string(outcome.evaluations.size()) + ",\n";
-  out += "  \"simulations\": " + std::to_string(outcome.simulations) + ",\n";
-  out += "  \"preloaded\": " + std::to_string(outcome.preloaded) + ",\n";
-  out += "  \"wall_time_s\": " + json_number(outcome.wall_time_s) + ",\n";
-  out += "  \"generations\": " + std::to_string(f.generations) + ",\n";
-  out += "  \"stopped\": " + std::string(f.stopped ? "true" : "false") + ",\n";
-  out += "  \"note\": " + json_quote(f.note) + ",\n";
-  out += "  \"solves\": [";
-  for (std::size_t k = 0; k < f.solves.size(); ++k) {
-    const EpsilonSolve& s = f.solves[k];
-    out += std::string(k == 0 ? "\n" : ",\n") + "    {\"name\": " + json_quote(s.name) +
-           ", \"epsilon\": " + json_number(s.epsilon) + ", \"round\": " + std::to_string(s.round) +
-           ", \"restarts\": " + std::to_string(s.restarts) +
-           ", \"status\": " + json_quote(s.status) +
-           ", \"message\": " + json_quote(one_line(s.message)) +
-           ", \"best\": " + (s.best ? std::to_string(s.best->index) : std::string("null")) +
-           ", \"evaluations\": " + std::to_string(s.evaluations) +
-           ", \"simulations\": " + std::to_string(s.simulations) +
-           ", \"wall_time_s\": " + json_number(s.wall_time_s) + "}";
-  }
-  out += f.solves.empty() ? "],\n" : "\n  ],\n";
-  out += "  \"baseline\": " + evaluation_json(config, outcome.baseline, "  ") + ",\n";
-  out += "  \"front\": [";
-  for (std::size_t k = 0; k < f.front.size(); ++k) {
-    out += std::string(k == 0 ? "\n    " : ",\n    ") + evaluation_json(config, f.front[k], "    ");
-  }
-  out += f.front.empty() ? "]\n" : "\n  ]\n";
-  return out + "}\n";
+  document["baseline"] = evaluation_json(config, outcome.baseline);
+  document["front"] = OrderedJson::array();
+  for (const Evaluation& e : f.front) document["front"].push_back(evaluation_json(config, e));
+  return json_document(document);
 }
 
 std::string pareto_markdown(const OptimiseConfig& config, const ParetoOutcome& outcome) {

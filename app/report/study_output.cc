@@ -7,6 +7,8 @@
 #include <sstream>
 #include <system_error>
 
+#include "app/report/json_output.h"
+
 namespace pistonopt {
 namespace {
 
@@ -44,33 +46,17 @@ std::vector<SummaryField> case_fields(const StudyCaseResult& r) {
   return fields;
 }
 
-std::string json_array(const std::vector<std::string>& items) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i > 0) out += ", ";
-    out += json_quote(items[i]);
-  }
-  return out + "]";
-}
-
-std::string case_object(const Study& study, const StudyResult& result, std::size_t i,
-                        const std::string& indent) {
+OrderedJson case_object(const Study& study, const StudyResult& result, std::size_t i) {
   const StudyCase& c = study.cases.at(i);
-  std::vector<std::pair<std::string, std::string>> members = {
-      {"name", json_quote(c.name)},
-      {"group", json_quote(study.groups.at(c.group).name)},
-      {"description", json_quote(c.description)},
-      {"set", json_array(c.overrides)},
-  };
+  OrderedJson object = OrderedJson::object();
+  object["name"] = c.name;
+  object["group"] = study.groups.at(c.group).name;
+  object["description"] = c.description;
+  object["set"] = c.overrides;
   for (const auto& field : case_fields(result.cases.at(i))) {
-    members.emplace_back(field.key, json_value(field.value));
+    object[field.key] = json_field_value(field.value);
   }
-  std::string out = "{\n";
-  for (std::size_t k = 0; k < members.size(); ++k) {
-    out += indent + "  " + json_quote(members[k].first) + ": " + members[k].second;
-    out += k + 1 < members.size() ? ",\n" : "\n";
-  }
-  return out + indent + "}";
+  return object;
 }
 
 // Number of characters (UTF-8 code points) of text, for aligning columns.
@@ -340,20 +326,18 @@ std::string study_csv(const Study& study, const StudyResult& result) {
 }
 
 std::string study_json(const Study& study, const StudyResult& result) {
-  std::string out = "{\n";
-  out += "  \"base\": " + json_quote(study.base_config) + ",\n";
-  out += "  \"set\": " + json_array(study.overrides) + ",\n";
-  out += "  \"cases\": [";
+  OrderedJson document = OrderedJson::object();
+  document["base"] = study.base_config;
+  document["set"] = study.overrides;
+  document["cases"] = OrderedJson::array();
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
-    out += i == 0 ? "\n    " : ",\n    ";
-    out += case_object(study, result, i, "    ");
+    document["cases"].push_back(case_object(study, result, i));
   }
-  out += study.cases.empty() ? "]\n" : "\n  ]\n";
-  return out + "}\n";
+  return json_document(document);
 }
 
 std::string study_case_json(const Study& study, const StudyResult& result, std::size_t i) {
-  return case_object(study, result, i, "") + "\n";
+  return json_document(case_object(study, result, i));
 }
 
 std::vector<fs::path> write_study_results(const fs::path& dir, const Study& study,
