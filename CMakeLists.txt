@@ -35,8 +35,11 @@ endif()
 # --- end fuzzing ---
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Boost.Math (header-only): the Gauss-Kronrod quadrature of model/greenwood_tripp.cc.
+find_package(Boost 1.74 REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 # NLopt's C++ API (nlopt.hpp) is header-only over the C library (Debian:
 # libnlopt-cxx-dev); its config also exists as NLopt::nlopt_cxx.
 find_package(NLopt 2.7 REQUIRED)
@@ -64,7 +67,7 @@ add_library(pistonopt_model ${PISTONOPT_MODEL_SOURCES})
 add_library(pistonopt::model ALIAS pistonopt_model)
 target_include_directories(pistonopt_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(pistonopt_model PUBLIC cxx_std_20)
-target_link_libraries(pistonopt_model PUBLIC Eigen3::Eigen)
+target_link_libraries(pistonopt_model PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
 pistonopt_warnings(pistonopt_model)
 
 # pistonopt_optim: key registry, figures, design problem, drivers, Pareto; the
@@ -81,7 +84,8 @@ file(GLOB_RECURSE PISTONOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE
 list(FILTER PISTONOPT_APP_SOURCES EXCLUDE REGEX ".*/app/main\\.cc$")
 add_library(pistonopt_app ${PISTONOPT_APP_SOURCES})
 add_library(pistonopt::app ALIAS pistonopt_app)
-target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus::tomlplusplus
+                                              nlohmann_json::nlohmann_json)
 pistonopt_warnings(pistonopt_app)
 
 add_executable(pistonopt app/main.cc)
@@ -110,6 +114,7 @@ if(PISTONOPT_BUILD_TESTS)
       set(layer pistonopt::model)
     endif()
     target_link_libraries(${name} PRIVATE ${layer} GTest::gtest GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
     target_compile_definitions(${name} PRIVATE
       PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       PISTONOPT_BINARY="$<TARGET_FILE:pistonopt>")
@@ -167,6 +172,15 @@ if(PISTONOPT_BUILD_BENCHMARKS)
                                  PISTONOPT_HAVE_SUITESPARSE=1)
     else()
       message(STATUS "SuiteSparse not found: the CHOLMOD/UMFPACK/KLU benchmarks are skipped")
+    endif()
+    # LAPACK's banded Cholesky (dpbtrf/dpbtrs, Fortran symbols declared in the
+    # benchmark) for the same comparison; without it that solver is skipped.
+    find_package(LAPACK)
+    if(LAPACK_FOUND)
+      target_link_libraries(reynolds_linear_solver_benchmark PRIVATE LAPACK::LAPACK)
+      target_compile_definitions(reynolds_linear_solver_benchmark PRIVATE PISTONOPT_HAVE_LAPACK=1)
+    else()
+      message(STATUS "LAPACK not found: the dpbtrf/dpbtrs benchmarks are skipped")
     endif()
   endif()
 endif()

@@ -1,5 +1,6 @@
 // pistonopt: command-line front end.
 //
+//   pistonopt keys [--markdown]
 //   pistonopt simulate CONFIG [--set KEY=VALUE]... [--out DIR] [--plot] [--json]
 //   pistonopt study STUDY [--set KEY=VALUE]... [--out DIR] [--plot] [--json] [--jobs N]
 //   pistonopt optimise CONFIG [--set KEY=VALUE]... [--out DIR] [--resume] [--jobs N] [--json]
@@ -33,13 +34,14 @@
 #include "app/config.h"
 #include "optim/design_problem.h"
 #include "app/history.h"
+#include "app/commands/keys.h"
 #include "app/commands/optimise.h"
 #include "app/optimise_config.h"
 #include "app/report/optimise_report.h"
 #include "app/output.h"
 #include "app/report/pareto_report.h"
 #include "app/commands/pareto_run.h"
-#include "app/piston_evaluator.h"
+#include "optim/piston_evaluator.h"
 #include "app/study.h"
 #include "app/report/study_output.h"
 
@@ -470,7 +472,7 @@ int run_optimise(const OptimiseArgs& args) {
     }
     if (!args.json) std::cerr << "wrote " << run.history.string() << "\n";
     if (args.plot) {
-      pistonopt::PistonEvaluator evaluator(config.base_config, config.overrides, config.variables);
+      pistonopt::PistonEvaluator evaluator(config.base_model, config.variables);
       // As in the run: the optimum from the baseline's orbit, so its films are
       // those of the evaluation reported.
       if (config.warm_start) evaluator.set_warm_start_anchor(outcome.baseline.x);
@@ -601,6 +603,12 @@ int main(int argc, char** argv) {
     return "error: " + CLI::FailureMessage::simple(command, e);
   });
 
+  bool keys_markdown = false;
+  CLI::App* keys = app.add_subcommand(
+      "keys", "list the config keys: type, allowed values, default (the key registry)");
+  keys->add_flag("--markdown", keys_markdown,
+                 "print them as Markdown tables (docs/configuration.md is this output)");
+
   SimulateArgs args;
   CLI::App* simulate =
       app.add_subcommand("simulate", "simulate one converged piston cycle from a config");
@@ -717,6 +725,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (keys->parsed()) return pistonopt::run_keys(keys_markdown, std::cout);
     if (simulate->parsed()) return run_simulate(args);
     if (study->parsed()) return run_study(study_args);
     if (optimise->parsed()) return run_optimise(optimise_args);

@@ -20,7 +20,7 @@
 
 #include "app/config.h"
 #include "app/output.h"
-#include "app/piston_evaluator.h"
+#include "optim/piston_evaluator.h"
 #include "app/study.h"
 #include "app/text_file.h"
 #include "optim/figures.h"
@@ -170,108 +170,6 @@ std::vector<std::string> set_entries(const toml::table& root, const std::string&
   return entries;
 }
 
-// The number a key is given in the overrides (the last one wins) or in the base
-// file, exactly as written; nullopt when neither gives it (a default applies).
-std::optional<double> written_value(const std::string& key, const toml::table& base,
-                                    const std::vector<std::string>& overrides) {
-  std::optional<double> value;
-  for (const auto& entry : overrides) {
-    const auto equals = entry.find('=');
-    if (equals == std::string::npos ||
-        trim_text(std::string_view(entry).substr(0, equals)) != key) {
-      continue;
-    }
-    value.reset();
-    try {
-      const toml::table parsed =
-          toml::parse("x = " + trim_text(std::string_view(entry).substr(equals + 1)));
-      if (const toml::node* x = parsed.get("x")) value = x->value<double>();
-    } catch (const toml::parse_error&) {
-    }
-  }
-  if (value) return value;
-  const toml::node_view<const toml::node> node = base.at_path(key);
-  if (node.is_floating_point() || node.is_integer()) return node.value<double>();
-  return std::nullopt;
-}
-
-constexpr double kPi = std::numbers::pi;
-
-struct RealKey {
-  const char* key;
-  std::function<double(const PistonModelOptions&)> get;  // in the key's unit
-};
-
-const std::vector<RealKey>& real_keys() {
-  using O = PistonModelOptions;
-  static const std::vector<RealKey> keys = {
-      {"piston.diameter_mm", [](const O& o) { return o.piston.diameter_m * 1e3; }},
-      {"piston.length_mm", [](const O& o) { return o.piston.length_m * 1e3; }},
-      {"piston.mass_kg", [](const O& o) { return o.piston.mass_kg; }},
-      {"piston.inertia_kg_m2", [](const O& o) { return o.piston.inertia_kg_m2; }},
-      {"piston.cm_from_skirt_mm", [](const O& o) { return o.piston.cm_from_skirt_m * 1e3; }},
-      {"piston.wristpin_from_skirt_mm",
-       [](const O& o) { return o.piston.wristpin_from_skirt_m * 1e3; }},
-      {"piston.clearance_um", [](const O& o) { return o.piston.clearance_m * 1e6; }},
-      {"groove.edge_from_skirt_mm", [](const O& o) { return o.groove.edge_from_skirt_m * 1e3; }},
-      {"groove.width_mm", [](const O& o) { return o.groove.width_m * 1e3; }},
-      {"groove.depth_mm", [](const O& o) { return o.groove.depth_m * 1e3; }},
-      {"crank.speed_rpm", [](const O& o) { return o.crank.speed_rad_s * 60.0 / (2.0 * kPi); }},
-      {"crank.radius_mm", [](const O& o) { return o.crank.crank_radius_m * 1e3; }},
-      {"crank.rod_length_mm", [](const O& o) { return o.crank.rod_length_m * 1e3; }},
-      {"crank.offset_mm", [](const O& o) { return o.crank.offset_m * 1e3; }},
-      {"crank.rod_mass_kg", [](const O& o) { return o.crank.rod_mass_kg; }},
-      {"crank.rod_cm_from_big_end_mm",
-       [](const O& o) { return o.crank.rod_cm_from_big_end_m * 1e3; }},
-      {"lubricant.viscosity_Pa_s", [](const O& o) { return o.lubricant.viscosity_Pa_s; }},
-      {"surface.roughness_um", [](const O& o) { return o.surface.roughness_m * 1e6; }},
-      {"surface.piston_roughness_um",
-       [](const O& o) {
-         const double s = o.surface.piston_roughness_m + o.surface.bore_roughness_m > 0
-                              ? o.surface.piston_roughness_m
-                              : o.surface.roughness_m / std::numbers::sqrt2;
-         return s * 1e6;
-       }},
-      {"surface.bore_roughness_um",
-       [](const O& o) {
-         const double s = o.surface.piston_roughness_m + o.surface.bore_roughness_m > 0
-                              ? o.surface.bore_roughness_m
-                              : o.surface.roughness_m / std::numbers::sqrt2;
-         return s * 1e6;
-       }},
-      {"surface.pattern_ratio", [](const O& o) { return o.surface.pattern_ratio; }},
-      {"surface.composite_modulus_Pa", [](const O& o) { return o.surface.composite_modulus_Pa; }},
-      {"surface.sigma_eta_beta", [](const O& o) { return o.surface.sigma_eta_beta; }},
-      {"surface.sigma_over_beta", [](const O& o) { return o.surface.sigma_over_beta; }},
-      {"surface.boundary_friction", [](const O& o) { return o.surface.boundary_friction; }},
-      {"surface.wear_coefficient", [](const O& o) { return o.surface.wear_coefficient; }},
-      {"surface.hardness_Pa", [](const O& o) { return o.surface.hardness_Pa; }},
-      {"model.patch_half_angle_deg",
-       [](const O& o) { return o.model.patch_half_angle_rad * 180.0 / kPi; }},
-      {"numerics.step_deg", [](const O& o) { return o.numerics.step_rad * 180.0 / kPi; }},
-      {"numerics.periodic_tolerance", [](const O& o) { return o.numerics.periodic_tolerance; }},
-      {"numerics.film_floor_fraction", [](const O& o) { return o.numerics.film_floor_fraction; }},
-      {"pressure.shell_bar", [](const O& o) { return o.pressure.shell_Pa * 1e-5; }},
-      {"pressure.discharge_bar", [](const O& o) { return o.pressure.ideal.discharge_Pa * 1e-5; }},
-      {"pressure.polytropic_exponent",
-       [](const O& o) { return o.pressure.ideal.polytropic_exponent; }},
-      {"pressure.clearance_volume_fraction",
-       [](const O& o) { return o.pressure.ideal.clearance_volume_fraction; }},
-      {"pressure.suction_valve_drop_bar",
-       [](const O& o) { return o.pressure.ideal.suction_valve_drop_Pa * 1e-5; }},
-      {"pressure.discharge_valve_overpressure_bar",
-       [](const O& o) { return o.pressure.ideal.discharge_valve_overpressure_Pa * 1e-5; }},
-  };
-  return keys;
-}
-
-const ConfigKeyInfo* config_key(const std::string& key) {
-  for (const auto& info : config_keys()) {
-    if (key == info.key) return &info;
-  }
-  return nullptr;
-}
-
 std::string check_figure(const TableReader& reader, std::string_view key,
                          const std::string& figure) {
   const std::vector<std::string> names = physical_figure_names();
@@ -319,10 +217,11 @@ std::string unit_of(const std::string& key) {
 }
 
 double config_real_value(const PistonModelOptions& options, const std::string& key) {
-  for (const auto& entry : real_keys()) {
-    if (key == entry.key) return entry.get(options);
+  const KeySpec* spec = find_key(key);
+  if (spec == nullptr || spec->type != KeyType::real) {
+    throw std::invalid_argument("config_real_value: " + key + " is not a float config key");
   }
-  throw std::invalid_argument("config_real_value: " + key + " is not a float config key");
+  return std::get<double>(spec->read(options));
 }
 
 OptimiseConfig load_optimise_config_string(const std::string& toml_text,
@@ -361,21 +260,18 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
                          " not found (base is relative to the optimisation file)");
   }
   try {
-    config.base_options = load_config(config.base_config, config.overrides);
+    config.base_model = load_model_config(config.base_config, config.overrides);
+    config.base_options = build_options(config.base_model);
   } catch (const ConfigError& e) {
     throw OptimiseConfigError(src + ": the base config " + config.base_config +
                               " with the overrides of the optimisation file and the command line "
                               "does not load: " +
                               e.what());
   }
-  toml::table base_table;
-  try {
-    base_table = toml::parse_file(config.base_config);
-  } catch (const toml::parse_error& e) {
-    throw OptimiseConfigError(config.base_config + ": " + std::string(e.description()));
-  }
+  // A variable's default initial value: as the base config (or its overrides)
+  // gives it, else the options' value (a default or a derived default).
   const auto base_value = [&](const std::string& key) {
-    if (const auto v = written_value(key, base_table, config.overrides)) return *v;
+    if (const GivenValue* v = config.base_model.find(key)) return std::get<double>(v->value);
     return config_real_value(config.base_options, key);
   };
 
@@ -385,8 +281,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     throw OptimiseConfigError(src + ": the optimisation file has no [[variable]]");
   }
   std::vector<std::string> float_keys;
-  for (const auto& info : config_keys()) {
-    if (info.type == ConfigValueType::real) float_keys.emplace_back(info.key);
+  for (const auto& spec : key_registry()) {
+    if (spec.type == KeyType::real) float_keys.push_back(spec.name);
   }
   for (std::size_t k = 0; k < variables.size(); ++k) {
     const toml::table& table = *variables[k];
@@ -396,11 +292,11 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     const TableReader r(table, src, toml_where(src, table), context);
     DesignVariable v;
     v.key = *r.text("key", true);
-    const ConfigKeyInfo* info = config_key(v.key);
+    const KeySpec* info = find_key(v.key);
     if (info == nullptr) {
       r.fail("key", "key " + v.key + " is not a config key" + suggestion(v.key, float_keys));
     }
-    if (info->type != ConfigValueType::real) {
+    if (info->type != KeyType::real) {
       r.fail("key", "key " + v.key +
                         " is not a float config key (only continuous float keys can be design "
                         "variables)");
@@ -656,12 +552,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
   // The initial design is the baseline: it must be a valid config.
   std::vector<double> initial;
   for (const auto& v : config.variables) initial.push_back(v.initial);
-  std::vector<std::string> initial_overrides = config.overrides;
-  for (const auto& entry : design_overrides(config.variables, initial)) {
-    initial_overrides.push_back(entry);
-  }
   try {
-    (void)load_config(config.base_config, initial_overrides);
+    (void)build_options(design_config(config.base_model, config.variables, initial));
   } catch (const ConfigError& e) {
     throw OptimiseConfigError(src + ": the initial design does not load: " + e.what());
   }

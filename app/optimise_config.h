@@ -55,6 +55,7 @@
 #include <vector>
 
 #include "model/piston_options.h"
+#include "optim/model_config.h"
 #include "optim/design_problem.h"
 #include "optim/drivers.h"
 #include "optim/pareto_front.h"
@@ -90,7 +91,8 @@ struct OptimiseConfig {
   bool warm_start = true;
   ParetoOptions pareto;             // [pareto] (defaults when absent)
   bool has_pareto = false;          // the file has a [pareto] table
-  PistonModelOptions base_options;  // the base config with the overrides
+  ModelConfig base_model;           // the base config with the overrides, as typed values
+  PistonModelOptions base_options;  // build_options(base_model)
 };
 
 // Reads and checks an optimisation file; extra_overrides (the command line's

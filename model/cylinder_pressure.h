@@ -32,6 +32,20 @@ struct IdealCycleOptions {
   void validate() const;
 };
 
+// A measured (or computed) pressure trace: crank angles [deg] and absolute
+// pressures [Pa], the input of CylinderPressure::from_table.
+struct PressureSamples {
+  std::vector<double> crank_deg;
+  std::vector<double> absolute_Pa;
+};
+
+// A table spans at most one cycle; it may be closed by repeating its first
+// point at the first angle + 360 deg (to 1e-9 deg and 1e-9 relative), a point
+// that is then dropped. Whether `deg` lies a whole cycle (to that tolerance) or
+// more from the first angle, and whether (deg, pressure_Pa) is that closing point.
+bool reaches_full_cycle(double first_deg, double deg);
+bool is_closing_point(double first_deg, double first_Pa, double deg, double pressure_Pa);
+
 class CylinderPressure {
  public:
   // angles in degrees (strictly increasing, spanning less than 360 deg; the curve
@@ -39,13 +53,6 @@ class CylinderPressure {
   // std::invalid_argument on malformed input.
   static CylinderPressure from_table(
       const std::vector<double>& angle_deg, const std::vector<double>& pressure_Pa,
-      PressureInterpolation interpolation = PressureInterpolation::monotone_cubic);
-
-  // Reads a CSV file: two columns, crank angle [deg] and absolute pressure [bar].
-  // Lines starting with '#' and one optional non-numeric header line are skipped.
-  // Throws std::runtime_error naming the file and line on any malformed content.
-  static CylinderPressure from_csv(
-      const std::string& path,
       PressureInterpolation interpolation = PressureInterpolation::monotone_cubic);
 
   static CylinderPressure ideal_cycle(const IdealCycleOptions& options,

@@ -154,10 +154,14 @@ void PistonModelOptions::validate() const {
   // Pressure.
   require_positive("pressure.shell_Pa", pressure.shell_Pa);
   if (pressure.source == PressureSource::table) {
-    if (pressure.table_path.empty()) {
+    if (pressure.table.crank_deg.size() < 3 ||
+        pressure.table.crank_deg.size() != pressure.table.absolute_Pa.size()) {
       throw std::invalid_argument(
-          "PistonModelOptions.pressure.table_path is empty: a CSV path is required when "
-          "pressure.source = table");
+          "PistonModelOptions.pressure.table has " +
+          std::to_string(pressure.table.crank_deg.size()) + " angles and " +
+          std::to_string(pressure.table.absolute_Pa.size()) +
+          " pressures: at least 3 of each, as many of both, are needed when pressure.source = "
+          "table");
     }
   } else {
     pressure.ideal.validate();

@@ -1,7 +1,7 @@
 // All inputs of one piston-cycle simulation, SI units, defaults = the base case
 // of MODEL.md section 7 (a hermetic compressor piston, "MTS 170 M") except where
-// noted. The TOML loader (optim/config.h) fills this struct; the model never
-// reads config keys.
+// noted. The config layer (optim/key_registry.h) fills this struct; the model
+// never reads config keys or files.
 #pragma once
 
 #include <string>
@@ -116,7 +116,8 @@ enum class PressureSource { ideal, table };
 struct PressureOptions {
   double shell_Pa = 0.624e5;  // shell (suction) pressure, absolute [Pa]
   PressureSource source = PressureSource::ideal;
-  std::string table_path;  // CSV (deg, bar abs), already resolved
+  PressureSamples table;    // used when source == table
+  std::string table_path;  // the file the samples were read from (for reports only)
   PressureInterpolation interpolation = PressureInterpolation::monotone_cubic;
   IdealCycleOptions ideal;  // used when source == ideal
 };

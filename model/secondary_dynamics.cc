@@ -40,7 +40,9 @@ DynamicsState multistep_state_at_finer_step(const DynamicsState& coarse, int rat
 CylinderPressure make_cylinder_pressure(const PistonModelOptions& options,
                                         const SliderCrank& crank) {
   if (options.pressure.source == PressureSource::table) {
-    return CylinderPressure::from_csv(options.pressure.table_path, options.pressure.interpolation);
+    return CylinderPressure::from_table(options.pressure.table.crank_deg,
+                                        options.pressure.table.absolute_Pa,
+                                        options.pressure.interpolation);
   }
   const double R = 0.5 * options.piston.diameter_m;
   return CylinderPressure::ideal_cycle(options.pressure.ideal, crank, std::numbers::pi * R * R);

@@ -1,4 +1,5 @@
 #include "app/config.h"
+#include "optim/key_registry.h"
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
@@ -406,9 +407,9 @@ TEST_F(ConfigTest, BaseConfigLoadsInSiUnits) {
 
 TEST_F(ConfigTest, BaseConfigStatesEveryKey) {
   const toml::table base = toml::parse_file((kSourceDir / "configs/base.toml").string());
-  for (const auto& info : config_keys()) {
-    if (std::string(info.key) == "pressure.table") continue;  // only with source = "table"
-    EXPECT_TRUE(base.at_path(info.key)) << info.key << " is not stated in configs/base.toml";
+  for (const auto& spec : key_registry()) {
+    if (spec.name == "pressure.table") continue;  // only with source = "table"
+    EXPECT_TRUE(base.at_path(spec.name)) << spec.name << " is not stated in configs/base.toml";
   }
 }
 
@@ -537,16 +538,16 @@ TEST_F(ConfigTest, PressureTableIsResolvedAgainstTheConfigDirectory) {
   EXPECT_EQ(fs::path(overridden.pressure.table_path), (sub / "good.csv").lexically_normal());
 }
 
-TEST_F(ConfigTest, ReadmeDocumentsEveryKey) {
-  std::ifstream in(kSourceDir / "README.md");
-  ASSERT_TRUE(in) << "README.md missing";
+// docs/configuration.md is generated (pistonopt keys --markdown): it must be
+// what the registry gives now.
+TEST_F(ConfigTest, ConfigurationDocIsWhatTheRegistryGenerates) {
+  std::ifstream in(kSourceDir / "docs" / "configuration.md");
+  ASSERT_TRUE(in) << "docs/configuration.md missing";
   std::stringstream text;
   text << in.rdbuf();
-  for (const auto& info : config_keys()) {
-    const std::string quoted = std::string("`").append(info.key).append("`");
-    EXPECT_NE(text.str().find(quoted), std::string::npos)
-        << info.key << " is not documented in README.md";
-  }
+  EXPECT_EQ(text.str(), registry_markdown())
+      << "docs/configuration.md is out of date: run build/pistonopt keys --markdown > "
+         "docs/configuration.md";
 }
 
 TEST(PistonModelOptionsTest, DefaultsAreValid) { EXPECT_NO_THROW(PistonModelOptions{}.validate()); }
@@ -578,7 +579,7 @@ TEST(PistonModelOptionsTest, ValidateNamesTheField) {
   EXPECT_NE(message_of(o).find("surface.roughness_m"), std::string::npos);
   o = {};
   o.pressure.source = PressureSource::table;
-  EXPECT_NE(message_of(o).find("table_path"), std::string::npos);
+  EXPECT_NE(message_of(o).find("pressure.table has 0 angles"), std::string::npos);
   o = {};
   o.groove.enabled = false;
   o.groove.width_m = 100.0;  // ignored without a groove

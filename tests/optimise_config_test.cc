@@ -387,9 +387,9 @@ TEST(OptimiseConfig, UnitsAndFigureNames) {
 // config_real_value inverts the loader's unit conversion for every float key.
 TEST(OptimiseConfig, RealValuesOfEveryFloatKey) {
   const PistonModelOptions o = load_config((kConfigDir / "base.toml").string());
-  for (const auto& info : config_keys()) {
-    if (info.type != ConfigValueType::real) continue;
-    EXPECT_NO_THROW((void)config_real_value(o, info.key)) << info.key;
+  for (const auto& spec : key_registry()) {
+    if (spec.type != KeyType::real) continue;
+    EXPECT_NO_THROW((void)config_real_value(o, spec.name)) << spec.name;
   }
   EXPECT_NEAR(config_real_value(o, "crank.speed_rpm"), 3000.0, 1e-9);
   EXPECT_NEAR(config_real_value(o, "pressure.discharge_bar"), 7.6, 1e-12);

@@ -13,8 +13,8 @@
 
 #include "app/config.h"
 #include "app/optimise_config.h"
-#include "app/piston_evaluator.h"
 #include "model/piston_simulation.h"
+#include "optim/piston_evaluator.h"
 
 namespace pistonopt {
 namespace {
@@ -67,7 +67,7 @@ class OptimiseReport : public ::testing::Test {
 
   // Evaluations of the piston as a DesignProblem would make them.
   static OptimiseOutcome outcome(const OptimiseConfig& c, const std::vector<double>& best_x) {
-    const PistonEvaluator evaluator(c.base_config, c.overrides, c.variables);
+    const PistonEvaluator evaluator(c.base_model, c.variables);
     DesignProblem problem(c.variables, c.objective, c.constraints, c.linear_constraints, evaluator);
     OptimiseOutcome o;
     o.baseline = problem.evaluate(problem.initial());
@@ -96,7 +96,7 @@ std::string read(const fs::path& path) {
 TEST_F(OptimiseReport, BestTomlReproducesTheOptimum) {
   const OptimiseConfig c = config("base = \"base.toml\"\n" + kCoarseSet);
   const std::vector<double> x = {5.0 + 1.0 / 3.0, 4.2};
-  const EvaluatorResult expected = PistonEvaluator(c.base_config, c.overrides, c.variables)(x);
+  const EvaluatorResult expected = PistonEvaluator(c.base_model, c.variables)(x);
   ASSERT_TRUE(expected.ok);
   const fs::path out = dir_ / "out";
   fs::create_directories(out);
@@ -235,7 +235,7 @@ TEST_F(OptimiseReport, WritesTheFilesAndRemovesAStaleBestToml) {
 TEST_F(OptimiseReport, PlotsTheConvergenceAndTheFilms) {
   const OptimiseConfig c = config("base = \"base.toml\"\n" + kCoarseSet);
   const OptimiseOutcome o = outcome(c, {5.0, 4.0});
-  const PistonEvaluator evaluator(c.base_config, c.overrides, c.variables);
+  const PistonEvaluator evaluator(c.base_model, c.variables);
   const DesignRun baseline = evaluator.run(o.baseline.x);
   const DesignRun best = evaluator.run(o.result.best->x);
   const PlotReport plots = write_optimise_plots(dir_, c, o, &baseline, &best);

@@ -21,8 +21,8 @@
 #include "app/history.h"
 #include "app/optimise_config.h"
 #include "app/output.h"
-#include "app/piston_evaluator.h"
 #include "cli_fixture.h"
+#include "optim/piston_evaluator.h"
 
 namespace pistonopt {
 namespace {
@@ -61,7 +61,7 @@ class OptimiseRunSlow : public CliFixture {};
 // The PistonEvaluator of run_optimise (warm-started from the baseline's orbit),
 // recording every design it simulates.
 PistonEvaluator warm_evaluator(const OptimiseConfig& config) {
-  PistonEvaluator piston(config.base_config, config.overrides, config.variables);
+  PistonEvaluator piston(config.base_model, config.variables);
   std::vector<double> initial;
   for (const auto& v : config.variables) initial.push_back(v.initial);
   piston.set_warm_start_anchor(initial);

@@ -1,4 +1,4 @@
-#include "app/piston_evaluator.h"
+#include "optim/piston_evaluator.h"
 
 #include <gtest/gtest.h>
 
@@ -27,18 +27,32 @@ const std::vector<DesignVariable> kVariables = {
     {"groove.width_mm", "mm", 1.0, 8.0, 2.82},
 };
 
-TEST(PistonEvaluator, DesignOverridesReadBackExactly) {
+ModelConfig coarse_base(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> overrides = kCoarse;
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  return load_model_config(kBase, overrides);
+}
+
+// A design is the base config with the values set by type: exactly the value,
+// converted to SI as the loader converts a value of the file.
+TEST(PistonEvaluator, DesignValuesAreSetExactly) {
   const std::vector<double> x = {0.1 + 0.2, 7.04};
-  const auto entries = design_overrides(kVariables, x);
-  ASSERT_EQ(entries.size(), 2u);
-  EXPECT_EQ(entries[0], "groove.edge_from_skirt_mm = 0.30000000000000004");
-  EXPECT_EQ(entries[1], "groove.width_mm = 7.04");
-  EXPECT_THROW((void)design_overrides(kVariables, {1.0}), std::invalid_argument);
+  const ModelConfig design = design_config(coarse_base(), kVariables, x);
+  EXPECT_EQ(std::get<double>(design.find("groove.edge_from_skirt_mm")->value), 0.1 + 0.2);
+  EXPECT_EQ(std::get<double>(design.find("groove.width_mm")->value), 7.04);
+  EXPECT_EQ(build_options(design).groove.width_m, 7.04 * 1e-3);
+  EXPECT_EQ(build_options(design).groove.width_m,
+            load_config(kBase, {"groove.width_mm = 7.04"}).groove.width_m);
+  EXPECT_THROW((void)design_config(coarse_base(), kVariables, {1.0}), std::invalid_argument);
+  EXPECT_THROW((void)build_options(design_config(coarse_base(), kVariables, {-1.0, 2.0})),
+               ConfigError);
+  EXPECT_THROW((void)design_config(coarse_base(), {{"groove.depth_mm", "mm", 0.1, 1, 0.3}}, {-1.0}),
+               ConfigError);
 }
 
 // The figures are those of `simulate` of the same config, bit for bit.
 TEST(PistonEvaluator, AConvergedDesignHasEverySummaryFigure) {
-  const PistonEvaluator evaluator(kBase, kCoarse, kVariables);
+  const PistonEvaluator evaluator(coarse_base(), kVariables);
   const std::vector<double> x = {5.04, 3.5};
   const EvaluatorResult r = evaluator(x);
   ASSERT_TRUE(r.ok) << r.reason;
@@ -64,7 +78,7 @@ TEST(PistonEvaluator, AConvergedDesignHasEverySummaryFigure) {
 }
 
 TEST(PistonEvaluator, AnInvalidGeometryIsAnInvalidDesignWithTheLoadersMessage) {
-  const PistonEvaluator evaluator(kBase, kCoarse, kVariables);
+  const PistonEvaluator evaluator(coarse_base(), kVariables);
   const EvaluatorResult r = evaluator({12.0, 8.0});  // groove reaches past the head end
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.status, "invalid_design");
@@ -79,9 +93,7 @@ TEST(PistonEvaluator, AnInvalidGeometryIsAnInvalidDesignWithTheLoadersMessage) {
 }
 
 TEST(PistonEvaluator, ANonConvergedRunKeepsItsLastCycleFiguresAndReason) {
-  std::vector<std::string> overrides = kCoarse;
-  overrides.push_back("numerics.max_cycles = 1");
-  const PistonEvaluator evaluator(kBase, overrides, kVariables);
+  const PistonEvaluator evaluator(coarse_base({"numerics.max_cycles = 1"}), kVariables);
   const EvaluatorResult r = evaluator({7.04, 2.82});
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.status, "not_converged");
@@ -90,7 +102,7 @@ TEST(PistonEvaluator, ANonConvergedRunKeepsItsLastCycleFiguresAndReason) {
 }
 
 TEST(PistonEvaluator, ConcurrentCallsGiveTheSequentialResults) {
-  const PistonEvaluator evaluator(kBase, kCoarse, kVariables);
+  const PistonEvaluator evaluator(coarse_base(), kVariables);
   const std::vector<std::vector<double>> designs = {{5.0, 2.0}, {6.0, 3.0}, {7.0, 4.0}, {8.0, 5.0}};
   std::vector<EvaluatorResult> sequential;
   for (const auto& x : designs) sequential.push_back(evaluator(x));
@@ -122,10 +134,10 @@ TEST(PistonEvaluator, WarmStartFromTheAnchorsOrbitIsOrderIndependent) {
   const std::vector<double> anchor = {7.04, 2.82};
   const std::vector<double> near = {7.14, 2.89};  // every variable moved by 1 % of its range
   const std::vector<double> far = {4.0, 6.0};
-  PistonEvaluator warm(kBase, kCoarse, kVariables);
+  PistonEvaluator warm(coarse_base(), kVariables);
   warm.set_warm_start_anchor(anchor);
   EXPECT_TRUE(warm.warm_started());
-  const PistonEvaluator cold(kBase, kCoarse, kVariables);
+  const PistonEvaluator cold(coarse_base(), kVariables);
   EXPECT_FALSE(cold.warm_started());
 
   const EvaluatorResult a = warm(anchor);
@@ -148,7 +160,7 @@ TEST(PistonEvaluator, WarmStartFromTheAnchorsOrbitIsOrderIndependent) {
 
   // A fresh evaluator that never sees the anchor, asked in another order and on
   // two threads, gives the same bits.
-  PistonEvaluator resumed(kBase, kCoarse, kVariables);
+  PistonEvaluator resumed(coarse_base(), kVariables);
   resumed.set_warm_start_anchor(anchor);
   EvaluatorResult r_far, r_near;
   std::thread t1([&] { r_far = resumed(far); });

@@ -10,13 +10,10 @@
 // its orders scatter (-0.2 to 4.1 over the triples of steps from 2 deg down to
 // 0.125 deg).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -27,7 +24,6 @@
 namespace pistonopt {
 namespace {
 
-namespace fs = std::filesystem;
 
 // Steps [deg] where BDF2's differences are in their asymptotic range: the
 // power's orders over the triples from 2 deg down are 4.8, 0.7, 1.4, then 2.0
@@ -42,18 +38,13 @@ struct Orders {
 class TimeOrder : public ::testing::Test {
  protected:
   void SetUp() override {
-    path_ = fs::temp_directory_path() /
-            ("pistonopt_time_order_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".csv");
     // 0.624 bar (suction) to 7.6 bar at crank angle 0, smooth and periodic.
-    std::ofstream out(path_);
-    out.precision(17);
     for (int deg = 0; deg < 360; ++deg) {
       const double s = 0.5 * (1.0 + std::cos(deg * std::numbers::pi / 180.0));
-      out << deg << "," << 0.624 + (7.6 - 0.624) * std::pow(s, 8) << "\n";
+      table_.crank_deg.push_back(deg);
+      table_.absolute_Pa.push_back((0.624 + (7.6 - 0.624) * std::pow(s, 8)) * 1e5);
     }
   }
-  void TearDown() override { fs::remove(path_); }
 
   // The base case's piston on the 17 x 11 grid, one level (no coarse start),
   // the periodic state to 1e-10 so that the shooting's error lies far below the
@@ -67,7 +58,7 @@ class TimeOrder : public ::testing::Test {
     o.numerics.periodic_tolerance = 1e-10;
     o.numerics.coarse_start_factor = 1;
     o.pressure.source = PressureSource::table;
-    o.pressure.table_path = path_.string();
+    o.pressure.table = table_;
     return o;
   }
 
@@ -114,7 +105,7 @@ class TimeOrder : public ::testing::Test {
     return p;
   }
 
-  fs::path path_;
+  PressureSamples table_;
 };
 
 TEST_F(TimeOrder, Bdf2IsSecondOrderOnThePeriodicOrbit) {

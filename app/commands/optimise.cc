@@ -6,7 +6,7 @@
 
 #include "optim/drivers.h"
 #include "app/history.h"
-#include "app/piston_evaluator.h"
+#include "optim/piston_evaluator.h"
 
 namespace pistonopt {
 
@@ -23,7 +23,7 @@ RecordedProblem::RecordedProblem(const OptimiseConfig& config, const OptimiseRun
 
   DesignEvaluator evaluator = options.evaluator;
   if (!evaluator) {
-    PistonEvaluator piston(config.base_config, config.overrides, config.variables);
+    PistonEvaluator piston(config.base_model, config.variables);
     if (config.warm_start) {
       std::vector<double> initial;
       for (const auto& v : config.variables) initial.push_back(v.initial);

@@ -1,7 +1,7 @@
-// libFuzzer target (issue #7): the cylinder pressure table reader on arbitrary
-// bytes, directly (CylinderPressure::from_csv, both interpolations) and through
-// the config loader (pressure.source = "table", whose coverage check reads the
-// table again). from_csv must return or throw std::runtime_error, the loader
+// libFuzzer target: the cylinder pressure table reader on arbitrary bytes,
+// directly (read_pressure_table, then CylinderPressure::from_table with both
+// interpolations) and through the config loader (pressure.source = "table").
+// The reader must return or throw std::runtime_error, the loader
 // ConfigError; a table that loads must give a finite, positive pressure at every
 // crank angle (checked at 721 angles). Anything else is a bug.
 #include <unistd.h>
@@ -18,6 +18,7 @@
 
 #include "model/cylinder_pressure.h"
 #include "app/config.h"
+#include "app/pressure_table.h"
 
 namespace {
 
@@ -42,7 +43,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const auto interpolation : {pistonopt::PressureInterpolation::monotone_cubic,
                                    pistonopt::PressureInterpolation::linear}) {
     try {
-      check_table(pistonopt::CylinderPressure::from_csv(kTablePath, interpolation));
+      const pistonopt::PressureSamples samples = pistonopt::read_pressure_table(kTablePath);
+      check_table(pistonopt::CylinderPressure::from_table(samples.crank_deg, samples.absolute_Pa,
+                                                          interpolation));
     } catch (const std::runtime_error&) {
     }
   }

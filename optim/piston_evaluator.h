@@ -1,11 +1,12 @@
 // The piston simulation as a DesignEvaluator (optim/design_problem.h): a design
-// (values of the design-variable keys, in config units) becomes "KEY = VALUE"
-// overrides after the shared ones, the config is loaded and checked exactly as
-// `pistonopt simulate --set` would, and one periodic cycle is simulated; the
-// figures are the numeric summary fields (summary_fields(), in their units).
+// (values of the design-variable keys, in config units) is set into a copy of
+// the base config through the key registry, checked exactly as a value of the
+// file, and one periodic cycle is simulated; the figures are those of the
+// figure table (optim/figures.h), in their units. The base config (and its
+// pressure table) is parsed once, by the caller.
 //
-// Never throws for a bad design: a config the loader rejects (e.g. a groove that
-// reaches the head end) is status "invalid_design" with the loader's message; a
+// Never throws for a bad design: a design the checks reject (e.g. a groove that
+// reaches the head end) is status "invalid_design" with the message; a
 // run that does not reach the periodic state is "not_converged" or
 // "numerical_failure" with the model's message (its last-cycle figures are kept);
 // a non-finite figure is "non_finite"; anything the simulation throws is "failed"
@@ -21,13 +22,15 @@
 #include "model/piston_options.h"
 #include "model/piston_simulation.h"
 #include "optim/design_problem.h"
+#include "optim/model_config.h"
 
 namespace pistonopt {
 
-// "KEY = VALUE" overrides setting each variable's key to x[i]; VALUE is the
-// shortest decimal that reads back as exactly x[i].
-std::vector<std::string> design_overrides(const std::vector<DesignVariable>& variables,
-                                          const std::vector<double>& x);
+// The base config with each variable's key set to x[i] (origin "design
+// variable KEY"). Throws ConfigError for a value the registry rejects and
+// std::invalid_argument when x and variables differ in size.
+ModelConfig design_config(const ModelConfig& base, const std::vector<DesignVariable>& variables,
+                          const std::vector<double>& x);
 
 // One design run in full: the evaluator's result and, when the config loaded,
 // the options and the simulation with its last cycle (for plots).
@@ -41,10 +44,9 @@ struct DesignRun {
 
 class PistonEvaluator {
  public:
-  // base_config: path of the model config; overrides: applied to every design
-  // before the design's own values; variables: the keys the design sets.
-  PistonEvaluator(std::string base_config, std::vector<std::string> overrides,
-                  std::vector<DesignVariable> variables);
+  // base: the model config with the overrides shared by every design;
+  // variables: the keys the design sets.
+  PistonEvaluator(ModelConfig base, std::vector<DesignVariable> variables);
 
   EvaluatorResult operator()(const std::vector<double>& x) const { return run(x).result; }
   DesignRun run(const std::vector<double>& x) const;
@@ -62,10 +64,7 @@ class PistonEvaluator {
   void set_warm_start_anchor(std::vector<double> anchor);
   bool warm_started() const { return warm_ != nullptr; }
 
-  // Every override of design x, in the order they are applied.
-  std::vector<std::string> overrides_for(const std::vector<double>& x) const;
-
-  const std::string& base_config() const { return base_config_; }
+  const ModelConfig& base() const { return base_; }
   const std::vector<DesignVariable>& variables() const { return variables_; }
 
  private:
@@ -79,8 +78,7 @@ class PistonEvaluator {
   // start: the request's initial state (empty: cold start).
   DesignRun simulate_design(const std::vector<double>& x, const SimulationRequest& start) const;
 
-  std::string base_config_;
-  std::vector<std::string> overrides_;
+  ModelConfig base_;
   std::vector<DesignVariable> variables_;
   std::shared_ptr<WarmStart> warm_;
 };

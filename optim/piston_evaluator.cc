@@ -1,44 +1,30 @@
-#include "app/piston_evaluator.h"
+#include "optim/piston_evaluator.h"
 
-#include <charconv>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
 #include <utility>
-#include <variant>
 
-#include "app/config.h"
-#include "app/output.h"
+#include "model/number_format.h"
 #include "optim/figures.h"
 
 namespace pistonopt {
-namespace {}  // namespace
 
-std::vector<std::string> design_overrides(const std::vector<DesignVariable>& variables,
-                                          const std::vector<double>& x) {
+ModelConfig design_config(const ModelConfig& base, const std::vector<DesignVariable>& variables,
+                          const std::vector<double>& x) {
   if (x.size() != variables.size()) {
-    throw std::invalid_argument("design_overrides: " + std::to_string(x.size()) + " values for " +
+    throw std::invalid_argument("design_config: " + std::to_string(x.size()) + " values for " +
                                 std::to_string(variables.size()) + " variables");
   }
-  std::vector<std::string> out;
-  out.reserve(x.size());
+  ModelConfig design = base;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    out.push_back(variables[i].key + " = " + shortest(x[i]));
+    design.set(variables[i].key, x[i], "design variable " + variables[i].key, true);
   }
-  return out;
+  return design;
 }
 
-PistonEvaluator::PistonEvaluator(std::string base_config, std::vector<std::string> overrides,
-                                 std::vector<DesignVariable> variables)
-    : base_config_(std::move(base_config)),
-      overrides_(std::move(overrides)),
-      variables_(std::move(variables)) {}
-
-std::vector<std::string> PistonEvaluator::overrides_for(const std::vector<double>& x) const {
-  std::vector<std::string> all = overrides_;
-  for (auto& entry : design_overrides(variables_, x)) all.push_back(std::move(entry));
-  return all;
-}
+PistonEvaluator::PistonEvaluator(ModelConfig base, std::vector<DesignVariable> variables)
+    : base_(std::move(base)), variables_(std::move(variables)) {}
 
 void PistonEvaluator::set_warm_start_anchor(std::vector<double> anchor) {
   warm_ = std::make_shared<WarmStart>();
@@ -76,7 +62,7 @@ DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
       }
     }
     try {
-      run.options = load_config(base_config_, overrides_for(x));
+      run.options = build_options(design_config(base_, variables_, x));
       run.loaded = true;
     } catch (const ConfigError& e) {
       r.status = "invalid_design";

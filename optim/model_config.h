@@ -1,0 +1,56 @@
+// A model config as typed values: the keys given (in their config units, each
+// checked against the key registry when set) and the pressure table's samples.
+// The app's loader fills it once from the TOML file and --set; a design is a
+// copy with the design variables set. build_options turns it into the model's
+// SI options: defaults for the keys not given, the defaults derived from other
+// keys, and the checks that involve several keys.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "model/piston_options.h"
+#include "optim/key_registry.h"
+
+namespace pistonopt {
+
+struct GivenValue {
+  KeyValue value;      // in the key's unit and type (an integer given for a real key: a double)
+  std::string origin;  // where it was given: "file.toml:12", "--set KEY=VALUE"
+  bool from_override = false;  // given after the file (--set, a study's set, a design)
+};
+
+class ModelConfig {
+ public:
+  explicit ModelConfig(std::string source = "<config>") : source_(std::move(source)) {}
+
+  // Sets a key after checking it against the registry: known key (else the
+  // nearest name is suggested), type (an integer is accepted for a real key),
+  // a finite number, within the key's own range or choices. Throws ConfigError
+  // "<origin>: ..." naming the key and the value. A later value replaces an
+  // earlier one.
+  void set(const std::string& key, KeyValue value, const std::string& origin,
+           bool from_override = false);
+
+  const GivenValue* find(const std::string& key) const;
+  const std::map<std::string, GivenValue>& values() const { return values_; }
+  const std::string& source() const { return source_; }  // labels messages
+
+  // The samples of pressure.table (read by the loader) and the file they came
+  // from; used when pressure.source = "table".
+  PressureSamples pressure_table;
+  std::string pressure_table_path;
+
+ private:
+  std::string source_;
+  std::map<std::string, GivenValue> values_;
+};
+
+// The options of a config: defaults of PistonModelOptions for the keys not
+// given, piston.inertia_kg_m2 and crank.rod_cm_from_big_end_mm derived when not
+// given, the ideal cycle's suction pressure = pressure.shell_bar, and every
+// check that involves several keys (in config units, naming the key). Throws
+// ConfigError.
+PistonModelOptions build_options(const ModelConfig& config);
+
+}  // namespace pistonopt
