@@ -1,6 +1,6 @@
 // The optimisation file of `pistonopt optimise`: which config keys are design
 // variables, the objective, the constraints (each with why its value) and the
-// driver (MODEL.md section 8). Like a study file, it names a base model config and
+// driver (docs/model.md section 8). Like a study file, it names a base model config and
 // optional overrides applied to every evaluation.
 //
 //   base = "base.toml"                    # required; relative to this file

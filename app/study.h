@@ -1,8 +1,8 @@
 // A parametric study: one base config and groups of cases, each case the base
 // with a few "KEY=VALUE" overrides (the syntax of `pistonopt simulate --set`),
-// run independently and in parallel (MODEL.md section 7, "The parametric study").
+// run independently and in parallel (docs/model.md section 7, "The parametric study").
 //
-// Study file (TOML; configs/study.toml is the study of MODEL.md section 7):
+// Study file (TOML; configs/study.toml is the study of docs/model.md section 7):
 //
 //   base = "base.toml"                  # required; relative to the study file
 //   set = ["numerics.step_deg = 1"]     # optional; applied to every case

@@ -1,4 +1,4 @@
-// Optimisation drivers (issue 6, "Optimiser variants"): every algorithm of
+// Optimisation drivers ("Optimiser variants" of docs/performance.md): every algorithm of
 // pistonopt::driver_algorithms() (optim/drivers.h) on the design problem of
 // configs/optimise.toml (groove edge, groove width, wristpin; least friction
 // power with film, wear and land limits), through pistonopt::run_optimise() as

@@ -21,7 +21,7 @@
 //                   start of the same design (BM_WarmStart)
 // and the label says whether every run converged (and at which grid and step).
 //
-// The reference variant is the numerics before issue 6: Eigen SimplicialLDLT,
+// The reference variant is the plainest numerics: Eigen SimplicialLDLT,
 // every Newton update evaluated (accept_small_newton_update = false), BDF2,
 // analytic Jacobians, shooting with the propagated monodromy, no two-level start.
 //
@@ -50,7 +50,7 @@ namespace {
 
 const std::string kBaseConfig = std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml";
 
-// The "thesis" grid of issue 2: 17 axial nodes x 11 circumferential nodes per patch.
+// The "thesis" grid: 17 axial nodes x 11 circumferential nodes per patch.
 const std::vector<std::string> kThesisGrid = {"numerics.axial_nodes=17",
                                               "numerics.circumferential_nodes=11"};
 
@@ -165,7 +165,7 @@ void run_converged_cycles(benchmark::State& state, const std::vector<std::string
   run_converged_cycles(state, options, {}, what, nullptr);
 }
 
-// The acceptance case of issue 2: the base case at the thesis grid, converged.
+// The acceptance case: the base case at the thesis grid, converged.
 void BM_BaseCaseConverged(benchmark::State& state) {
   run_converged_cycles(state, kThesisGrid, "base.toml thesis grid");
 }
@@ -208,7 +208,7 @@ BENCHMARK(BM_BaseCaseCavitation)
 // range(1), range(2): the grid.
 enum Variant : int {
   v_default,         // the tool's numerics (banded LDL^T, small Newton updates accepted)
-  v_reference,       // numerics before issue 6 (see the header)
+  v_reference,       // the plainest numerics (see the header)
   v_reynolds,        // Swift-Stieber cavitation instead of half-Sommerfeld
   v_average,         // average (Patir-Cheng) instead of standard Reynolds
   v_quasi_static,    // inertia = false

@@ -1,6 +1,6 @@
 // Cylinder pressure p_cyl(alpha), absolute, periodic in the crank angle.
 //
-// Two sources (MODEL.md section 2):
+// Two sources (docs/model.md section 2):
 //  - a table of (crank angle, absolute pressure) points, periodic over 360 deg,
 //    interpolated by a periodic monotone (Fritsch-Carlson) cubic or linearly;
 //  - an ideal compressor cycle: re-expansion of the clearance volume from the

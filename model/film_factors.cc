@@ -15,7 +15,7 @@ namespace pistonopt {
 namespace patir_cheng {
 namespace {
 
-// Tabulated pattern ratios and coefficients (Patir & Cheng 1978, 1979; MODEL.md).
+// Tabulated pattern ratios and coefficients (Patir & Cheng 1978, 1979; docs/model.md section 3).
 constexpr std::array<double, 7> kGamma = {1.0 / 9.0, 1.0 / 6.0, 1.0 / 3.0, 1.0, 3.0, 6.0, 9.0};
 // Pressure flow: C, r, lower edge of validity in H.
 constexpr std::array<std::array<double, 3>, 7> kFlow = {{{1.48, 0.42, 1.0},

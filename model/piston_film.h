@@ -1,4 +1,4 @@
-// Film, contact and friction loads on the piston at one pose (MODEL.md sections
+// Film, contact and friction loads on the piston at one pose (docs/model.md sections
 // 1, 4, 5): rigid-surface film h = c - (x_cm + (xi - xi_cm) phi) cos(theta),
 // analytic squeeze rate dh/dt = -(x_cm' + (xi - xi_cm) phi') cos(theta).
 //

@@ -1,4 +1,4 @@
-// The structured finite-volume grid of the lubricated patches (MODEL.md section 1).
+// The structured finite-volume grid of the lubricated patches (docs/model.md section 1).
 //
 // Axial coordinate xi in [0, L] from the skirt end; circumferential angle theta
 // from the thrust-side generatrix. Only the half domain theta in [0, pi] is

@@ -1,5 +1,5 @@
 // All inputs of one piston-cycle simulation, SI units, defaults = the base case
-// of MODEL.md section 7 (a hermetic compressor piston, "MTS 170 M") except where
+// of docs/model.md section 7 (a hermetic compressor piston, "MTS 170 M") except where
 // noted. The config layer (optim/key_registry.h) fills this struct; the model
 // never reads config keys or files.
 #pragma once

@@ -1,6 +1,6 @@
 // One converged piston cycle: secondary dynamics (lateral eccentricity and tilt)
 // of the piston in its oil film over one crank revolution, at the periodic
-// steady state found by shooting (MODEL.md sections 5-6).
+// steady state found by shooting (docs/model.md sections 5-6).
 #pragma once
 
 #include <functional>

@@ -1,4 +1,4 @@
-// Secondary motion of the piston over one crank revolution (MODEL.md section 5):
+// Secondary motion of the piston over one crank revolution (docs/model.md section 5):
 //
 //   m_p x_cm''  = F_pin + F_h + F_c
 //   I_p phi''   = (xi_pin - xi_cm) F_pin + M_h + M_c + M_f

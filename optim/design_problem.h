@@ -1,4 +1,4 @@
-// The design problem (MODEL.md section 8), in the spirit of pagmo's problem
+// The design problem (docs/model.md section 8), in the spirit of pagmo's problem
 // concept: a design vector -> objective and inequality constraints, with bounds,
 // names and units. Every driver (NLopt, Ceres, multi-start) sees only this.
 //

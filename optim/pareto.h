@@ -1,7 +1,7 @@
 // Pareto utilities for bi- and multi-objective design comparison: dominance and
 // the non-dominated filter (all objectives minimised). Pure free functions
 // (pagmo's utils/multi_objective.hpp style); the hypervolume of a front is left
-// to pagmo (issue 5).
+// to pagmo.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// The Pareto front of two figures of a design problem (issue 5): the problem's
+// The Pareto front of two figures of a design problem: the problem's
 // own objective (minimised) against a second summary figure (minimised or
 // maximised), under the problem's constraints, by
 //  - the epsilon-constraint method on the local driver (optim/drivers.h):

@@ -1,6 +1,6 @@
 // The Patir-Cheng film factors against the tabulated coefficients and check
-// values of MODEL.md (transcribed here independently of model/film_factors.cc),
-// their smooth-surface limits, the expected gap of a Gaussian surface, the
+// values of docs/model.md section 3 (transcribed here independently of
+// model/film_factors.cc), their smooth-surface limits, the expected gap of a Gaussian surface, the
 // roughness-asymmetry sign rules and the derivatives the Jacobian uses.
 #include "model/film_factors.h"
 
@@ -23,7 +23,7 @@ struct Row {
   double D, s, h_fp;          // Poiseuille shear stress
   double A3, a4, a5, a6;      // shear-flow shear stress
 };
-// MODEL.md sections 3 and 4.
+// docs/model.md sections 3 and 4.
 const std::array<Row, 7> kTable = {{
     {1.0 / 9, 1.48, 0.42, 1.0, 2.046, 1.12, 0.78, 0.03, 1.856, 1.51, 0.52, 1.0, 14.1, 2.45, 2.30,
      0.10},
@@ -56,7 +56,8 @@ double shear_flow_stress(const Row& t, double H) {
 }
 
 TEST(PatirCheng, CheckValuesAtGammaOneAndHTwo) {
-  // MODEL.md: phi_x = 0.7063, Phi_s = 0.7266, phi_f = 1.746, Phi_fs = 0.7321, phi_fp = 0.626.
+  // docs/model.md section 3: phi_x = 0.7063, Phi_s = 0.7266, phi_f = 1.746, Phi_fs = 0.7321,
+  // phi_fp = 0.626.
   EXPECT_NEAR(patir_cheng::pressure_flow(2.0, 1.0).value, 0.7063, 5e-5);
   EXPECT_NEAR(patir_cheng::shear_flow(2.0, 1.0).value, 0.7266, 5e-5);
   EXPECT_NEAR(patir_cheng::shear_stress_sliding(2.0).value, 1.746, 5e-4);

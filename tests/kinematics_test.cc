@@ -141,7 +141,7 @@ TEST(SliderCrank, RodMassAtPin) {
   EXPECT_DOUBLE_EQ(SliderCrank(options).rod_mass_at_pin_kg(), 0.009);
 }
 
-// Thrust side = +x (MODEL.md section 1): with zero offset a gas force pushing the piston
+// Thrust side = +x (docs/model.md section 1): with zero offset a gas force pushing the piston
 // towards the crank during alpha in (180, 360) deg puts the piston on +x.
 TEST(SliderCrank, LateralPinForceIsOnThrustSideDuringCompression) {
   const SliderCrank crank(base_options(0.0));

@@ -1,4 +1,4 @@
-// Verification of whole converged cycles (MODEL.md sections 5-6, issue 2 section 5):
+// Verification of whole converged cycles (docs/model.md sections 5-6):
 // periodicity and uniqueness of the orbit, inertia vs quasi-static, step-size
 // convergence, the single/double-patch code paths, continuity in the design
 // variables, the Couette size of the loss, and the hard designs (no groove,
@@ -192,7 +192,7 @@ TEST(PistonSimulation, HydrodynamicLossIsOfTheCouetteSize) {
   const double arc = 2.0 * 2.0 * o.model.patch_half_angle_rad * R;
   const double land = (o.piston.length_m - o.groove.width_m) * arc;
   const double couette = o.lubricant.viscosity_Pa_s * u2 * land / o.piston.clearance_m;
-  EXPECT_NEAR(couette, 2.66, 0.02);  // the issue's figure for the base case
+  EXPECT_NEAR(couette, 2.66, 0.02);  // the published figure for the base case
   EXPECT_GT(r.summary.power_hydrodynamic_W, couette);
   EXPECT_LT(r.summary.power_hydrodynamic_W, 1.15 * couette);
 }

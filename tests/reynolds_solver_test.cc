@@ -1,5 +1,5 @@
 // Verification of the finite-volume Reynolds solver against analytic solutions
-// (MODEL.md section 3): the infinitely wide inclined slider pad, the long-strip
+// (docs/model.md section 3): the infinitely wide inclined slider pad, the long-strip
 // squeeze film, the observed order of convergence, and the complementarity
 // conditions of the Reynolds (Swift-Stieber) cavitation solution.
 #include "model/reynolds_solver.h"

@@ -1,4 +1,4 @@
-// libFuzzer target (issue #7): the three TOML loaders — model config, study
+// libFuzzer target: the three TOML loaders — model config, study
 // file, optimisation file — on arbitrary bytes. Each must either return or throw
 // its own error type (which the command line turns into exit code 2); any other
 // exception, a crash or a sanitizer report is a bug. Relative paths in the input
