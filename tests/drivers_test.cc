@@ -1,4 +1,5 @@
 #include "optim/drivers.h"
+#include "optim/sensitivity.h"
 
 #include <gtest/gtest.h>
 
@@ -176,7 +177,51 @@ TEST_P(Drivers, ActiveFigureConstraint) {
   ASSERT_EQ(r.active_constraints.size(), 1u);
   EXPECT_EQ(r.active_constraints[0], "s");
   ASSERT_EQ(r.sensitivities.size(), 1u);
-  EXPECT_TRUE(std::isnan(r.sensitivities[0]));  // no driver gives multipliers
+  EXPECT_TRUE(std::isnan(r.sensitivities[0]));  // limit_sensitivities fills them in
+}
+
+// f = x^2 + y^2 with x + y >= L has f* = L^2 / 2: d f* / d L = L = 1 at L = 1.
+// The differences of a quadratic are exact, so the multiplier is to rounding.
+TEST(LimitSensitivities, FigureConstraintMultiplierIsTheSlopeOfTheOptimum) {
+  FigureConstraint c;
+  c.figure = "s";
+  c.upper = false;  // s >= 1
+  c.limit = 1.0;
+  DesignProblem problem(square(1.2, 1.6), "f", {c}, {}, analytic(disc));
+  const Evaluation optimum = problem.evaluate({0.5, 0.5});
+  const auto active = active_constraints(optimum);
+  ASSERT_EQ(active, std::vector<std::size_t>{0});
+  const auto s = limit_sensitivities(problem, optimum, active);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0], 1.0, 1e-9);
+  // The same with the limit as an upper bound of -s: -(x + y) <= -1, slope -L = -1 per unit of b.
+  LinearConstraint l;
+  l.name = "sum";
+  l.a = {-1.0, -1.0};
+  l.b = -1.0;
+  DesignProblem linear(square(1.2, 1.6), "f", {}, {l}, analytic(disc));
+  const Evaluation at = linear.evaluate({0.5, 0.5});
+  EXPECT_NEAR(limit_sensitivities(linear, at, active_constraints(at))[0], -1.0, 1e-9);
+}
+
+// An active bound takes its own multiplier: f = (x - 3)^2 + y^2 with x <= 2
+// (the box) and y >= L has f* = 1 + L^2, d f* / d L = 2 L = 1 at L = 0.5; the
+// bound's pull on x must not leak into it. A finite step that reaches a kink
+// (the box edge) is taken one-sided.
+TEST(LimitSensitivities, ActiveBoundsDoNotLeakIntoTheConstraints) {
+  const auto shifted = [](const std::vector<double>& x) -> Figures {
+    return {{"f", (x[0] - 3.0) * (x[0] - 3.0) + x[1] * x[1]}, {"y", x[1]}};
+  };
+  FigureConstraint c;
+  c.figure = "y";
+  c.upper = false;
+  c.limit = 0.5;
+  c.scale = 2.0;  // the scale of the constraint value must not change d f* / d limit
+  DesignProblem problem(square(1.0, 1.0), "f", {c}, {}, analytic(shifted));
+  const Evaluation optimum = problem.evaluate({2.0, 0.5});
+  const auto s = limit_sensitivities(problem, optimum, active_constraints(optimum));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0], 1.0, 1e-9);
 }
 
 TEST_P(Drivers, ActiveLinearConstraint) {

@@ -7,6 +7,7 @@
 #include "optim/drivers.h"
 #include "app/history.h"
 #include "optim/piston_evaluator.h"
+#include "optim/sensitivity.h"
 
 namespace pistonopt {
 
@@ -66,6 +67,14 @@ OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOpti
   const Evaluation baseline = problem.evaluate(problem.initial());
   OptimiseOutcome outcome;
   outcome.result = run_multistart(problem, config.driver, options.stop);
+  // How the optimum moves with each active constraint's limit (a few
+  // evaluations around it; none when only bounds are active).
+  OptimiserResult& result = outcome.result;
+  const bool stopped = options.stop && options.stop();
+  if (result.best && !result.active_constraints.empty() && !stopped) {
+    result.sensitivities =
+        limit_sensitivities(problem, *result.best, active_constraints(*result.best));
+  }
   outcome.evaluations = problem.evaluations();
   outcome.baseline = baseline;  // as stored (with its wall time)
   for (const auto& e : outcome.evaluations) {
