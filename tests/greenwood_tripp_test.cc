@@ -17,7 +17,7 @@ double normal_pdf(double x) { return std::exp(-0.5 * x * x) / std::sqrt(2.0 * st
 
 // Closed forms of the integer moments (integrate (s - x)^n phi(s) over s > x):
 //   F_0 = 1 - Phi,  F_1 = phi - x (1 - Phi),  F_2 = (1 + x^2)(1 - Phi) - x phi.
-// The quadrature targets 1e-13 relative (its |K15 - G7| error estimate is pessimistic), so
+// The quadrature targets 1e-13 relative (its |K31 - G15| error estimate is pessimistic), so
 // 1e-12 is asserted; for x > 0 the closed forms of F_1 and F_2 themselves lose about x^2
 // and x^4 ulps to cancellation (terms ~ phi / x and ~ x phi, results ~ phi / x^2 and
 // ~ phi / x^3), and the tolerance grows accordingly.
@@ -43,7 +43,25 @@ TEST(GreenwoodTrippIntegral, MatchesExactValueAtZero) {
   }
 }
 
-// MODEL.md section 4, to the printed digits: |F - printed| <= half a unit of the last
+// Integration by parts of s phi(s) = -phi'(s) gives, for n > 0,
+//   F_{n+1}(x) = n F_{n-1}(x) - x F_n(x),
+// which ties the orders the contact model uses (5/2 and its derivative's 3/2) to 1/2 and
+// 7/2 over the whole table range; each side is a separate quadrature. For x > 0 the two
+// terms on the right are ~x^2 times the result (as for the closed forms above), and the
+// tolerance grows accordingly.
+TEST(GreenwoodTrippIntegral, SatisfiesTheRecurrenceInTheOrder) {
+  for (double x = -12.0; x <= 6.0; x += 0.125) {
+    const double c = std::max(1.0, x);
+    for (double n : {1.5, 2.5}) {
+      const double rhs =
+          n * greenwood_tripp_integral(n - 1.0, x) - x * greenwood_tripp_integral(n, x);
+      EXPECT_NEAR(greenwood_tripp_integral(n + 1.0, x) / rhs, 1.0, 1e-12 * c * c)
+          << "n = " << n << ", x = " << x;
+    }
+  }
+}
+
+// docs/model.md section 4, to the printed digits: |F - printed| <= half a unit of the last
 // printed digit.
 TEST(GreenwoodTripp, ReproducesPublishedValues) {
   struct Row {
