@@ -7,7 +7,8 @@
 // unknowns (23 x 15, 33 x 21 = the default grid, 45 x 29). The pattern analysis
 // (ordering, symbolic factorisation) is done once outside the timed loop, as in
 // the model; BM_Factorize times the numeric factorisation, BM_Solve one
-// right-hand side with it.
+// right-hand side with it, BM_FactorizeSolve both (one linear solve of a Newton
+// step; for the banded solvers 0, 10 and 11 only).
 //
 // Solvers (range(0)): 0 banded LDL^T (model/banded_ldlt.h, the model's default,
 // unknowns in its band numbering), 1 Eigen SimplicialLDLT (AMD), 2 Eigen
@@ -16,9 +17,14 @@
 // (Eigen IncompleteCholesky; "factorise" = computing the preconditioner, "solve" =
 // the CG iterations to a relative residual of 1e-12), 9 CG preconditioned by the
 // banded factorisation of the previous crank step's matrix (the pose moved by
-// 0.5 deg of the base case's secondary motion: 1 % of the film change).
-// Solvers 4-7 need SuiteSparse (PISTONOPT_HAVE_SUITESPARSE); without it they
-// are skipped with a message.
+// 0.5 deg of the base case's secondary motion: 1 % of the film change),
+// 10 LAPACK banded Cholesky dpbtrf/dpbtrs on the whole matrix as one band
+// (kd = its half bandwidth), 11 the same on each independent diagonal block with
+// its own kd (the split the banded LDL^T makes, without its SIMD lanes); both in
+// the banded LDL^T's numbering, and skipped unless their solution's residual and
+// its difference from the banded LDL^T's are at rounding level.
+// Solvers 4-7 need SuiteSparse (PISTONOPT_HAVE_SUITESPARSE), 10-11 LAPACK
+// (PISTONOPT_HAVE_LAPACK); without them they are skipped with a message.
 //
 // Counters: unknowns, unknowns_per_s (unknowns x calls per CPU second),
 // rel_error (|p - p_ref| / |p_ref|, p_ref the banded LDL^T solution) and, for
@@ -32,10 +38,14 @@
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
+#include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <numeric>
 #include <string>
+#include <vector>
 
 #include "bench/bench_main.h"
 #include "model/banded_ldlt.h"
@@ -46,6 +56,17 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/KLUSupport>
 #include <Eigen/UmfPackSupport>
+#endif
+
+#ifdef PISTONOPT_HAVE_LAPACK
+// LAPACK's Fortran 77 interface: 32-bit INTEGER, arrays column-major, and (gfortran
+// convention) the hidden length of each CHARACTER argument passed last.
+extern "C" {
+void dpbtrf_(const char* uplo, const int* n, const int* kd, double* ab, const int* ldab,
+             int* info, std::size_t uplo_length);
+void dpbtrs_(const char* uplo, const int* n, const int* kd, const int* nrhs, const double* ab,
+             const int* ldab, double* b, const int* ldb, int* info, std::size_t uplo_length);
+}
 #endif
 
 namespace {
@@ -73,12 +94,14 @@ enum Solver : int {
   klu,
   cg_incomplete_cholesky,
   cg_previous_factor,
+  lapack_pbtrf,
+  lapack_pbtrf_blocks,
   solver_count
 };
 const char* const kSolverNames[solver_count] = {
     "banded_ldlt",        "simplicial_ldlt",    "simplicial_llt", "sparse_lu",
     "cholmod_supernodal", "cholmod_simplicial", "umfpack",        "klu",
-    "cg_ichol",           "cg_prev_factor"};
+    "cg_ichol",           "cg_prev_factor",     "lapack_pbtrf",   "lapack_pbtrf_blocks"};
 
 // The Reynolds system of the base case at a pose, in the model's (banded) numbering.
 struct System {
@@ -129,6 +152,104 @@ int pcg(const Sparse& A, const pistonopt::BandedLdlt& M, const Eigen::VectorXd& 
   return max_iterations;
 }
 
+#ifdef PISTONOPT_HAVE_LAPACK
+// A = L L^T by LAPACK's banded Cholesky: dpbtrf factorises, dpbtrs solves with the
+// factor. Lower band storage AB(1 + i - j, j) = A(i, j) for j <= i <= j + kd, column by
+// column, so that the unblocked kernel (dpbtf2, used for kd below the block size 32)
+// scales and updates contiguous columns. Either the whole matrix is one band, or each
+// independent diagonal block (found as in BandedLdlt::analyze_pattern) is its own band
+// with its own kd.
+class LapackBand {
+ public:
+  // Sizes the storage for the pattern of `upper` (compressed, upper triangle read).
+  void analyze_pattern(const Sparse& upper, bool split_blocks) {
+    const int n = static_cast<int>(upper.rows());
+    const int* outer = upper.outerIndexPtr();
+    const int* inner = upper.innerIndexPtr();
+    // Unknown k ends a block when no entry (r, c), r <= k < c, couples it onwards.
+    std::vector<int> reach(static_cast<std::size_t>(n));
+    std::iota(reach.begin(), reach.end(), 0);
+    for (int c = 0; c < n; ++c) {
+      for (int k = outer[c]; k < outer[c + 1]; ++k) {
+        const auto r = static_cast<std::size_t>(inner[k]);
+        if (inner[k] < c) reach[r] = std::max(reach[r], c);
+      }
+    }
+    std::vector<int> block_of(static_cast<std::size_t>(n));
+    blocks_.clear();
+    for (int k = 0, first = 0, end = 0; k < n; ++k) {
+      end = std::max(end, reach[static_cast<std::size_t>(k)]);
+      block_of[static_cast<std::size_t>(k)] = static_cast<int>(blocks_.size());
+      if (split_blocks ? end == k : k == n - 1) {
+        blocks_.push_back({first, k - first + 1, 0, 0});
+        first = k + 1;
+      }
+    }
+    for (int c = 0; c < n; ++c) {
+      Block& block = blocks_[static_cast<std::size_t>(block_of[static_cast<std::size_t>(c)])];
+      for (int k = outer[c]; k < outer[c + 1]; ++k) {
+        if (inner[k] < c) block.kd = std::max(block.kd, c - inner[k]);
+      }
+    }
+    std::size_t size = 0;
+    for (Block& block : blocks_) {
+      block.offset = size;
+      size += static_cast<std::size_t>(block.kd + 1) * static_cast<std::size_t>(block.rows);
+    }
+    ab_.assign(size, 0.0);
+    // Entry k = (r, c), r <= c, is A(c, r) of the lower triangle: AB(1 + c - r, r).
+    slots_.clear();
+    for (int c = 0; c < n; ++c) {
+      const Block& block = blocks_[static_cast<std::size_t>(block_of[static_cast<std::size_t>(c)])];
+      for (int k = outer[c]; k < outer[c + 1]; ++k) {
+        const int r = inner[k];
+        if (r > c) continue;
+        slots_.push_back({k, block.offset + static_cast<std::size_t>(c - r) +
+                                 static_cast<std::size_t>(r - block.first) *
+                                     static_cast<std::size_t>(block.kd + 1)});
+      }
+    }
+  }
+
+  // false if LAPACK reports a non-positive leading minor (A not SPD).
+  bool factorize(const Sparse& upper) {
+    std::fill(ab_.begin(), ab_.end(), 0.0);  // the band's zeros fill in
+    const double* values = upper.valuePtr();
+    for (const Slot& slot : slots_) ab_[slot.band] = values[slot.value];
+    for (const Block& block : blocks_) {
+      const int ldab = block.kd + 1;
+      int info = 0;
+      dpbtrf_("L", &block.rows, &block.kd, ab_.data() + block.offset, &ldab, &info, 1);
+      if (info != 0) return false;
+    }
+    return true;
+  }
+
+  void solve_in_place(Eigen::VectorXd& x) const {
+    const int nrhs = 1;
+    for (const Block& block : blocks_) {
+      const int ldab = block.kd + 1;
+      int info = 0;
+      dpbtrs_("L", &block.rows, &block.kd, &nrhs, ab_.data() + block.offset, &ldab,
+              x.data() + block.first, &block.rows, &info, 1);
+    }
+  }
+
+ private:
+  struct Block {
+    int first = 0, rows = 0, kd = 0;
+    std::size_t offset = 0;  // of its (kd + 1) x rows band in ab_
+  };
+  struct Slot {
+    int value = 0;          // index in the compressed matrix's values
+    std::size_t band = 0;   // index in ab_
+  };
+  std::vector<Block> blocks_;
+  std::vector<Slot> slots_;
+  std::vector<double> ab_;
+};
+#endif
+
 // One solver set up on a system: factorise() and solve() are the timed parts.
 class Runner {
  public:
@@ -169,18 +290,31 @@ class Runner {
         klu_.analyzePattern(s_.full);
         break;
 #endif
+#ifdef PISTONOPT_HAVE_LAPACK
+      case lapack_pbtrf:
+        lapack_.analyze_pattern(s_.upper, false);
+        break;
+      case lapack_pbtrf_blocks:
+        lapack_.analyze_pattern(s_.upper, true);
+        break;
+#endif
       default:
         break;
     }
   }
 
-  static bool available(Solver solver) {
-#ifdef PISTONOPT_HAVE_SUITESPARSE
-    (void)solver;
-    return true;
-#else
-    return solver < cholmod_supernodal || solver > klu;
+  // Why a solver is not in this build, or nullptr if it is.
+  static const char* unavailable(Solver solver) {
+#ifndef PISTONOPT_HAVE_SUITESPARSE
+    if (solver >= cholmod_supernodal && solver <= klu) {
+      return "built without SuiteSparse (CHOLMOD, UMFPACK, KLU)";
+    }
 #endif
+#ifndef PISTONOPT_HAVE_LAPACK
+    if (solver == lapack_pbtrf || solver == lapack_pbtrf_blocks) return "built without LAPACK";
+#endif
+    (void)solver;
+    return nullptr;
   }
 
   bool factorize() {
@@ -214,6 +348,11 @@ class Runner {
       case klu:
         klu_.factorize(s_.full);
         return klu_.info() == Eigen::Success;
+#endif
+#ifdef PISTONOPT_HAVE_LAPACK
+      case lapack_pbtrf:
+      case lapack_pbtrf_blocks:
+        return lapack_.factorize(s_.upper);
 #endif
       default:
         return false;
@@ -256,6 +395,13 @@ class Runner {
         x_ = klu_.solve(s_.rhs);
         break;
 #endif
+#ifdef PISTONOPT_HAVE_LAPACK
+      case lapack_pbtrf:
+      case lapack_pbtrf_blocks:
+        x_ = s_.rhs;
+        lapack_.solve_in_place(x_);
+        break;
+#endif
       default:
         break;
     }
@@ -282,14 +428,19 @@ class Runner {
   Eigen::UmfPackLU<Sparse> umf_;
   Eigen::KLU<Sparse> klu_;
 #endif
+#ifdef PISTONOPT_HAVE_LAPACK
+  LapackBand lapack_;
+#endif
 };
 
-void run(benchmark::State& state, bool time_factorization) {
+enum class Timed { factorization, solve, factorization_and_solve };
+
+void run(benchmark::State& state, Timed timed) {
   const auto solver = static_cast<Solver>(state.range(0));
   const int axial = static_cast<int>(state.range(1));
   const int circ = static_cast<int>(state.range(2));
-  if (!Runner::available(solver)) {
-    state.SkipWithError("built without SuiteSparse (CHOLMOD, UMFPACK, KLU)");
+  if (const char* reason = Runner::unavailable(solver)) {
+    state.SkipWithError(reason);
     return;
   }
   System system, previous;
@@ -308,7 +459,7 @@ void run(benchmark::State& state, bool time_factorization) {
     band.factorize(system.upper);
     band.solve_in_place(reference);
   }
-  if (time_factorization && solver == cg_previous_factor) {
+  if (timed != Timed::solve && solver == cg_previous_factor) {
     state.SkipWithError("no factorisation: the preconditioner is the previous step's");
     return;
   }
@@ -317,16 +468,44 @@ void run(benchmark::State& state, bool time_factorization) {
     state.SkipWithError("factorisation failed");
     return;
   }
-  if (time_factorization) {
-    for (auto _ : state) {
-      benchmark::DoNotOptimize(runner.factorize());
-      benchmark::ClobberMemory();
+  if (solver == lapack_pbtrf || solver == lapack_pbtrf_blocks) {
+    // A backward-stable direct solve of this SPD system: |A p - f| / |f| and
+    // |p - p_ref| / |p_ref| are at rounding level (the latter, reported as rel_error, is
+    // 5e-16 to 2e-15 on these grids); 1e-11 leaves room for another LAPACK/BLAS while
+    // catching a wrong storage layout or numbering (an O(1) error).
+    const Eigen::VectorXd& x = runner.solve();
+    const double residual = (system.full * x - system.rhs).norm() / system.rhs.norm();
+    const double difference = (x - reference).norm() / reference.norm();
+    if (!(residual <= 1e-11 && difference <= 1e-11)) {
+      char message[128];
+      std::snprintf(message, sizeof message,
+                    "LAPACK solution off: relative residual %.3g, difference from banded "
+                    "LDL^T %.3g",
+                    residual, difference);
+      state.SkipWithError(message);
+      return;
     }
-  } else {
-    for (auto _ : state) {
-      benchmark::DoNotOptimize(runner.solve().data());
-      benchmark::ClobberMemory();
-    }
+  }
+  switch (timed) {
+    case Timed::factorization:
+      for (auto _ : state) {
+        benchmark::DoNotOptimize(runner.factorize());
+        benchmark::ClobberMemory();
+      }
+      break;
+    case Timed::solve:
+      for (auto _ : state) {
+        benchmark::DoNotOptimize(runner.solve().data());
+        benchmark::ClobberMemory();
+      }
+      break;
+    case Timed::factorization_and_solve:
+      for (auto _ : state) {
+        benchmark::DoNotOptimize(runner.factorize());
+        benchmark::DoNotOptimize(runner.solve().data());
+        benchmark::ClobberMemory();
+      }
+      break;
   }
   const Eigen::VectorXd& x = runner.solve();
   state.counters["unknowns"] = system.unknowns;
@@ -343,20 +522,30 @@ void run(benchmark::State& state, bool time_factorization) {
   state.SetLabel(label);
 }
 
-void BM_Factorize(benchmark::State& state) { run(state, true); }
-void BM_Solve(benchmark::State& state) { run(state, false); }
+void BM_Factorize(benchmark::State& state) { run(state, Timed::factorization); }
+void BM_Solve(benchmark::State& state) { run(state, Timed::solve); }
+void BM_FactorizeSolve(benchmark::State& state) { run(state, Timed::factorization_and_solve); }
 
-void grids(benchmark::internal::Benchmark* b) {
+void grids_of(benchmark::internal::Benchmark* b, const std::vector<int>& solvers) {
   b->ArgNames({"solver", "axial", "circ"});
-  for (int s = 0; s < solver_count; ++s) {
+  for (int s : solvers) {
     for (auto [axial, circ] : {std::pair{17, 11}, {23, 15}, {33, 21}, {45, 29}}) {
       b->Args({s, axial, circ});
     }
   }
   b->Unit(benchmark::kMicrosecond);
 }
+void grids(benchmark::internal::Benchmark* b) {
+  std::vector<int> all(solver_count);
+  std::iota(all.begin(), all.end(), 0);
+  grids_of(b, all);
+}
+void banded_grids(benchmark::internal::Benchmark* b) {
+  grids_of(b, {banded_ldlt, lapack_pbtrf, lapack_pbtrf_blocks});
+}
 BENCHMARK(BM_Factorize)->Apply(grids);
 BENCHMARK(BM_Solve)->Apply(grids);
+BENCHMARK(BM_FactorizeSolve)->Apply(banded_grids);
 
 }  // namespace
 
@@ -373,6 +562,11 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("suitesparse", "yes (CHOLMOD, UMFPACK, KLU)");
 #else
   benchmark::AddCustomContext("suitesparse", "no: solvers 4-7 skipped");
+#endif
+#ifdef PISTONOPT_HAVE_LAPACK
+  benchmark::AddCustomContext("lapack", "yes (dpbtrf, dpbtrs)");
+#else
+  benchmark::AddCustomContext("lapack", "no: solvers 10-11 skipped");
 #endif
   return pistonopt_bench::run_benchmarks();
 }
