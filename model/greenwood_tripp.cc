@@ -92,9 +92,9 @@ double greenwood_tripp_integral(double n, double x) {
   // smooth at u = 0 (no t^n endpoint singularity). The exponent grows by at least L = 80
   // from its minimum over t >= 0 once t >= -x + sqrt(max(x, 0)^2 + 2L); the neglected tail
   // is below exp(-80) ~ 2e-35 relative. The finite cut-off is integrated rather than
-  // [0, inf) through Boost's change of variables onto (-1, 1): that map squeezes the peak
-  // at u ~ sqrt(-x) for x << 0, which then takes about ten times the evaluations and no
-  // longer meets the tolerance within the depth limit at x = -20.
+  // [0, inf) through Boost's change of variables onto (-1, 1), which gives the same values
+  // but, squeezing the peak at u ~ sqrt(-x) for x << 0, takes 1.3 to 2 times the
+  // integrand evaluations over the table range and 20 times at x = -20.
   constexpr double kTailExponent = 80.0;
   const double x_plus = std::max(x, 0.0);
   const double t_max = -x + std::sqrt(x_plus * x_plus + 2.0 * kTailExponent);
