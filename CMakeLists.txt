@@ -10,6 +10,7 @@ endif()
 
 option(PISTONOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PISTONOPT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(PISTONOPT_BUILD_EXAMPLES "Build the library examples (examples/)" ON)
 option(PISTONOPT_WERROR "Treat warnings as errors" OFF)
 
 # --- Sanitizers: `make test` runs the unit tests in such a build. ---
@@ -86,11 +87,27 @@ add_library(pistonopt_app ${PISTONOPT_APP_SOURCES})
 add_library(pistonopt::app ALIAS pistonopt_app)
 target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus::tomlplusplus
                                               nlohmann_json::nlohmann_json)
+# The gnuplot scripts of the plots, read at run time (app/output.h, plot_scripts_dir).
+target_compile_definitions(pistonopt_app PRIVATE
+                           PISTONOPT_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app/plots")
 pistonopt_warnings(pistonopt_app)
 
 add_executable(pistonopt app/main.cc)
 target_link_libraries(pistonopt PRIVATE pistonopt::app CLI11::CLI11)
 pistonopt_warnings(pistonopt)
+
+# Library examples: examples/NAME.cc -> build/examples/NAME.
+if(PISTONOPT_BUILD_EXAMPLES)
+  file(GLOB PISTONOPT_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cc)
+  foreach(source ${PISTONOPT_EXAMPLE_SOURCES})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(example_${name} ${source})
+    set_target_properties(example_${name} PROPERTIES OUTPUT_NAME ${name}
+                          RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/examples)
+    target_link_libraries(example_${name} PRIVATE pistonopt::app)
+    pistonopt_warnings(example_${name})
+  endforeach()
+endif()
 
 if(PISTONOPT_BUILD_TESTS)
   enable_testing()
@@ -219,3 +236,13 @@ if(PISTONOPT_BUILD_TESTS)
   endforeach()
 endif()
 # --- end fuzz targets ---
+
+# The examples run as tests: the sweep's first design is the base case (its
+# total power on the default grid, docs/verification.md golden figures).
+if(PISTONOPT_BUILD_TESTS AND PISTONOPT_BUILD_EXAMPLES)
+  add_test(NAME example_groove_sweep
+           COMMAND example_groove_sweep ${CMAKE_CURRENT_SOURCE_DIR}/configs/base.toml
+                   groove.width_mm 2.82 3.82 2)
+  set_tests_properties(example_groove_sweep PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "\n2\\.82 +2\\.68231 +2\\.29187")
+endif()

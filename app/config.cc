@@ -122,11 +122,14 @@ void apply_override(const std::string& assignment, ModelConfig& config) {
 // Reads pressure.table into the config when the pressure source is a table: a
 // relative path from the file against base_dir, from an override against the
 // current directory.
-void read_pressure_table_of(ModelConfig& config, const fs::path& base_dir) {
+void read_pressure_table_of(ModelConfig& config) {
   const GivenValue* source = config.find("pressure.source");
   const GivenValue* table = config.find("pressure.table");
   if (source == nullptr || std::get<std::string>(source->value) != "table") return;
   if (table == nullptr || std::get<std::string>(table->value).empty()) return;  // build_options
+  const std::string read_for = table->origin + " " + to_text(table->value);
+  if (read_for == config.pressure_table_read_for) return;  // read already
+  const fs::path base_dir(config.source_dir);
   const fs::path given(std::get<std::string>(table->value));
   const fs::path resolved = given.is_absolute()    ? given
                             : table->from_override ? fs::absolute(given)
@@ -144,13 +147,14 @@ void read_pressure_table_of(ModelConfig& config, const fs::path& base_dir) {
     fail("is not a valid pressure table (" + shown + "): " + e.what());
   }
   config.pressure_table_path = shown;
+  config.pressure_table_read_for = read_for;
 }
 
 }  // namespace
 
 void apply_overrides(ModelConfig& config, const std::vector<std::string>& overrides) {
   for (const auto& assignment : overrides) apply_override(assignment, config);
-  read_pressure_table_of(config, fs::current_path());
+  read_pressure_table_of(config);
 }
 
 ModelConfig load_model_config_string(const std::string& toml_text, const std::string& base_dir,
@@ -167,9 +171,9 @@ ModelConfig load_model_config_string(const std::string& toml_text, const std::st
     throw ConfigError(message.str());
   }
   ModelConfig config(source_name);
+  config.source_dir = base_dir.empty() ? "." : base_dir;
   read_file_values(root, source_name, config);
-  for (const auto& assignment : overrides) apply_override(assignment, config);
-  read_pressure_table_of(config, fs::path(base_dir.empty() ? "." : base_dir));
+  apply_overrides(config, overrides);
   return config;
 }
 

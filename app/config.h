@@ -38,7 +38,8 @@ ModelConfig load_model_config_string(const std::string& toml_text,
                                      const std::string& source_name = "<config>");
 
 // Applies "KEY=VALUE" overrides to a loaded config, as --set does (a relative
-// pressure.table against the current directory, read at once).
+// pressure.table against the current directory); the pressure table is read
+// again only when pressure.table or pressure.source changed it.
 void apply_overrides(ModelConfig& config, const std::vector<std::string>& overrides);
 
 // build_options of load_model_config / load_model_config_string.

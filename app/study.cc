@@ -3,17 +3,12 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <exception>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <set>
 #include <sstream>
 #include <string_view>
 #include <system_error>
-#include <thread>
 
 #include "app/config.h"
 #include "app/output.h"
@@ -91,19 +86,6 @@ std::string slug_of(const std::string& name) {
   return slug;
 }
 
-CaseStatus case_status(SimulationStatus status) {
-  switch (status) {
-    case SimulationStatus::converged:
-      return CaseStatus::converged;
-    case SimulationStatus::not_converged:
-      return CaseStatus::not_converged;
-    case SimulationStatus::numerical_failure:
-      return CaseStatus::numerical_failure;
-    case SimulationStatus::not_run:
-      break;
-  }
-  return CaseStatus::failed;
-}
 
 }  // namespace
 
@@ -125,36 +107,6 @@ std::string resolve_table_override(const std::string& entry, const fs::path& bas
   if (path.empty() || fs::path(path).is_absolute()) return entry;
   return "pressure.table = " +
          json_quote(fs::absolute(base_dir / path).lexically_normal().string());
-}
-
-const char* to_string(CaseStatus status) {
-  switch (status) {
-    case CaseStatus::not_run:
-      return "not_run";
-    case CaseStatus::converged:
-      return "converged";
-    case CaseStatus::not_converged:
-      return "not_converged";
-    case CaseStatus::numerical_failure:
-      return "numerical_failure";
-    case CaseStatus::invalid_config:
-      return "invalid_config";
-    case CaseStatus::failed:
-      return "failed";
-  }
-  return "?";
-}
-
-bool StudyCaseResult::simulated() const {
-  return status == CaseStatus::converged || status == CaseStatus::not_converged ||
-         status == CaseStatus::numerical_failure;
-}
-
-bool StudyResult::all_converged() const {
-  for (const auto& c : cases) {
-    if (!c.converged()) return false;
-  }
-  return true;
 }
 
 std::vector<std::string> Study::case_overrides(std::size_t i) const {
@@ -283,84 +235,26 @@ Study load_study(const std::string& path, const std::vector<std::string>& extra_
 }
 
 StudyResult run_study(const Study& study, int jobs, const StudyProgressCallback& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::size_t total = study.cases.size();
-  StudyResult result;
-  result.cases.resize(total);
-
-  std::mutex mutex;
-  std::size_t finished = 0;
-  std::exception_ptr callback_error;
-  std::atomic<bool> stop{false};
-  const auto report = [&](std::size_t i) {
-    const std::lock_guard<std::mutex> lock(mutex);
-    ++finished;
-    if (!progress || callback_error) return;
+  // The base config and the shared overrides are read once; each case is a
+  // copy with its own overrides.
+  const ModelConfig base = load_model_config(study.base_config, study.overrides);
+  std::vector<StudyCaseInput> inputs(study.cases.size());
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
     try {
-      progress(StudyProgress{i, finished, total, &study.cases[i], &result.cases[i]});
-    } catch (...) {
-      callback_error = std::current_exception();
-      stop = true;
-    }
-  };
-
-  // Every config first: the invalid ones are reported before anything runs.
-  std::vector<std::size_t> queue;
-  for (std::size_t i = 0; i < total; ++i) {
-    StudyCaseResult& r = result.cases[i];
-    try {
-      r.options = load_config(study.base_config, study.case_overrides(i));
-      queue.push_back(i);
+      ModelConfig config = base;
+      apply_overrides(config, study.cases[i].overrides);
+      inputs[i].options = build_options(config);
     } catch (const ConfigError& e) {
-      r.status = CaseStatus::invalid_config;
-      r.message = e.what();
-      report(i);
+      inputs[i].invalid_reason = e.what();
     }
   }
-
-  std::atomic<std::size_t> next{0};
-  const auto work = [&]() {
-    while (!stop) {
-      const std::size_t k = next++;
-      if (k >= queue.size()) return;
-      const std::size_t i = queue[k];
-      StudyCaseResult& r = result.cases[i];
-      try {
-        r.simulation = simulate(r.options);
-        r.status = case_status(r.simulation.summary.status);
-        r.message = r.simulation.summary.message;
-        if (r.status == CaseStatus::failed && r.message.empty()) {
-          r.message = "the simulation did not run";
-        }
-      } catch (const std::exception& e) {
-        r.status = CaseStatus::failed;
-        r.message = e.what();
-      } catch (...) {
-        r.status = CaseStatus::failed;
-        r.message = "unknown exception";
-      }
-      report(i);
-    }
-  };
-
-  int workers = jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency());
-  workers =
-      std::max(1, std::min(workers, static_cast<int>(std::max<std::size_t>(queue.size(), 1))));
-  result.jobs = workers;
-  std::vector<std::thread> threads;
-  try {
-    for (int t = 0; t < workers; ++t) threads.emplace_back(work);
-  } catch (...) {
-    stop = true;
-    for (auto& thread : threads) thread.join();
-    throw;
+  CaseProgressCallback on_case;
+  if (progress) {
+    on_case = [&](const CaseProgress& p) {
+      progress(StudyProgress{p.index, p.finished, p.total, &study.cases[p.index], p.result});
+    };
   }
-  for (auto& thread : threads) thread.join();
-  if (callback_error) std::rethrow_exception(callback_error);
-
-  result.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return run_cases(inputs, jobs, on_case);
 }
 
 }  // namespace pistonopt

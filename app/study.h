@@ -37,6 +37,7 @@
 
 #include "model/piston_options.h"
 #include "model/piston_simulation.h"
+#include "optim/study_runner.h"
 
 namespace pistonopt {
 
@@ -78,35 +79,6 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
                         const std::vector<std::string>& extra_overrides = {},
                         const std::string& source_name = "<study>");
 
-enum class CaseStatus {
-  not_run,
-  converged,          // the simulation reached the periodic steady state
-  not_converged,      // SimulationStatus::not_converged; results are from the last cycle
-  numerical_failure,  // SimulationStatus::numerical_failure
-  invalid_config,     // the case's config did not load (ConfigError); not simulated
-  failed,             // the simulation threw; message is what()
-};
-const char* to_string(CaseStatus status);
-
-struct StudyCaseResult {
-  CaseStatus status = CaseStatus::not_run;
-  std::string message;          // reason for any status but converged
-  PistonModelOptions options;   // the case's config (default-constructed if invalid)
-  SimulationResult simulation;  // summary and last cycle, when the case was simulated
-
-  bool converged() const { return status == CaseStatus::converged; }
-  // Whether simulation holds a run (converged, not_converged or numerical_failure).
-  bool simulated() const;
-};
-
-struct StudyResult {
-  std::vector<StudyCaseResult> cases;  // by case index, whatever the order of completion
-  int jobs = 0;                        // worker threads used
-  double wall_time_s = 0.0;
-
-  bool all_converged() const;
-};
-
 // One case finished (or was found invalid before the run).
 struct StudyProgress {
   std::size_t index = 0;     // case index
@@ -118,11 +90,11 @@ struct StudyProgress {
 // Called from the worker threads, one call at a time (under a lock).
 using StudyProgressCallback = std::function<void(const StudyProgress&)>;
 
-// Loads every case's config, then simulates the valid ones on `jobs` threads
-// (<= 0: std::thread::hardware_concurrency()); each case is independent, so the
-// results are the same for any number of jobs. A case that fails in any way is a
-// result with its status and message; the others still run. An exception thrown
-// by the progress callback stops the remaining cases and is rethrown.
+// Reads the base config with the shared overrides once, sets each case's own
+// overrides into a copy, and runs the cases (run_cases, optim/study_runner.h):
+// on `jobs` threads, the same results for any number of jobs, an invalid case a
+// result with status invalid_config, an exception of the progress callback
+// rethrown.
 StudyResult run_study(const Study& study, int jobs = 0, const StudyProgressCallback& progress = {});
 
 // A "KEY = VALUE" override from a study or optimisation file: a relative

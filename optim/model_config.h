@@ -40,6 +40,11 @@ class ModelConfig {
   // from; used when pressure.source = "table".
   PressureSamples pressure_table;
   std::string pressure_table_path;
+  // The pressure.table value and origin the samples were read for (the loader
+  // reads the table again only when these change), and the directory a
+  // relative path given in the file is resolved against.
+  std::string pressure_table_read_for;
+  std::string source_dir = ".";
 
  private:
   std::string source_;
