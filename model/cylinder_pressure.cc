@@ -4,11 +4,12 @@
 #include <cmath>
 #include <cstddef>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "model/number_format.h"
 
 namespace pistonopt {
 namespace {
@@ -24,16 +25,9 @@ constexpr double kEndpointRelTol = 1e-9;
 // Knot spacing of the ideal-cycle table [deg]; the valve events are added as knots.
 constexpr double kIdealCycleStepDeg = 0.1;
 
-std::string format_double(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
-
 [[noreturn]] void throw_ideal_field(const char* field, double value, const std::string& allowed) {
-  throw std::invalid_argument("IdealCycleOptions." + std::string(field) + " = " +
-                              format_double(value) + " is invalid: must be " + allowed);
+  throw std::invalid_argument("IdealCycleOptions." + std::string(field) + " = " + shortest(value) +
+                              " is invalid: must be " + allowed);
 }
 
 // Periodic wrap of alpha into [a0, a0 + 2 pi).
@@ -87,7 +81,7 @@ void IdealCycleOptions::validate() const {
   }
   if (!std::isfinite(discharge_Pa) || !(discharge_Pa > suction_Pa)) {
     throw_ideal_field("discharge_Pa", discharge_Pa,
-                      "finite and > suction_Pa = " + format_double(suction_Pa));
+                      "finite and > suction_Pa = " + shortest(suction_Pa));
   }
   // Between isothermal (n = 1) and the isentropic exponent of a monatomic gas (5/3).
   if (!std::isfinite(polytropic_exponent) || !(polytropic_exponent >= 1.0) ||
@@ -101,7 +95,7 @@ void IdealCycleOptions::validate() const {
   if (!std::isfinite(suction_valve_drop_Pa) || !(suction_valve_drop_Pa >= 0.0) ||
       !(suction_valve_drop_Pa < suction_Pa)) {
     throw_ideal_field("suction_valve_drop_Pa", suction_valve_drop_Pa,
-                      "finite, >= 0 and < suction_Pa = " + format_double(suction_Pa));
+                      "finite, >= 0 and < suction_Pa = " + shortest(suction_Pa));
   }
   if (!std::isfinite(discharge_valve_overpressure_Pa) ||
       !(discharge_valve_overpressure_Pa >= 0.0)) {
@@ -121,17 +115,16 @@ CylinderPressure CylinderPressure::from_table(const std::vector<double>& angle_d
   for (std::size_t i = 0; i < n; ++i) {
     const std::string where = "cylinder pressure table point " + std::to_string(i) + ": ";
     if (!std::isfinite(angle_deg[i])) {
-      throw std::invalid_argument(where + "angle " + format_double(angle_deg[i]) +
-                                  " deg is not finite");
+      throw std::invalid_argument(where + "angle " + shortest(angle_deg[i]) + " deg is not finite");
     }
     if (!std::isfinite(pressure_Pa[i]) || !(pressure_Pa[i] > 0.0)) {
-      throw std::invalid_argument(where + "pressure " + format_double(pressure_Pa[i]) +
+      throw std::invalid_argument(where + "pressure " + shortest(pressure_Pa[i]) +
                                   " Pa must be finite and > 0 (absolute)");
     }
     if (i > 0 && !(angle_deg[i] > angle_deg[i - 1])) {
-      throw std::invalid_argument(where + "angle " + format_double(angle_deg[i]) +
-                                  " deg does not increase (previous " +
-                                  format_double(angle_deg[i - 1]) + " deg)");
+      throw std::invalid_argument(where + "angle " + shortest(angle_deg[i]) +
+                                  " deg does not increase (previous " + shortest(angle_deg[i - 1]) +
+                                  " deg)");
     }
   }
   if (n >= 2 && reaches_full_cycle(angle_deg[0], angle_deg[n - 1])) {
@@ -139,7 +132,7 @@ CylinderPressure CylinderPressure::from_table(const std::vector<double>& angle_d
       --n;  // periodic duplicate of the first point
     } else {
       throw std::invalid_argument(
-          "cylinder pressure table spans " + format_double(angle_deg[n - 1] - angle_deg[0]) +
+          "cylinder pressure table spans " + shortest(angle_deg[n - 1] - angle_deg[0]) +
           " deg >= 360 deg; only a closing point at first angle + 360 deg with the first "
           "pressure is allowed");
     }
@@ -164,7 +157,7 @@ CylinderPressure CylinderPressure::ideal_cycle(const IdealCycleOptions& options,
                                                const SliderCrank& kinematics, double bore_area_m2) {
   options.validate();
   if (!std::isfinite(bore_area_m2) || !(bore_area_m2 > 0.0)) {
-    throw std::invalid_argument("ideal cycle: bore_area_m2 = " + format_double(bore_area_m2) +
+    throw std::invalid_argument("ideal cycle: bore_area_m2 = " + shortest(bore_area_m2) +
                                 " is invalid: must be finite and > 0");
   }
   const double n_poly = options.polytropic_exponent;
@@ -188,7 +181,7 @@ CylinderPressure CylinderPressure::ideal_cycle(const IdealCycleOptions& options,
     throw std::invalid_argument(
         "ideal cycle: the clearance volume re-expands past bottom dead centre (no suction); "
         "reduce IdealCycleOptions.clearance_volume_fraction = " +
-        format_double(options.clearance_volume_fraction) +
+        shortest(options.clearance_volume_fraction) +
         " or the pressure ratio discharge_Pa / suction_Pa");
   }
 

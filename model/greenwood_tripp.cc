@@ -6,10 +6,11 @@
 #include <cstddef>
 #include <limits>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "model/number_format.h"
 
 namespace pistonopt {
 namespace {
@@ -69,10 +70,8 @@ std::vector<gt_detail::Interval> build_table() {
 }
 
 [[noreturn]] void throw_asperity_field(const char* field, double value) {
-  std::ostringstream message;
-  message.precision(17);
-  message << "AsperityOptions." << field << " = " << value << " is invalid: must be finite and > 0";
-  throw std::invalid_argument(message.str());
+  throw std::invalid_argument("AsperityOptions." + std::string(field) + " = " + shortest(value) +
+                              " is invalid: must be finite and > 0");
 }
 
 }  // namespace
@@ -112,7 +111,7 @@ double greenwood_tripp_integral(double n, double x) {
   constexpr unsigned kMaxDepth = 15;
   constexpr double kRelTol = 1e-13;
   return boost::math::quadrature::gauss_kronrod<double, 31>::integrate(integrand, 0.0, u_max,
-                                                                      kMaxDepth, kRelTol);
+                                                                       kMaxDepth, kRelTol);
 }
 
 namespace gt_detail {

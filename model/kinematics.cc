@@ -2,18 +2,17 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "model/number_format.h"
 
 namespace pistonopt {
 namespace {
 
 [[noreturn]] void throw_field(const char* field, double value, const std::string& allowed) {
-  std::ostringstream message;
-  message.precision(17);
-  message << "SliderCrankOptions." << field << " = " << value << " is invalid: must be " << allowed;
-  throw std::invalid_argument(message.str());
+  throw std::invalid_argument("SliderCrankOptions." + std::string(field) + " = " + shortest(value) +
+                              " is invalid: must be " + allowed);
 }
 
 double wrap_to_two_pi(double angle_rad) {
@@ -34,10 +33,8 @@ void SliderCrankOptions::validate() const {
   if (!std::isfinite(s)) throw_field("offset_m", s, "finite");
   // l > r + |s| keeps |sin(beta)| = |s + r sin(alpha)| / l < 1 at every crank angle.
   if (!std::isfinite(l) || !(l > r + std::abs(s))) {
-    std::ostringstream allowed;
-    allowed.precision(17);
-    allowed << "finite and > crank_radius_m + |offset_m| = " << r + std::abs(s);
-    throw_field("rod_length_m", l, allowed.str());
+    throw_field("rod_length_m", l,
+                "finite and > crank_radius_m + |offset_m| = " + shortest(r + std::abs(s)));
   }
   if (!std::isfinite(speed_rad_s) || !(speed_rad_s > 0.0)) {
     throw_field("speed_rad_s", speed_rad_s, "finite and > 0");
@@ -47,10 +44,8 @@ void SliderCrankOptions::validate() const {
   }
   if (!std::isfinite(rod_cm_from_big_end_m) || !(rod_cm_from_big_end_m >= 0.0) ||
       !(rod_cm_from_big_end_m <= l)) {
-    std::ostringstream allowed;
-    allowed.precision(17);
-    allowed << "in [0, rod_length_m = " << l << "]";
-    throw_field("rod_cm_from_big_end_m", rod_cm_from_big_end_m, allowed.str());
+    throw_field("rod_cm_from_big_end_m", rod_cm_from_big_end_m,
+                "in [0, rod_length_m = " + shortest(l) + "]");
   }
 }
 
