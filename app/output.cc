@@ -92,126 +92,7 @@ double cycle_mean(const std::vector<StepRecord>& steps, double StepRecord::*fiel
   return sum / static_cast<double>(steps.size());
 }
 
-std::string plot_script(const SimulationResult& result, const PistonModelOptions& options,
-                        const std::string& title, std::vector<std::string>& outputs) {
-  const auto col = [](const char* name) { return std::to_string(cycle_csv_column(name)); };
-  const std::string data = "'cycle.csv' skip 1 using " + col("crank_deg") + ":";
-  const double contact_um = 3.0 * options.surface.roughness_m * 1e6;
-  const double clearance_um = options.piston.clearance_m * 1e6;
-  const SimulationSummary& s = result.summary;
-  const std::string heading = gnuplot_enhanced_escape(title + " — " + to_string(s.status)) +
-                              ", P_{total} = " + fixed("%.4g", s.power_total_W) +
-                              " W, h_{min} = " + fixed("%.3g", s.min_film_m * 1e6) + " µm";
-  const std::string contact_line =
-      "contact with lines dt 2 lw 1.5 lc 'red' title 'contact onset 3σ'";
-  const std::string clearance_line =
-      "clearance with lines dt 3 lw 1.5 lc 'gray40' title 'clearance c (centred piston)'";
-
-  std::ostringstream gp;
-  gp << "# Drawn by pistonopt from cycle.csv; redraw with: gnuplot plots.gp\n"
-     << "set encoding utf8\n"
-     << "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-     << "  set terminal pngcairo size 1200,900 enhanced font 'Sans,11'\n"
-     << "} else {\n"
-     << "  set terminal png size 1200,900\n"
-     << "}\n"
-     << "set datafile separator ','\n"
-     << "set grid\n"
-     << "set key outside right top\n"
-     << "# Fixed margins keep the panels of one figure aligned whatever the key widths.\n"
-     << "set lmargin at screen 0.08\n"
-     << "set rmargin at screen 0.75\n"
-     << "set xrange [0:360]\n"
-     << "set xtics 0,45,360\n"
-     << "set xlabel 'crank angle α [deg] (0 = top dead centre)'\n"
-     << "contact = " << shortest(contact_um) << "  # 3 sigma [µm]\n"
-     << "clearance = " << shortest(clearance_um) << "  # c [µm]\n"
-     << "heading = " << gnuplot_quote(heading) << "\n\n";
-
-  const auto output = [&gp, &outputs](const std::string& name) {
-    outputs.push_back(name);
-    gp << "set output " << gnuplot_quote(gnuplot_part_name(name)) << "\n";
-  };
-
-  // Film thickness at the four corners.
-  output("film_corners.png");
-  gp << "set multiplot layout 2,1 title heading\n"
-     << "set ylabel 'film thickness [µm]'\n"
-     << "set yrange [0:*]\n"
-     << "set title 'thrust side (θ = 0)'\n"
-     << "plot " << data << col("h_skirt_thrust_um") << " with lines lw 2 title 'skirt end', \\\n"
-     << "     " << data << col("h_head_thrust_um") << " with lines lw 2 title 'head end', \\\n"
-     << "     " << clearance_line << ", \\\n"
-     << "     " << contact_line << "\n"
-     << "set title 'anti-thrust side (θ = 180°)'\n"
-     << "plot " << data << col("h_skirt_anti_um") << " with lines lw 2 title 'skirt end', \\\n"
-     << "     " << data << col("h_head_anti_um") << " with lines lw 2 title 'head end', \\\n"
-     << "     " << clearance_line << ", \\\n"
-     << "     " << contact_line << "\n"
-     << "unset multiplot\n"
-     << "set yrange [*:*]\n\n";
-
-  // Secondary motion.
-  output("motion.png");
-  gp << "set multiplot layout 2,1 title heading\n"
-     << "set title 'lateral position of the centre of mass (+ = thrust side)'\n"
-     << "set ylabel 'x_{cm} [µm]'\n"
-     << "plot " << data << col("x_cm_um") << " with lines lw 2 title 'x_{cm}', \\\n"
-     << "     clearance with lines dt 3 lw 1.5 lc 'gray40' title '±c', \\\n"
-     << "     -clearance with lines dt 3 lw 1.5 lc 'gray40' notitle\n"
-     << "set title 'tilt (+ = head end towards the thrust side)'\n"
-     << "set ylabel 'φ [mrad]'\n"
-     << "plot " << data << col("tilt_mrad") << " with lines lw 2 title 'φ'\n"
-     << "unset multiplot\n\n";
-
-  // Minimum film thickness, with the cylinder pressure for orientation.
-  output("min_film.png");
-  gp << "set title heading\n"
-     << "set key outside below center horizontal\n"
-     << "set bmargin 6\n"
-     << "set rmargin at screen 0.9\n"
-     << "set ylabel 'minimum film thickness [µm]'\n"
-     << "set y2label 'cylinder pressure [bar abs]'\n"
-     << "set y2tics\n"
-     << "set yrange [0:*]\n"
-     << "set y2range [0:*]\n"
-     << "plot " << data << col("h_min_um") << " with lines lw 2 title 'h_{min}', \\\n"
-     << "     " << contact_line << ", \\\n"
-     << "     " << data << col("p_cyl_bar")
-     << " axes x1y2 with lines lw 1 lc 'gray50' title 'p_{cyl} (right axis)'\n"
-     << "unset y2tics\n"
-     << "unset y2label\n"
-     << "set yrange [*:*]\n"
-     << "set key outside right top vertical\n"
-     << "set bmargin\n"
-     << "set rmargin at screen 0.75\n\n";
-
-  // Power losses: the boundary part can be orders of magnitude below the
-  // hydrodynamic one, so each gets its own panel.
-  const double mean_hyd = cycle_mean(result.steps, &StepRecord::power_hyd_W);
-  const double mean_bdy = cycle_mean(result.steps, &StepRecord::power_bdy_W);
-  output("power.png");
-  gp << "set multiplot layout 2,1 title heading\n"
-     << "set ylabel 'power loss [W]'\n"
-     << "set title 'hydrodynamic (viscous shear)'\n"
-     << "plot " << data << col("P_hyd_W") << " with lines lw 2 title "
-     << gnuplot_quote("P_{hyd}, mean " + fixed("%.4g", mean_hyd) + " W") << "\n"
-     << "set title 'boundary (asperity contact)'\n"
-     << "plot " << data << col("P_bdy_W") << " with lines lw 2 lc 'dark-orange' title "
-     << gnuplot_quote("P_{bdy}, mean " + fixed("%.4g", mean_bdy) + " W") << "\n"
-     << "unset multiplot\n"
-     << "set output\n";
-  return gp.str();
-}
-
 }  // namespace
-
-int cycle_csv_column(const std::string& name) {
-  for (std::size_t i = 0; i < kColumns.size(); ++i) {
-    if (name == kColumns[i].name) return static_cast<int>(i) + 1;
-  }
-  throw std::logic_error("no cycle.csv column " + name);
-}
 
 std::string gnuplot_quote(const std::string& text) {
   std::string out = "'";
@@ -242,20 +123,69 @@ std::string gnuplot_part_name(const std::string& png_name) {
 
 bool gnuplot_available() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
-PlotReport run_gnuplot(const fs::path& dir, const std::string& script_name,
-                       const std::string& script, const std::vector<std::string>& outputs) {
+fs::path plot_scripts_dir() { return PISTONOPT_PLOTS_DIR; }
+
+void GnuplotCall::text(const std::string& name, const std::string& value) {
+  statements.push_back(name + " = " + gnuplot_quote(one_line(value)));
+}
+
+void GnuplotCall::number(const std::string& name, double value) {
+  statements.push_back(name + " = " + (std::isfinite(value) ? shortest(value) : "NaN"));
+}
+
+void GnuplotCall::integer(const std::string& name, long long value) {
+  statements.push_back(name + " = " + std::to_string(value));
+}
+
+void GnuplotCall::texts(const std::string& name, const std::vector<std::string>& values) {
+  statements.push_back("array " + name + "[" + std::to_string(values.size()) + "]");
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    statements.push_back(name + "[" + std::to_string(i + 1) +
+                         "] = " + gnuplot_quote(one_line(values[i])));
+  }
+}
+
+void GnuplotCall::output(const std::string& name, const std::string& png) {
+  outputs.emplace_back(name, png);
+}
+
+PlotReport run_gnuplot(const fs::path& dir, const std::string& redraw_name,
+                       const std::vector<GnuplotCall>& calls) {
   PlotReport report;
   std::error_code ignored;
-  write_file_atomic(dir / script_name, script);
-
+  const fs::path scripts = plot_scripts_dir();
   // gnuplot's own messages go to stderr so that stdout stays clean (--json).
-  const std::string command =
-      "cd " + shell_quote(dir.string()) + " && gnuplot " + shell_quote(script_name) + " 1>&2";
-  const int status = std::system(command.c_str());
+  std::string command = "cd " + shell_quote(dir.string()) + " && gnuplot";
+  std::string redraw = "# Redraws the figures of pistonopt here: gnuplot " + redraw_name + "\n";
+  std::vector<std::string> outputs;
+  for (const GnuplotCall& call : calls) {
+    const fs::path script = scripts / call.script;
+    if (!fs::is_regular_file(script, ignored)) {
+      report.message = "gnuplot script " + script.string() + " not found; plots skipped";
+      return report;
+    }
+    std::string run_statements;
+    redraw += "\n";
+    if (!call.comment.empty()) redraw += "# " + one_line(call.comment) + "\n";
+    const auto add = [&](const std::string& run, const std::string& redrawn) {
+      run_statements += (run_statements.empty() ? "" : "; ") + run;
+      redraw += redrawn + "\n";
+    };
+    for (const auto& statement : call.statements) add(statement, statement);
+    for (const auto& [name, png] : call.outputs) {
+      add(name + " = " + gnuplot_quote(gnuplot_part_name(png)), name + " = " + gnuplot_quote(png));
+      outputs.push_back(png);
+    }
+    redraw += "load " + gnuplot_quote(script.string()) + "\n";
+    command += " -e " + shell_quote(run_statements) + " " + shell_quote(script.string());
+  }
+  write_file_atomic(dir / redraw_name, redraw);
+
+  const int status = std::system((command + " 1>&2").c_str());
   if (status != 0) {
     for (const auto& name : outputs) fs::remove(dir / gnuplot_part_name(name), ignored);
-    report.message = "gnuplot failed (exit status " + std::to_string(status) + ") on " +
-                     (dir / script_name).string();
+    report.message = "gnuplot failed (exit status " + std::to_string(status) + ") drawing " +
+                     (dir / redraw_name).string();
     return report;
   }
   for (const auto& name : outputs) {
@@ -461,9 +391,20 @@ PlotReport write_plots(const fs::path& dir, const SimulationResult& result,
   }
   fs::create_directories(dir);
   if (!fs::exists(dir / "cycle.csv")) write_file_atomic(dir / "cycle.csv", cycle_csv(result.steps));
-  std::vector<std::string> outputs;
-  const std::string script = plot_script(result, options, title, outputs);
-  return run_gnuplot(dir, "plots.gp", script, outputs);
+  const SimulationSummary& s = result.summary;
+  GnuplotCall call("cycle.gp");
+  call.text("run_title", gnuplot_enhanced_escape(title + " — " + to_string(s.status)));
+  call.text("power_total", fixed("%.4g", s.power_total_W));
+  call.text("min_film", fixed("%.3g", s.min_film_m * 1e6));
+  call.number("clearance", options.piston.clearance_m * 1e6);
+  call.number("contact", 3.0 * options.surface.roughness_m * 1e6);
+  call.text("mean_hyd", fixed("%.4g", cycle_mean(result.steps, &StepRecord::power_hyd_W)));
+  call.text("mean_bdy", fixed("%.4g", cycle_mean(result.steps, &StepRecord::power_bdy_W)));
+  call.output("film_corners_output", "film_corners.png");
+  call.output("motion_output", "motion.png");
+  call.output("min_film_output", "min_film.png");
+  call.output("power_output", "power.png");
+  return run_gnuplot(dir, "plots.gp", {call});
 }
 
 std::string pressure_field_csv(const PressureSnapshot& snapshot) {
@@ -546,17 +487,6 @@ std::size_t display_width(const std::string& text) {
   std::size_t n = 0;
   for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80 ? 1 : 0;
   return n;
-}
-
-std::string png_terminal(int width, int height) {
-  const std::string size = std::to_string(width) + "," + std::to_string(height);
-  return "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-         "  set terminal pngcairo size " +
-         size +
-         " enhanced font 'Sans,11'\n"
-         "} else {\n"
-         "  set terminal png size " +
-         size + "\n}\n";
 }
 
 }  // namespace pistonopt

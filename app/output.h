@@ -10,11 +10,12 @@
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
-#include "model/piston_options.h"
 #include "model/number_format.h"
+#include "model/piston_options.h"
 #include "model/piston_simulation.h"
 
 namespace pistonopt {
@@ -71,29 +72,60 @@ struct PlotReport {
   std::vector<std::filesystem::path> files;  // PNGs written
 };
 
-// Writes plots.gp (and cycle.csv if missing) into dir and runs gnuplot there:
-// film_corners.png, motion.png, min_film.png, power.png. A missing gnuplot or a
-// failed plot is reported in the result, never thrown. title labels the plots.
+// Draws film_corners.png, motion.png, min_film.png and power.png into dir with
+// app/plots/cycle.gp from dir/cycle.csv (written if missing), and writes
+// plots.gp, which redraws them. A missing gnuplot or a failed plot is reported
+// in the result, never thrown. title labels the plots.
 PlotReport write_plots(const std::filesystem::path& dir, const SimulationResult& result,
                        const PistonModelOptions& options, const std::string& title);
 
-// Helpers of the gnuplot scripts (shared with the study plots).
-// 1-based column of a cycle.csv column name (throws std::logic_error if unknown).
-int cycle_csv_column(const std::string& name);
+// The plots are drawn by the gnuplot scripts of app/plots (cycle.gp, study.gp,
+// optimise.gp, pareto.gp), which read the CSV outputs in the output directory;
+// each takes its parameters (titles, numbers, file names) as gnuplot variables,
+// described at its top. plot_scripts_dir is where they are read from: the
+// source tree's app/plots (PISTONOPT_PLOTS_DIR, set by CMake).
+std::filesystem::path plot_scripts_dir();
+
+// One run of a plot script: the parameters, then the script.
+struct GnuplotCall {
+  explicit GnuplotCall(std::string script_name) : script(std::move(script_name)) {}
+
+  std::string script;                   // a file of plot_scripts_dir(), e.g. "cycle.gp"
+  std::string comment;                  // a line of the redraw script before the parameters
+  std::vector<std::string> statements;  // gnuplot statements setting the parameters
+  // (variable, PNG name): the variable is set to the file the figure is drawn to.
+  std::vector<std::pair<std::string, std::string>> outputs;
+
+  // name = 'value' (a gnuplot string; text that enhanced mode shows is escaped
+  // by the caller, gnuplot_enhanced_escape).
+  void text(const std::string& name, const std::string& value);
+  // name = the shortest round-trip form of value, NaN when it is not finite.
+  void number(const std::string& name, double value);
+  void integer(const std::string& name, long long value);
+  // A gnuplot array name[1..n] of strings.
+  void texts(const std::string& name, const std::vector<std::string>& values);
+  // The figure png: the script draws it to the variable's file.
+  void output(const std::string& name, const std::string& png);
+};
+
+// Helpers of the plots.
 // A gnuplot single-quoted string.
 std::string gnuplot_quote(const std::string& text);
 // Escapes the characters that gnuplot's enhanced text mode interprets (_ ^ { } @ & ~).
 std::string gnuplot_enhanced_escape(const std::string& text);
-// The temporary name a script draws png_name to (".NAME.part"); run_gnuplot renames it.
+// The temporary name a figure is drawn to (".NAME.part"); run_gnuplot renames it.
 std::string gnuplot_part_name(const std::string& png_name);
 // Whether a gnuplot executable is on the PATH.
 bool gnuplot_available();
-// Writes script atomically as dir/script_name and runs gnuplot on it in dir
-// (its messages go to stderr). The script draws every name of outputs to its
-// gnuplot_part_name; on success each is renamed into place. Failures are
-// reported in the result (temporaries removed), never thrown.
-PlotReport run_gnuplot(const std::filesystem::path& dir, const std::string& script_name,
-                       const std::string& script, const std::vector<std::string>& outputs);
+// Runs gnuplot in dir on the calls in order, each as -e "<its statements>"
+// <its script> (its messages go to stderr), every output drawn to its
+// gnuplot_part_name; on success each is renamed into place. Writes
+// dir/redraw_name, a gnuplot script that sets the same parameters (the outputs
+// to their final names) and loads the same scripts. Failures (a script not
+// found, gnuplot failing) are reported in the result (temporaries removed),
+// never thrown.
+PlotReport run_gnuplot(const std::filesystem::path& dir, const std::string& redraw_name,
+                       const std::vector<GnuplotCall>& calls);
 
 // Small text helpers shared by the reports (simulate, study, optimise).
 std::string one_line(const std::string& text);       // newlines and tabs to spaces
@@ -106,7 +138,5 @@ std::string aligned_table(const std::vector<std::vector<std::string>>& rows,
 // "| a | b |" and a newline, each cell through markdown_cell.
 std::string markdown_row(const std::vector<std::string>& cells);
 std::size_t display_width(const std::string& text);  // UTF-8 code points
-// gnuplot commands selecting pngcairo (else png) at the given size.
-std::string png_terminal(int width, int height);
 
 }  // namespace pistonopt

@@ -140,10 +140,6 @@ std::string toml_value(const toml::node& node) {
   return other.str();
 }
 
-std::string gnuplot_string(const std::string& text) {
-  return gnuplot_quote(gnuplot_enhanced_escape(text));
-}
-
 }  // namespace
 
 std::string format_number(const char* format, double value) {
@@ -500,93 +496,41 @@ PlotReport write_optimise_plots(const fs::path& dir, const OptimiseConfig& confi
     report.message = "gnuplot not found (install gnuplot-nox); plots skipped";
     return report;
   }
-  const std::string objective_label = with_unit(config.objective, unit_of(config.objective));
-  std::vector<std::string> outputs = {"convergence.png"};
-  std::ostringstream gp;
-  gp << "# Drawn by pistonopt optimise; redraw with: gnuplot optimise_plots.gp\n"
-     << "set encoding utf8\n"
-     << "set datafile separator ','\n"
-     << "set grid\n"
-     << png_terminal(1200, 700) << "set output " << gnuplot_quote(gnuplot_part_name(outputs[0]))
-     << "\n"
-     << "set title "
-     << gnuplot_string("convergence: " + outcome.result.driver + ", " +
-                       std::to_string(outcome.evaluations.size()) + " designs" +
-                       (failed > 0 ? " (" + std::to_string(failed) + " failed, not drawn)" : ""))
-     << "\n"
-     << "set xlabel 'evaluation'\n"
-     << "set ylabel " << gnuplot_string(objective_label) << "\n"
-     << "set key outside right top vertical Left reverse\n"
-     << "set lmargin at screen 0.09\n"
-     << "set rmargin at screen 0.74\n"
-     << "plot 'convergence.csv' skip 1 using 1:($3 == 1 ? $2 : 1/0) with points pt 7 ps 1.2 "
-        "lc 'web-blue' title 'feasible', \\\n"
-     << "     'convergence.csv' skip 1 using 1:($3 == 0 ? $2 : 1/0) with points pt 6 ps 1.2 "
-        "lc 'red' title 'infeasible', \\\n"
-     << "     'convergence.csv' skip 1 using 1:4 with steps lw 2 lc 'black' title 'best feasible "
-        "so far'";
-  if (std::isfinite(outcome.baseline.objective)) {
-    gp << ", \\\n     " << shortest(outcome.baseline.objective)
-       << " with lines dt 2 lw 1.5 lc 'gray40' title 'baseline'";
-  }
-  gp << "\nunset lmargin\nunset rmargin\n";
+  GnuplotCall call("optimise.gp");
+  call.text("convergence_title",
+            gnuplot_enhanced_escape(
+                "convergence: " + outcome.result.driver + ", " +
+                std::to_string(outcome.evaluations.size()) + " designs" +
+                (failed > 0 ? " (" + std::to_string(failed) + " failed, not drawn)" : "")));
+  call.text("objective_label",
+            gnuplot_enhanced_escape(with_unit(config.objective, unit_of(config.objective))));
+  call.number("baseline_objective", outcome.baseline.objective);
+  call.output("convergence_output", "convergence.png");
 
   const bool films = baseline != nullptr && baseline->simulated && best != nullptr &&
                      best->simulated && !baseline->simulation.steps.empty() &&
                      !best->simulation.steps.empty();
+  call.integer("films", films ? 1 : 0);
   if (films) {
     for (const auto& [name, run] : {std::pair{"baseline", baseline}, std::pair{"best", best}}) {
       write_results(dir / name, run->simulation);
     }
-    const auto col = [](const char* name) { return std::to_string(cycle_csv_column(name)); };
-    const double clearance_um = baseline->options.piston.clearance_m * 1e6;
     const std::string objective_unit =
         unit_of(config.objective).empty() ? "" : " " + unit_of(config.objective);
-    const double contact_um = 3e6 * baseline->options.surface.roughness_m;
-    const auto lines = [&](const char* column, bool titled) {
-      const auto title = [&](const std::string& t) {
-        return titled ? " title " + gnuplot_string(t) : std::string(" notitle");
-      };
-      return "'baseline/cycle.csv' skip 1 using " + col("crank_deg") + ":" + col(column) +
-             " with lines lw 2 lc 'black'" +
-             title("baseline (" + format_number("%.4g", outcome.baseline.objective) +
-                   objective_unit + ")") +
-             ", \\\n     'best/cycle.csv' skip 1 using " + col("crank_deg") + ":" + col(column) +
-             " with lines lw 2 lc 'web-blue'" +
-             title("optimum (" + format_number("%.4g", outcome.result.best->objective) +
-                   objective_unit + ")") +
-             ", \\\n     " + shortest(clearance_um) + " with lines dt 3 lw 1.5 lc 'gray40'" +
-             title("clearance c") + ", \\\n     " + shortest(contact_um) +
-             " with lines dt 2 lw 1.5 lc 'red'" + title("contact onset 3σ") + "\n";
-    };
-    const std::string xlabel = "set xlabel 'crank angle α [deg] (0 = top dead centre)'\n";
-    outputs.push_back("films.png");
-    gp << png_terminal(1500, 1000) << "set output " << gnuplot_quote(gnuplot_part_name("films.png"))
-       << "\n"
-       << "set xrange [0:360]\nset xtics 0,45,360\n"
-       << "set multiplot layout 2,2 title 'film thickness at the piston corners: optimum against "
-          "baseline' margins 0.06,0.80,0.08,0.91 spacing 0.07,0.11\n"
-       << "set key at screen 0.815,0.91 top left Left reverse\n"
-       << "set ylabel 'film thickness [µm]'\nset yrange [0:*]\nset offsets 0, 0, graph 0.06, 0\n"
-       << "unset xlabel\n"
-       << "set title 'skirt end, thrust side (θ = 0)'\nplot " << lines("h_skirt_thrust_um", true)
-       << "unset key\n"
-       << "set title 'skirt end, anti-thrust side (θ = 180°)'\nplot "
-       << lines("h_skirt_anti_um", false) << xlabel
-       << "set title 'head end, thrust side (θ = 0)'\nplot " << lines("h_head_thrust_um", false)
-       << "set title 'head end, anti-thrust side (θ = 180°)'\nplot "
-       << lines("h_head_anti_um", false) << "unset multiplot\n";
-    outputs.push_back("min_film.png");
-    gp << png_terminal(1200, 700) << "set output "
-       << gnuplot_quote(gnuplot_part_name("min_film.png")) << "\n"
-       << "set key outside right top vertical Left reverse\n"
-       << "set lmargin at screen 0.08\nset rmargin at screen 0.70\n"
-       << "set title 'minimum film thickness: optimum against baseline'\n"
-       << xlabel << "set ylabel 'minimum film thickness [µm]'\nset yrange [0:*]\n"
-       << "plot " << lines("h_min_um", true) << "unset lmargin\nunset rmargin\n";
+    call.text(
+        "baseline_title",
+        gnuplot_enhanced_escape("baseline (" + format_number("%.4g", outcome.baseline.objective) +
+                                objective_unit + ")"));
+    call.text("best_title",
+              gnuplot_enhanced_escape("optimum (" +
+                                      format_number("%.4g", outcome.result.best->objective) +
+                                      objective_unit + ")"));
+    call.number("clearance", baseline->options.piston.clearance_m * 1e6);
+    call.number("contact", 3e6 * baseline->options.surface.roughness_m);
+    call.output("films_output", "films.png");
+    call.output("min_film_output", "min_film.png");
   }
-  gp << "set output\n";
-  report = run_gnuplot(dir, "optimise_plots.gp", gp.str(), outputs);
+  report = run_gnuplot(dir, "optimise_plots.gp", {call});
   if (report.ok && !films) {
     report.ok = false;
     report.message = "no feasible optimum: only convergence.png was drawn";

@@ -13,7 +13,7 @@
 //  - best.toml: a complete model config of the optimum that `pistonopt simulate`
 //    runs as is (the base config with the shared overrides and the design applied);
 //  - with --plot: the convergence history and the optimum's films against the
-//    baseline's (gnuplot, through optim/output.h's helpers).
+//    baseline's (gnuplot, app/plots/optimise.gp).
 // Files are written atomically.
 #pragma once
 
@@ -82,8 +82,9 @@ std::vector<std::filesystem::path> write_optimise_results(const std::filesystem:
 // evaluation, feasible and infeasible, the running best feasible and the
 // baseline); with the simulated baseline and optimum (their cycle.csv are
 // written into dir/baseline and dir/best with summary.json), films.png (the film
-// at the four corners) and min_film.png, optimum against baseline. Problems
-// (no gnuplot, ...) are reported, never thrown.
+// at the four corners) and min_film.png, optimum against baseline, with
+// app/plots/optimise.gp; optimise_plots.gp redraws them. Problems (no gnuplot,
+// ...) are reported, never thrown.
 PlotReport write_optimise_plots(const std::filesystem::path& dir, const OptimiseConfig& config,
                                 const OptimiseOutcome& outcome, const DesignRun* baseline,
                                 const DesignRun* best);

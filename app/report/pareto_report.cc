@@ -308,25 +308,19 @@ PlotReport write_pareto_plot(const fs::path& dir, const OptimiseConfig& config,
     report.message = "gnuplot not found (install gnuplot-nox); pareto.png skipped";
     return report;
   }
-  const auto quote = [](const std::string& text) {
-    return gnuplot_quote(gnuplot_enhanced_escape(text));
-  };
-  std::ostringstream gp;
-  gp << "# Drawn by pistonopt pareto; redraw with: gnuplot pareto_plot.gp\n"
-     << "set encoding utf8\nset datafile separator ','\nset grid\n"
-     << png_terminal(1200, 800) << "set output " << gnuplot_quote(gnuplot_part_name("pareto.png"))
-     << "\n"
-     << "set title "
-     << quote("Pareto front (" + f.method + "): " + std::to_string(f.front.size()) +
-              " designs of " + std::to_string(outcome.evaluations.size()) + " evaluated")
-     << "\n"
-     << "set xlabel " << quote(labelled(config.objective)) << "\n"
-     << "set ylabel " << quote(labelled(p.figure) + (p.maximise ? " (maximised)" : "")) << "\n"
-     << "set key outside right top vertical Left reverse\n"
-     << "set lmargin at screen 0.11\nset rmargin at screen 0.70\n";
-  if (log_axis) gp << "set logscale y\nset format y '10^{%L}'\n";
+  GnuplotCall call("pareto.gp");
+  call.text("plot_title",
+            gnuplot_enhanced_escape("Pareto front (" + f.method +
+                                    "): " + std::to_string(f.front.size()) + " designs of " +
+                                    std::to_string(outcome.evaluations.size()) + " evaluated"));
+  call.text("first_label", gnuplot_enhanced_escape(labelled(config.objective)));
+  call.text("second_label",
+            gnuplot_enhanced_escape(labelled(p.figure) + (p.maximise ? " (maximised)" : "")));
+  call.integer("log_axis", log_axis ? 1 : 0);
   // The second axis frames the front and the baseline (other designs far
   // above are clipped): a factor 3 (log) or 10 % of the span (linear) around them.
+  double ymin = std::numeric_limits<double>::quiet_NaN();
+  double ymax = ymin;
   {
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
@@ -339,44 +333,42 @@ PlotReport write_pareto_plot(const fs::path& dir, const OptimiseConfig& config,
     if (outcome.baseline.feasible) include(y(figure_of(outcome.baseline, p.figure)));
     if (std::isfinite(lo) && hi > lo) {
       if (log_axis && lo > 0.0) {
-        gp << "set yrange [" << shortest(lo / 3.0) << ":" << shortest(hi * 3.0) << "]\n";
+        ymin = lo / 3.0;
+        ymax = hi * 3.0;
       } else if (!log_axis) {
         const double margin = 0.1 * (hi - lo);
-        gp << "set yrange [" << shortest(lo - margin) << ":" << shortest(hi + margin) << "]\n";
+        ymin = lo - margin;
+        ymax = hi + margin;
       }
     }
   }
+  call.number("ymin", ymin);
+  call.number("ymax", ymax);
+  call.integer("knee", f.front.empty() ? 0 : 1);
   if (!f.front.empty()) {
     const Evaluation& knee = f.front[f.knee];
-    gp << "set label 1 " << quote(" knee (design " + std::to_string(f.knee + 1) + ")") << " at "
-       << shortest(knee.objective) << "," << shortest(y(figure_of(knee, p.figure)))
-       << " left offset 1,1 front\n";
+    call.text("knee_label",
+              gnuplot_enhanced_escape(" knee (design " + std::to_string(f.knee + 1) + ")"));
+    call.number("knee_x", knee.objective);
+    call.number("knee_y", y(figure_of(knee, p.figure)));
   }
-  gp << "plot 'pareto_points.csv' index 0 skip 1 using 2:($4 == 0 ? $3 : 1/0) with points pt 7 "
-        "ps 0.8 lc 'gray70' title 'other designs evaluated', \\\n"
-     << "     'pareto_points.csv' index 1 using 2:3 with linespoints pt 7 ps 1.4 lw 2 "
-        "lc 'web-blue' title 'front', \\\n";
+  call.integer("zeros", zeros ? 1 : 0);
   if (zeros) {
-    gp << "     'pareto_points.csv' index 0 skip 1 using 2:($5 == 1 ? $3 : 1/0) with points pt 9 "
-          "ps 1.6 lc 'dark-green' title "
-       << quote("zero " + p.figure + " (drawn at the axis floor)") << ", \\\n";
+    call.text("zeros_title",
+              gnuplot_enhanced_escape("zero " + p.figure + " (drawn at the axis floor)"));
   }
   const double base_second = figure_of(outcome.baseline, p.figure);
-  if (outcome.baseline.feasible && std::isfinite(base_second)) {
-    gp << "     '+' using (" << shortest(outcome.baseline.objective) << "):("
-       << shortest(y(base_second)) << ") every ::0::0 with points pt 5 ps 2 lc 'red' title "
-       << quote("baseline (evaluation " + std::to_string(outcome.baseline.index) + ")");
-  } else {
-    gp << "     1/0 notitle";
+  const bool baseline = outcome.baseline.feasible && std::isfinite(base_second);
+  call.integer("baseline", baseline ? 1 : 0);
+  if (baseline) {
+    call.number("baseline_x", outcome.baseline.objective);
+    call.number("baseline_y", y(base_second));
+    call.text("baseline_title",
+              gnuplot_enhanced_escape("baseline (evaluation " +
+                                      std::to_string(outcome.baseline.index) + ")"));
   }
-  if (!f.front.empty()) {
-    const Evaluation& knee = f.front[f.knee];
-    gp << ", \\\n     '+' using (" << shortest(knee.objective) << "):("
-       << shortest(y(figure_of(knee, p.figure)))
-       << ") every ::0::0 with points pt 6 ps 3 lw 2 lc 'black' title 'knee point'";
-  }
-  gp << "\nset output\n";
-  return run_gnuplot(dir, "pareto_plot.gp", gp.str(), {"pareto.png"});
+  call.output("output", "pareto.png");
+  return run_gnuplot(dir, "pareto_plot.gp", {call});
 }
 
 }  // namespace pistonopt

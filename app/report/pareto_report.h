@@ -36,8 +36,9 @@ std::vector<std::filesystem::path> write_pareto_results(const std::filesystem::p
                                                         const OptimiseConfig& config,
                                                         const ParetoOutcome& outcome);
 
-// Writes pareto_points.csv and pareto_plot.gp and draws pareto.png; problems (no
-// gnuplot, ...) are reported, never thrown.
+// Writes pareto_points.csv and draws pareto.png from it with app/plots/pareto.gp;
+// pareto_plot.gp redraws it. Problems (no gnuplot, ...) are reported, never
+// thrown.
 PlotReport write_pareto_plot(const std::filesystem::path& dir, const OptimiseConfig& config,
                              const ParetoOutcome& outcome);
 

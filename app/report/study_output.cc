@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <sstream>
 #include <system_error>
 
 #include "app/report/json_output.h"
@@ -122,7 +121,6 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
   return out;
 }
 
-// The terminal block of a gnuplot script for a PNG of the given size.
 // The same value for every case of the group, or NaN.
 double common_value(const std::vector<const PistonModelOptions*>& options,
                     double (*get)(const PistonModelOptions&)) {
@@ -133,18 +131,9 @@ double common_value(const std::vector<const PistonModelOptions*>& options,
   return first;
 }
 
-std::string group_plot_script(const Study& study, const StudyResult& result,
-                              std::vector<std::string>& outputs) {
-  const auto col = [](const char* name) { return std::to_string(cycle_csv_column(name)); };
-  std::ostringstream gp;
-  gp << "# Drawn by pistonopt study from <case>/cycle.csv; redraw with: gnuplot study_plots.gp\n"
-     << "set encoding utf8\n"
-     << "set datafile separator ','\n"
-     << "set grid\n"
-     << "set xrange [0:360]\n"
-     << "set xtics 0,45,360\n";
-
-  // The reference case, drawn first (in black) in every group's figures.
+// One call of app/plots/study.gp per group with a simulated case: the
+// reference case first (in black, in every group), then the group's own.
+std::vector<GnuplotCall> group_plot_calls(const Study& study, const StudyResult& result) {
   std::size_t reference = study.cases.size();
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
     if (!study.reference.empty() && study.cases[i].name == study.reference) reference = i;
@@ -154,6 +143,7 @@ std::string group_plot_script(const Study& study, const StudyResult& result,
            !result.cases[i].simulation.steps.empty();
   };
 
+  std::vector<GnuplotCall> calls;
   for (std::size_t g = 0; g < study.groups.size(); ++g) {
     std::vector<std::size_t> members;
     for (std::size_t i = 0; i < study.cases.size(); ++i) {
@@ -163,87 +153,37 @@ std::string group_plot_script(const Study& study, const StudyResult& result,
     if (members.empty() && !reference_here) continue;
     if (plotted(reference)) members.insert(members.begin(), reference);
     std::vector<const PistonModelOptions*> options;
-    for (const std::size_t i : members) options.push_back(&result.cases[i].options);
+    std::vector<std::string> files;
+    std::vector<std::string> titles;
+    for (const std::size_t i : members) {
+      options.push_back(&result.cases[i].options);
+      const StudyCase& c = study.cases[i];
+      std::string label = c.name;
+      if (i == reference && c.group != g) label += " (reference)";
+      const StudyCaseResult& r = result.cases[i];
+      if (!r.converged()) label += " (" + std::string(to_string(r.status)) + ")";
+      files.push_back(c.name + "/cycle.csv");
+      titles.push_back(gnuplot_enhanced_escape(label));
+    }
     const StudyGroup& group = study.groups[g];
-    const double clearance_um = 1e6 * common_value(options, [](const PistonModelOptions& o) {
-                                  return o.piston.clearance_m;
-                                });
-    const double contact_um = 3e6 * common_value(options, [](const PistonModelOptions& o) {
-                                return o.surface.roughness_m;
-                              });
-
-    // The lines of every case of the group for one cycle.csv column; only the
-    // first panel of a figure carries the key.
-    const auto lines = [&](const char* column, bool titled) {
-      std::string out;
-      std::size_t k = 0;  // line style of the group's own cases
-      for (const std::size_t i : members) {
-        const StudyCase& c = study.cases[i];
-        std::string label = c.name;
-        if (i == reference && study.cases[i].group != g) label += " (reference)";
-        const StudyCaseResult& r = result.cases[i];
-        if (!r.converged()) label += " (" + std::string(to_string(r.status)) + ")";
-        std::string style = " with lines lw 2 lc 'black'";
-        if (i != reference) {
-          style = " with lines lw 2 lt " + std::to_string(k % 7 + 1) + " dt " +
-                  std::to_string(k / 7 + 1);
-          ++k;
-        }
-        out += gnuplot_quote(c.name + "/cycle.csv") + " skip 1 using " + col("crank_deg") + ":" +
-               col(column) + style +
-               (titled ? " title " + gnuplot_quote(gnuplot_enhanced_escape(label)) : " notitle") +
-               ", \\\n     ";
-      }
-      if (std::isfinite(clearance_um)) {
-        out += shortest(clearance_um) + " with lines dt 3 lw 1.5 lc 'gray40' " +
-               (titled ? "title 'clearance c'" : "notitle") + ", \\\n     ";
-      }
-      if (std::isfinite(contact_um)) {
-        out += shortest(contact_um) + " with lines dt 2 lw 1.5 lc 'red' " +
-               (titled ? "title 'contact onset 3σ'" : "notitle") + ", \\\n     ";
-      }
-      out.resize(out.size() - std::string(", \\\n     ").size());
-      return out + "\n";
-    };
-    const std::string title = gnuplot_enhanced_escape(group.name);
-    const std::string xlabel = "set xlabel 'crank angle α [deg] (0 = top dead centre)'\n";
-
-    const std::string films = group.slug + "_films.png";
-    outputs.push_back(films);
-    gp << "\n# group: " << one_line(group.name) << "\n"
-       << png_terminal(1500, 1000) << "set output " << gnuplot_quote(gnuplot_part_name(films))
-       << "\n"
-       << "set multiplot layout 2,2 title "
-       << gnuplot_quote(title + " — film thickness at the piston corners")
-       << " margins 0.06,0.80,0.08,0.91 spacing 0.07,0.11\n"
-       << "set key at screen 0.815,0.91 top left Left reverse\n"
-       << "set ylabel 'film thickness [µm]'\n"
-       << "set yrange [0:*]\n"
-       << "unset xlabel\n"
-       << "set title 'skirt end, thrust side (θ = 0)'\n"
-       << "plot " << lines("h_skirt_thrust_um", true) << "unset key\n"
-       << "set title 'skirt end, anti-thrust side (θ = 180°)'\n"
-       << "plot " << lines("h_skirt_anti_um", false) << xlabel
-       << "set title 'head end, thrust side (θ = 0)'\n"
-       << "plot " << lines("h_head_thrust_um", false)
-       << "set title 'head end, anti-thrust side (θ = 180°)'\n"
-       << "plot " << lines("h_head_anti_um", false) << "unset multiplot\n";
-
-    const std::string min_film = group.slug + "_min_film.png";
-    outputs.push_back(min_film);
-    gp << png_terminal(1200, 700) << "set output " << gnuplot_quote(gnuplot_part_name(min_film))
-       << "\n"
-       << "set lmargin at screen 0.08\n"
-       << "set rmargin at screen 0.74\n"
-       << "set key outside right top vertical Left reverse\n"
-       << "set title " << gnuplot_quote(title + " — minimum film thickness") << "\n"
-       << xlabel << "set ylabel 'minimum film thickness [µm]'\n"
-       << "set yrange [0:*]\n"
-       << "plot " << lines("h_min_um", true) << "set lmargin\n"
-       << "set rmargin\n";
+    GnuplotCall call("study.gp");
+    call.comment = "group: " + group.name;
+    call.text("group_title", gnuplot_enhanced_escape(group.name));
+    call.integer("n", static_cast<long long>(members.size()));
+    call.texts("files", files);
+    call.texts("titles", titles);
+    call.integer("reference", members.front() == reference ? 1 : 0);
+    call.number("clearance", 1e6 * common_value(options, [](const PistonModelOptions& o) {
+                               return o.piston.clearance_m;
+                             }));
+    call.number("contact", 3e6 * common_value(options, [](const PistonModelOptions& o) {
+                             return o.surface.roughness_m;
+                           }));
+    call.output("films_output", group.slug + "_films.png");
+    call.output("min_film_output", group.slug + "_min_film.png");
+    calls.push_back(std::move(call));
   }
-  gp << "set output\n";
-  return gp.str();
+  return calls;
 }
 
 }  // namespace
@@ -379,9 +319,8 @@ PlotReport write_study_plots(const fs::path& dir, const Study& study, const Stud
     report.message = "gnuplot not found (install gnuplot-nox); plots skipped";
     return report;
   }
-  std::vector<std::string> outputs;
-  const std::string script = group_plot_script(study, result, outputs);
-  if (outputs.empty()) {
+  const std::vector<GnuplotCall> calls = group_plot_calls(study, result);
+  if (calls.empty()) {
     report.message = "no case was simulated; plots skipped";
     return report;
   }
@@ -394,7 +333,7 @@ PlotReport write_study_plots(const fs::path& dir, const Study& study, const Stud
       write_file_atomic(csv, cycle_csv(r.simulation.steps));
     }
   }
-  return run_gnuplot(dir, "study_plots.gp", script, outputs);
+  return run_gnuplot(dir, "study_plots.gp", calls);
 }
 
 }  // namespace pistonopt

@@ -42,11 +42,12 @@ std::vector<std::filesystem::path> write_study_results(const std::filesystem::pa
                                                        const Study& study,
                                                        const StudyResult& result);
 
-// Writes study_plots.gp into dir and runs gnuplot there: per group
-// <slug>_films.png (four panels: skirt/thrust, skirt/anti-thrust, head/thrust,
-// head/anti-thrust) and <slug>_min_film.png, one line per simulated case, from
-// DIR/<case>/cycle.csv (written if missing). A group without a simulated case
-// gets no figures. A missing gnuplot or a failed plot is reported, never thrown.
+// Draws into dir, with app/plots/study.gp once per group, <slug>_films.png (four
+// panels: skirt/thrust, skirt/anti-thrust, head/thrust, head/anti-thrust) and
+// <slug>_min_film.png, one line per simulated case, from DIR/<case>/cycle.csv
+// (written if missing); study_plots.gp redraws them. A group without a
+// simulated case gets no figures. A missing gnuplot or a failed plot is
+// reported, never thrown.
 PlotReport write_study_plots(const std::filesystem::path& dir, const Study& study,
                              const StudyResult& result);
 
