@@ -9,6 +9,8 @@
 #   make check-sanitize   only the sanitizer build and its unit tests
 #   make fuzz   only the fuzzing (FUZZ_TIME=600 make fuzz for a longer session)
 #   make bench  build and run every benchmark
+#   make baselines   run every benchmark and keep its raw results as
+#               bench/baselines/<benchmark>.json (Google Benchmark's JSON)
 #   make deps   install the missing Debian packages only
 
 MAKEFLAGS += --no-print-directory
@@ -32,7 +34,7 @@ FUZZ_TIME ?= 20
 FUZZ_SEED ?= 1
 FUZZ_TARGETS = config pressure_table
 
-.PHONY: all deps configure build run test check check-sanitize san-build fuzz bench clean
+.PHONY: all deps configure build run test check check-sanitize san-build fuzz bench baselines clean
 
 all: build
 
@@ -92,6 +94,15 @@ bench: build
 	else \
 	  for b in $$benches; do echo "== $$b"; $$b || exit 1; done; \
 	fi
+
+BENCH_REPETITIONS ?= 5
+baselines: build
+	@mkdir -p bench/baselines
+	@for b in $$(find $(BUILD_DIR) -maxdepth 1 -type f -name '*_benchmark' -perm -u+x | sort); do \
+	  name=$$(basename $$b); echo "== $$name -> bench/baselines/$$name.json"; \
+	  $$b --benchmark_repetitions=$(BENCH_REPETITIONS) --benchmark_report_aggregates_only=true \
+	      --benchmark_out=bench/baselines/$$name.json --benchmark_out_format=json || exit 1; \
+	done
 
 clean:
 	rm -rf $(BUILD_DIR) $(SAN_BUILD_DIR)
