@@ -86,6 +86,13 @@ std::string join(const std::vector<std::string>& items) {
   return out.empty() ? "none" : out;
 }
 
+// The names of the design statuses, as the status column holds them.
+std::vector<std::string> status_names() {
+  std::vector<std::string> names;
+  for (const DesignStatus status : design_statuses()) names.emplace_back(to_string(status));
+  return names;
+}
+
 }  // namespace
 
 std::vector<std::string> HistoryLayout::columns() const {
@@ -121,7 +128,7 @@ std::string HistoryLayout::row(const Evaluation& e) const {
   out += ',' + shortest(e.objective);
   out += e.result.ok ? ",true" : ",false";
   out += e.feasible ? ",true" : ",false";
-  out += ',' + csv_cell(e.result.status);
+  out += ',' + csv_cell(to_string(e.result.status));
   out += ',' + csv_cell(e.result.reason);
   out += ',' + shortest(e.wall_time_s);
   return out + "\n";
@@ -259,7 +266,13 @@ HistoryContents read_history(const fs::path& path, const std::vector<std::string
     e.objective = number(column.at("objective"));
     e.result.ok = flag("ok");
     e.feasible = flag("feasible");
-    e.result.status = f[column.at("status")];
+    const std::string& status = f[column.at("status")];
+    const std::optional<DesignStatus> parsed = parse_design_status(status);
+    if (!parsed) {
+      throw HistoryError(at + ": status = \"" + status +
+                         "\" is not known; one of: " + join(status_names()));
+    }
+    e.result.status = *parsed;
     e.result.reason = f[column.at("reason")];
     e.wall_time_s = number(column.at("evaluation_time_s"));
     contents.evaluations.push_back(std::move(e));

@@ -339,7 +339,7 @@ class OptimiseProgress {
 
   // Feasible, or the worst violated constraint, or why the design failed.
   std::string constraint_status(const pistonopt::Evaluation& e) const {
-    if (!e.result.ok) return e.result.status;
+    if (!e.result.ok) return pistonopt::to_string(e.result.status);
     if (e.feasible) return "feasible";
     std::size_t worst = 0;
     for (std::size_t i = 1; i < e.constraints.size(); ++i) {
@@ -419,7 +419,8 @@ int run_optimise(const OptimiseArgs& args) {
     std::cerr << "optimise " << args.config << ": " << config.variables.size()
               << " variables, minimise " << config.objective << ", "
               << config.constraints.size() + config.lands.size() << " constraints, "
-              << config.driver.algorithm << " (" << config.driver.max_evaluations << " evaluations";
+              << pistonopt::to_string(config.driver.algorithm) << " ("
+              << config.driver.max_evaluations << " evaluations";
     if (config.driver.starts > 1) std::cerr << " x " << config.driver.starts << " starts";
     std::cerr << ")\n";
   }
@@ -447,7 +448,7 @@ int run_optimise(const OptimiseArgs& args) {
     std::cout << pistonopt::optimise_json(config, outcome) << std::flush;
   } else {
     std::cout << pistonopt::comparison_table_text(config, outcome) << "\n"
-              << "driver " << result.driver << ": " << result.status
+              << "driver " << result.driver << ": " << pistonopt::to_string(result.status)
               << (result.message.empty() ? "" : " (" + result.message + ")") << "\n";
     if (result.best) {
       const auto limits = pistonopt::active_limits(config, *result.best);
@@ -489,7 +490,8 @@ int run_optimise(const OptimiseArgs& args) {
   }
 
   if (!result.best) {
-    std::cerr << "pistonopt: no feasible design was found (" << result.status
+    std::cerr << "pistonopt: no feasible design was found ("
+              << pistonopt::to_string(result.status)
               << (result.message.empty() ? "" : ": " + result.message) << ")\n";
     return kExitNotConverged;
   }
@@ -518,7 +520,7 @@ int run_pareto(const ParetoArgs& args) {
                  "configs/pareto.toml)\n";
     return kExitBadInput;
   }
-  if (!args.method.empty()) config.pareto.method = args.method;
+  if (!args.method.empty()) config.pareto.method = *pistonopt::parse_pareto_method(args.method);
   if (args.jobs > 0) config.pareto.jobs = args.jobs;
 
   const fs::path dir(args.out);
@@ -533,9 +535,10 @@ int run_pareto(const ParetoArgs& args) {
     const pistonopt::ParetoOptions& p = config.pareto;
     std::cerr << "pareto " << args.config << ": " << config.variables.size() << " variables, "
               << config.objective << " (min) against " << p.figure << " ("
-              << (p.maximise ? "max" : "min") << "), " << p.method;
-    if (p.method == "epsilon") {
-      std::cerr << " (" << p.points << " levels, " << config.driver.algorithm << ")";
+              << (p.maximise ? "max" : "min") << "), " << pistonopt::to_string(p.method);
+    if (p.method == pistonopt::ParetoMethod::epsilon) {
+      std::cerr << " (" << p.points << " levels, " << pistonopt::to_string(config.driver.algorithm)
+                << ")";
     } else {
       std::cerr << " (" << p.population << " x " << p.generations << " generations, seed " << p.seed
                 << ")";

@@ -20,10 +20,10 @@
 
 #include "app/config.h"
 #include "app/output.h"
-#include "optim/piston_evaluator.h"
 #include "app/study.h"
 #include "app/text_file.h"
 #include "optim/figures.h"
+#include "optim/piston_evaluator.h"
 
 namespace pistonopt {
 namespace {
@@ -37,6 +37,14 @@ std::string join(const std::vector<std::string>& items) {
     out += item;
   }
   return out;
+}
+
+// The names of an enum's values, as to_string writes them (for messages).
+template <typename Enum>
+std::vector<std::string> names_of(const std::vector<Enum>& values) {
+  std::vector<std::string> names;
+  for (const Enum value : values) names.emplace_back(to_string(value));
+  return names;
 }
 
 // Throws for any key of table not in allowed, naming it and the allowed ones.
@@ -175,9 +183,9 @@ std::string check_figure(const TableReader& reader, std::string_view key,
   const std::vector<std::string> names = physical_figure_names();
   if (std::find(names.begin(), names.end(), figure) == names.end()) {
     const auto known = find_figure(figure);
-    const std::string what =
-        known ? " is a solver counter, not a physical figure of the design"
-              : " is not a figure of the simulation" + suggestion(figure, names);
+    const std::string what = known
+                                 ? " is a solver counter, not a physical figure of the design"
+                                 : " is not a figure of the simulation" + suggestion(figure, names);
     reader.fail(key, "figure \"" + figure + "\"" + what + "; one of: " + join(names));
   }
   return figure;
@@ -438,11 +446,12 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     const TableReader r(*driver, src, toml_where(src, *driver), "[driver]");
     DriverOptions& d = config.driver;
     if (const auto v = r.text("algorithm")) {
-      const auto& names = driver_algorithms();
-      if (std::find(names.begin(), names.end(), *v) == names.end()) {
-        r.fail("algorithm", "algorithm \"" + *v + "\" is not known; one of: " + join(names));
+      const std::optional<Algorithm> algorithm = parse_algorithm(*v);
+      if (!algorithm) {
+        r.fail("algorithm", "algorithm \"" + *v +
+                                "\" is not known; one of: " + join(names_of(driver_algorithms())));
       }
-      d.algorithm = *v;
+      d.algorithm = *algorithm;
     }
     const auto real = [&r](const char* key, double& field) {
       if (const auto v = r.real(key)) field = *v;
@@ -509,7 +518,14 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
         field = *v;
       }
     };
-    choice("method", p.method, {"epsilon", "nsga2"});
+    if (const auto v = r.text("method")) {
+      const std::optional<ParetoMethod> method = parse_pareto_method(*v);
+      if (!method) {
+        r.fail("method",
+               "method = \"" + *v + "\" is not known; one of: " + join(names_of(pareto_methods())));
+      }
+      p.method = *method;
+    }
     choice("spacing", p.spacing, {"auto", "log", "linear"});
     const auto integer = [&r](const char* key, auto& field, std::int64_t lower,
                               std::int64_t upper) {

@@ -82,7 +82,9 @@ struct Run {
   std::string error;   // the exception of a failed run
 };
 
-bool is_global(const std::string& algorithm) { return algorithm.rfind("GN_", 0) == 0; }
+bool is_global(pistonopt::Algorithm algorithm) {
+  return std::string(pistonopt::to_string(algorithm)).rfind("GN_", 0) == 0;
+}
 
 Run run_one(const std::string& name, const pistonopt::OptimiseConfig& config) {
   Run run;
@@ -124,20 +126,20 @@ const Study& study() {
       return r;
     }
     pistonopt::OptimiseConfig reference = base;
-    reference.driver.algorithm = "LN_COBYLA";
+    reference.driver.algorithm = pistonopt::Algorithm::ln_cobyla;
     reference.driver.xtol_rel = 1e-6;
     reference.driver.ftol_rel = 1e-9;
     reference.driver.max_evaluations = 200;
     reference.driver.starts = 4;
     reference.driver.jobs = 1;
     r.reference = run_one("reference (COBYLA, tight, 4 starts)", reference);
-    for (const std::string& algorithm : pistonopt::driver_algorithms()) {
+    for (const pistonopt::Algorithm algorithm : pistonopt::driver_algorithms()) {
       pistonopt::OptimiseConfig config = base;
       config.driver.algorithm = algorithm;
       config.driver.max_evaluations = is_global(algorithm) ? kGlobalBudget : kLocalBudget;
       config.driver.starts = 1;
       config.driver.jobs = 1;
-      r.drivers.push_back(run_one(algorithm, config));
+      r.drivers.push_back(run_one(pistonopt::to_string(algorithm), config));
     }
     auto consider = [&r](const Run& run) {
       for (const Sample& x : run.samples) {
@@ -184,8 +186,8 @@ void report(benchmark::State& state, const Run& run, double best, const std::str
   state.counters["best_W"] = best;
   char label[240];
   std::snprintf(label, sizeof label, "%s: %s%s; f* from %s", result.driver.c_str(),
-                result.status.c_str(), reached != nullptr ? "" : ", never in the band",
-                best_from.c_str());
+                pistonopt::to_string(result.status),
+                reached != nullptr ? "" : ", never in the band", best_from.c_str());
   state.SetLabel(label);
 }
 
@@ -213,9 +215,10 @@ void BM_Reference(benchmark::State& state) {
 // namespace-scope vector of optim/drivers.cc, which may still be empty while
 // this file's static initialisers run.
 void register_benchmarks() {
-  const std::vector<std::string>& algorithms = pistonopt::driver_algorithms();
+  const std::vector<pistonopt::Algorithm>& algorithms = pistonopt::driver_algorithms();
   for (std::size_t i = 0; i < algorithms.size(); ++i) {
-    benchmark::RegisterBenchmark(("BM_Driver/" + algorithms[i]).c_str(), BM_Driver, i)
+    benchmark::RegisterBenchmark(
+        (std::string("BM_Driver/") + pistonopt::to_string(algorithms[i])).c_str(), BM_Driver, i)
         ->Unit(benchmark::kSecond)
         ->Iterations(1)
         ->UseManualTime();

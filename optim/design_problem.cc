@@ -1,5 +1,4 @@
 #include "optim/design_problem.h"
-#include "model/number_format.h"
 
 #include <algorithm>
 #include <charconv>
@@ -10,6 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "model/number_format.h"
+
 namespace pistonopt {
 namespace {
 
@@ -17,6 +18,65 @@ namespace {
 double limit_scale(double limit) { return limit != 0.0 ? std::abs(limit) : 1.0; }
 
 }  // namespace
+
+const char* to_string(DesignStatus status) {
+  switch (status) {
+    case DesignStatus::not_run:
+      return "not_run";
+    case DesignStatus::converged:
+      return "converged";
+    case DesignStatus::not_converged:
+      return "not_converged";
+    case DesignStatus::numerical_failure:
+      return "numerical_failure";
+    case DesignStatus::invalid_design:
+      return "invalid_design";
+    case DesignStatus::missing_figure:
+      return "missing_figure";
+    case DesignStatus::non_finite:
+      return "non_finite";
+    case DesignStatus::failed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+std::optional<DesignStatus> parse_design_status(std::string_view text) {
+  for (const DesignStatus status : design_statuses()) {
+    if (text == to_string(status)) return status;
+  }
+  return std::nullopt;
+}
+
+const std::vector<DesignStatus>& design_statuses() {
+  static const std::vector<DesignStatus> statuses = {
+      DesignStatus::not_run,           DesignStatus::converged,      DesignStatus::not_converged,
+      DesignStatus::numerical_failure, DesignStatus::invalid_design, DesignStatus::missing_figure,
+      DesignStatus::non_finite,        DesignStatus::failed};
+  return statuses;
+}
+
+const char* to_string(OptimiserStatus status) {
+  switch (status) {
+    case OptimiserStatus::not_run:
+      return "not_run";
+    case OptimiserStatus::converged:
+      return "converged";
+    case OptimiserStatus::max_evaluations:
+      return "max_evaluations";
+    case OptimiserStatus::max_time:
+      return "max_time";
+    case OptimiserStatus::roundoff_limited:
+      return "roundoff_limited";
+    case OptimiserStatus::forced_stop:
+      return "forced_stop";
+    case OptimiserStatus::failure:
+      return "failure";
+    case OptimiserStatus::no_feasible_point:
+      return "no_feasible_point";
+  }
+  return "unknown";
+}
 
 DesignProblem::DesignProblem(std::vector<DesignVariable> variables, std::string objective_figure,
                              std::vector<FigureConstraint> figure_constraints,
@@ -93,11 +153,11 @@ Evaluation DesignProblem::complete(const std::vector<double>& x, EvaluatorResult
       const auto it = r.figures.find(figure);
       if (it == r.figures.end()) {
         r.ok = false;
-        r.status = "missing_figure";
+        r.status = DesignStatus::missing_figure;
         r.reason = "the evaluation has no figure " + figure;
       } else if (!std::isfinite(it->second)) {
         r.ok = false;
-        r.status = "non_finite";
+        r.status = DesignStatus::non_finite;
         r.reason = figure + " is not finite (" + shortest(it->second) + ")";
       }
     };
@@ -147,7 +207,7 @@ Evaluation DesignProblem::evaluate(const std::vector<double>& x) {
     if (!std::isfinite(xi)) {
       // Not a design (and not a key the cache can order): never simulated, never recorded.
       EvaluatorResult r;
-      r.status = "invalid_design";
+      r.status = DesignStatus::invalid_design;
       r.reason = "a design variable is not finite";
       return complete(x, std::move(r), 0.0);
     }
@@ -173,14 +233,14 @@ Evaluation DesignProblem::evaluate(const std::vector<double>& x) {
     r = evaluator_(x);
   } catch (const std::exception& error) {
     r = EvaluatorResult{};
-    r.status = "failed";
+    r.status = DesignStatus::failed;
     r.reason = error.what();
   } catch (...) {
     r = EvaluatorResult{};
-    r.status = "failed";
+    r.status = DesignStatus::failed;
     r.reason = "unknown exception in the evaluator";
   }
-  if (!r.ok && r.status.empty()) r.status = "failed";
+  if (!r.ok && r.status == DesignStatus::not_run) r.status = DesignStatus::failed;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Evaluation e = complete(x, std::move(r), wall);

@@ -18,9 +18,41 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace pistonopt {
+
+// What became of the evaluation of one design (EvaluatorResult::status); the
+// names of to_string are those of history.csv and the reports.
+enum class DesignStatus {
+  not_run,            // no status given (an evaluator's failure without one is failed)
+  converged,          // the simulation reached the periodic steady state
+  not_converged,      // the cycle budget was spent first
+  numerical_failure,  // Newton failed in a crank step or a value became non-finite
+  invalid_design,     // the design does not load, or the model rejects it
+  missing_figure,     // the evaluation lacks a figure the problem reads
+  non_finite,         // a figure is not finite
+  failed,             // the evaluator threw, or failed without a status
+};
+const char* to_string(DesignStatus status);
+// The status named `text` (as to_string writes it), if any.
+std::optional<DesignStatus> parse_design_status(std::string_view text);
+// Every status, in declaration order.
+const std::vector<DesignStatus>& design_statuses();
+
+// How a driver run ended (OptimiserResult::status).
+enum class OptimiserStatus {
+  not_run,            // no driver ran
+  converged,          // the driver's own stopping test (tolerances) was met
+  max_evaluations,    // the evaluation budget was used
+  max_time,           // the time limit was reached
+  roundoff_limited,   // NLopt: roundoff limited the progress (the point is usable)
+  forced_stop,        // the stop callback ended the run
+  failure,            // the driver failed
+  no_feasible_point,  // the run saw no feasible design
+};
+const char* to_string(OptimiserStatus status);
 
 struct DesignVariable {
   std::string key;     // config key the variable sets, e.g. "groove.width_mm"
@@ -54,8 +86,8 @@ struct LinearConstraint {
 
 // What the evaluator returns for one design.
 struct EvaluatorResult {
-  bool ok = false;                        // simulation ran and converged, values finite
-  std::string status;                     // "converged", "not_converged", "invalid_design", ...
+  bool ok = false;  // simulation ran and converged, values finite
+  DesignStatus status = DesignStatus::not_run;
   std::string reason;                     // why not ok
   std::map<std::string, double> figures;  // summary figures (power_total_W, min_film_um, ...)
 };
@@ -134,10 +166,9 @@ class DesignProblem {
 
 // Result of a driver run.
 struct OptimiserResult {
-  std::string driver;   // "nlopt:LN_COBYLA", "ceres", "multistart(4)x...", ...
-  std::string status;   // "converged", "max_evaluations", "max_time", "roundoff_limited",
-                        // "forced_stop", "failure", "no_feasible_point"
-  std::string message;  // driver's own message / reason
+  std::string driver;  // "nlopt:LN_COBYLA", "ceres", "multistart(4)x...", ...
+  OptimiserStatus status = OptimiserStatus::not_run;
+  std::string message;             // driver's own message / reason
   std::optional<Evaluation> best;  // best feasible point seen (re-checked), if any
   int evaluations = 0;             // distinct designs evaluated during this run
   int simulations = 0;             // of which simulated (not from cache/history)

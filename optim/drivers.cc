@@ -83,15 +83,6 @@ constexpr double kPenaltyGrowth = 10.0;
 // rounding extends over about 1/k = 1 % of a limit.
 constexpr double kSoftplusSharpness = 100.0;
 
-// A function-local static: safe to use during static initialisation (e.g. by a
-// benchmark registered at namespace scope).
-const std::vector<std::string>& algorithm_names() {
-  static const std::vector<std::string> names = {"LN_COBYLA",     "LN_BOBYQA",        "LN_SBPLX",
-                                                 "LN_NELDERMEAD", "GN_ORIG_DIRECT_L", "GN_ISRES",
-                                                 "ceres"};
-  return names;
-}
-
 double seconds_between(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
 }
@@ -212,18 +203,19 @@ class Tracker {
 
   // Polls `stop` and the deadline; records why the run is to end.
   bool interrupted() {
-    if (!reason_.empty()) return true;
+    if (reason_) return true;
     if (stop_ && stop_()) {
-      reason_ = "forced_stop";
+      reason_ = OptimiserStatus::forced_stop;
     } else if (deadline_ && Clock::now() >= *deadline_) {
-      reason_ = "max_time";
+      reason_ = OptimiserStatus::max_time;
     }
-    return !reason_.empty();
+    return reason_.has_value();
   }
-  void interrupt(std::string reason) {
-    if (reason_.empty()) reason_ = std::move(reason);
+  void interrupt(OptimiserStatus reason) {
+    if (!reason_) reason_ = reason;
   }
-  const std::string& interruption() const { return reason_; }
+  // Why the run was ended early (forced_stop, max_time or max_evaluations), if it was.
+  const std::optional<OptimiserStatus>& interruption() const { return reason_; }
   double remaining_time_s() const {
     return deadline_ ? seconds_between(Clock::now(), *deadline_) : 0.0;
   }
@@ -254,7 +246,7 @@ class Tracker {
   std::function<bool()> stop_;
   Deadline deadline_;
   int budget_;
-  std::string reason_;
+  std::optional<OptimiserStatus> reason_;
   double reference_ = 1.0;
   double largest_ = 0.0;
   std::exception_ptr error_;
@@ -277,22 +269,22 @@ double reference_objective(Tracker& tracker, const DriverOptions& options, std::
   return 1.0;
 }
 
-std::string interruption_text(const std::string& reason) {
-  if (reason == "max_time") return "time limit reached";
-  if (reason == "max_evaluations") return "evaluation budget used";
+std::string interruption_text(OptimiserStatus reason) {
+  if (reason == OptimiserStatus::max_time) return "time limit reached";
+  if (reason == OptimiserStatus::max_evaluations) return "evaluation budget used";
   return "stopped on request";
 }
 
 struct RunOutcome {
   OptimiserResult result;
   std::set<std::vector<double>> visited;
-  std::string cut_short;  // "forced_stop" or "max_time" when the run was ended early
+  std::optional<OptimiserStatus> cut_short;  // forced_stop or max_time when ended early
 };
 
 std::string driver_name(const DriverOptions& options) {
-  if (options.algorithm == "ceres") return "ceres";
-  if (options.algorithm == "LN_NELDERMEAD") return "nlopt:AUGLAG+LN_NELDERMEAD";
-  return "nlopt:" + options.algorithm;
+  if (options.algorithm == Algorithm::ceres) return "ceres";
+  if (options.algorithm == Algorithm::ln_neldermead) return "nlopt:AUGLAG+LN_NELDERMEAD";
+  return std::string("nlopt:") + to_string(options.algorithm);
 }
 
 void fill_best(const DesignProblem& problem, const Tracker& tracker, OptimiserResult& result) {
@@ -300,7 +292,7 @@ void fill_best(const DesignProblem& problem, const Tracker& tracker, OptimiserRe
   result.active_constraints.clear();
   result.sensitivities.clear();
   if (!result.best) {
-    result.status = "no_feasible_point";
+    result.status = OptimiserStatus::no_feasible_point;
     return;
   }
   const std::size_t figures = problem.figure_constraints().size();
@@ -317,14 +309,24 @@ void fill_best(const DesignProblem& problem, const Tracker& tracker, OptimiserRe
 // ---------------------------------------------------------------------------
 // NLopt
 
-nlopt::algorithm nlopt_algorithm(const std::string& name) {
-  if (name == "LN_COBYLA") return nlopt::LN_COBYLA;
-  if (name == "LN_BOBYQA") return nlopt::LN_BOBYQA;
-  if (name == "LN_SBPLX") return nlopt::LN_SBPLX;
-  if (name == "LN_NELDERMEAD") return nlopt::AUGLAG;
-  if (name == "GN_ORIG_DIRECT_L") return nlopt::GN_ORIG_DIRECT_L;
-  if (name == "GN_ISRES") return nlopt::GN_ISRES;
-  throw std::invalid_argument("unknown NLopt algorithm " + name);
+nlopt::algorithm nlopt_algorithm(Algorithm algorithm) {
+  switch (algorithm) {
+    case Algorithm::ln_cobyla:
+      return nlopt::LN_COBYLA;
+    case Algorithm::ln_bobyqa:
+      return nlopt::LN_BOBYQA;
+    case Algorithm::ln_sbplx:
+      return nlopt::LN_SBPLX;
+    case Algorithm::ln_neldermead:
+      return nlopt::AUGLAG;
+    case Algorithm::gn_orig_direct_l:
+      return nlopt::GN_ORIG_DIRECT_L;
+    case Algorithm::gn_isres:
+      return nlopt::GN_ISRES;
+    case Algorithm::ceres:
+      break;
+  }
+  throw std::invalid_argument(std::string("not an NLopt algorithm: ") + to_string(algorithm));
 }
 
 std::string nlopt_result_text(nlopt::result r) {
@@ -346,19 +348,19 @@ std::string nlopt_result_text(nlopt::result r) {
   }
 }
 
-std::string nlopt_status(nlopt::result r) {
+OptimiserStatus nlopt_status(nlopt::result r) {
   switch (r) {
     case nlopt::SUCCESS:
     case nlopt::STOPVAL_REACHED:
     case nlopt::FTOL_REACHED:
     case nlopt::XTOL_REACHED:
-      return "converged";
+      return OptimiserStatus::converged;
     case nlopt::MAXEVAL_REACHED:
-      return "max_evaluations";
+      return OptimiserStatus::max_evaluations;
     case nlopt::MAXTIME_REACHED:
-      return "max_time";
+      return OptimiserStatus::max_time;
     default:
-      return "failure";
+      return OptimiserStatus::failure;
   }
 }
 
@@ -390,7 +392,7 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) no
     const std::vector<double> design = t.design(x);
     // The budget is a hard limit: DIRECT checks NLopt's maxeval only once per
     // iteration and would overshoot it.
-    if (t.over_budget(design)) t.interrupt("max_evaluations");
+    if (t.over_budget(design)) t.interrupt(OptimiserStatus::max_evaluations);
     if (t.interrupted()) {
       stop_nlopt(*round.opt);
       return t.failure_value();
@@ -419,7 +421,7 @@ double nlopt_constraint(unsigned n, const double* x, double* grad, void* data) n
   if (grad != nullptr) std::fill(grad, grad + n, 0.0);
   try {
     const std::vector<double> design = t.design(x);
-    if (t.over_budget(design)) t.interrupt("max_evaluations");
+    if (t.over_budget(design)) t.interrupt(OptimiserStatus::max_evaluations);
     if (t.interrupted()) {
       stop_nlopt(*c.round->opt);
       return 1.0;
@@ -456,16 +458,16 @@ void run_nlopt(const DriverOptions& options, Tracker& t, OptimiserResult& result
   std::vector<double> x = t.start();
   const int rounds = penalised && m > 0 ? 1 + kPenaltyIncreases : 1;
   int rounds_run = 0;
-  std::string status;
+  OptimiserStatus status = OptimiserStatus::not_run;
   std::string text;
   for (int round = 0; round < rounds; ++round) {
     if (t.interrupted()) {
-      status = t.interruption();
+      status = *t.interruption();
       text = interruption_text(status);
       break;
     }
     if (t.remaining_budget() <= 0) {
-      status = "max_evaluations";
+      status = OptimiserStatus::max_evaluations;
       text = "evaluation budget used";
       break;
     }
@@ -516,19 +518,19 @@ void run_nlopt(const DriverOptions& options, Tracker& t, OptimiserResult& result
       status = nlopt_status(r);
       text = nlopt_result_text(r);
     } catch (const nlopt::roundoff_limited&) {
-      status = "roundoff_limited";
+      status = OptimiserStatus::roundoff_limited;
       text = "roundoff limited (the point is usable)";
     } catch (const nlopt::forced_stop&) {
       t.rethrow_if_failed();
-      status = t.interruption().empty() ? "forced_stop" : t.interruption();
+      status = t.interruption().value_or(OptimiserStatus::forced_stop);
       text = interruption_text(status);
     } catch (const std::invalid_argument& e) {
       t.rethrow_if_failed();
-      status = "failure";
+      status = OptimiserStatus::failure;
       text = std::string("NLopt rejected its arguments (") + e.what() + ")";
     } catch (const std::runtime_error& e) {
       t.rethrow_if_failed();
-      status = "failure";
+      status = OptimiserStatus::failure;
       text = std::string("NLopt failed (") + e.what() + ")";
     }
     t.rethrow_if_failed();
@@ -536,7 +538,7 @@ void run_nlopt(const DriverOptions& options, Tracker& t, OptimiserResult& result
     std::optional<Evaluation> returned;
     if (t.was_visited(x)) returned = t.evaluate_only(x);
     if (!penalised || m == 0) break;
-    if (status != "converged" && status != "roundoff_limited") break;
+    if (status != OptimiserStatus::converged && status != OptimiserStatus::roundoff_limited) break;
     if (!returned || max_violation(problem, *returned) <= problem.feasibility_tolerance()) break;
     if (round + 1 == rounds) break;
     weight *= kPenaltyGrowth;
@@ -544,8 +546,8 @@ void run_nlopt(const DriverOptions& options, Tracker& t, OptimiserResult& result
 
   result.status = status;
   std::ostringstream msg;
-  msg << "NLopt " << (auglag ? "AUGLAG with LN_NELDERMEAD" : options.algorithm) << ": " << text
-      << " after " << t.requested() << " designs";
+  msg << "NLopt " << (auglag ? "AUGLAG with LN_NELDERMEAD" : to_string(options.algorithm)) << ": "
+      << text << " after " << t.requested() << " designs";
   if (penalised && m > 0) {
     msg << "; quadratic penalty, " << rounds_run << " round" << (rounds_run == 1 ? "" : "s")
         << ", final weight " << format_double(weight);
@@ -632,7 +634,7 @@ class CeresResiduals {
     try {
       if (t.failed()) return false;
       const std::vector<double> design = scaling_.design(parameters[0]);
-      if (t.over_budget(design)) t.interrupt("max_evaluations");
+      if (t.over_budget(design)) t.interrupt(OptimiserStatus::max_evaluations);
       if (t.interrupted()) return false;
       const Evaluation e = t.evaluate(design);
       const std::size_t m = t.problem().constraint_count();
@@ -723,21 +725,21 @@ void run_ceres(const DriverOptions& options, Tracker& t, OptimiserResult& result
   ceres::Solve(solver, &least_squares, &summary);
   t.rethrow_if_failed();
 
-  if (!t.interruption().empty()) {
-    result.status = t.interruption();
+  if (t.interruption()) {
+    result.status = *t.interruption();
   } else if (t.has_deadline() && t.remaining_time_s() <= 0.0) {
-    result.status = "max_time";
+    result.status = OptimiserStatus::max_time;
   } else {
     switch (summary.termination_type) {
       case ceres::CONVERGENCE:
       case ceres::USER_SUCCESS:
-        result.status = "converged";
+        result.status = OptimiserStatus::converged;
         break;
       case ceres::NO_CONVERGENCE:
-        result.status = "max_evaluations";
+        result.status = OptimiserStatus::max_evaluations;
         break;
       default:
-        result.status = "failure";
+        result.status = OptimiserStatus::failure;
         break;
     }
   }
@@ -747,8 +749,8 @@ void run_ceres(const DriverOptions& options, Tracker& t, OptimiserResult& result
 
   std::ostringstream msg;
   msg << "Ceres: ";
-  if (result.status == "forced_stop" || result.status == "max_time" ||
-      (result.status == "max_evaluations" && !t.interruption().empty())) {
+  if (result.status == OptimiserStatus::forced_stop || result.status == OptimiserStatus::max_time ||
+      (result.status == OptimiserStatus::max_evaluations && t.interruption())) {
     msg << interruption_text(result.status);  // Ceres' own message says "callback aborted"
   } else {
     msg << summary.message;
@@ -768,15 +770,17 @@ RunOutcome run_one(DesignProblem& problem, const DriverOptions& options,
   OptimiserResult result;
   result.driver = driver_name(options);
   if (tracker.interrupted()) {
-    result.status = tracker.interruption();
+    result.status = *tracker.interruption();
     result.message = "not started: " + interruption_text(result.status);
-  } else if (options.algorithm == "ceres") {
+  } else if (options.algorithm == Algorithm::ceres) {
     run_ceres(options, tracker, result);
   } else {
     run_nlopt(options, tracker, result);
   }
-  std::string cut_short;
-  if (result.status == "forced_stop" || result.status == "max_time") cut_short = result.status;
+  std::optional<OptimiserStatus> cut_short;
+  if (result.status == OptimiserStatus::forced_stop || result.status == OptimiserStatus::max_time) {
+    cut_short = result.status;
+  }
   fill_best(problem, tracker, result);
   result.evaluations = static_cast<int>(tracker.visited().size());
   result.simulations = problem.simulations() - simulations0;
@@ -792,16 +796,44 @@ Deadline deadline_of(const DriverOptions& options, Clock::time_point t0) {
 
 }  // namespace
 
-void DriverOptions::validate() const {
-  const auto& names = algorithm_names();
-  if (std::find(names.begin(), names.end(), algorithm) == names.end()) {
-    std::string list;
-    for (const auto& a : names) {
-      if (!list.empty()) list += ", ";
-      list += a;
-    }
-    invalid_option("algorithm", "\"" + algorithm + "\"", "one of " + list);
+const char* to_string(Algorithm algorithm) {
+  switch (algorithm) {
+    case Algorithm::ln_cobyla:
+      return "LN_COBYLA";
+    case Algorithm::ln_bobyqa:
+      return "LN_BOBYQA";
+    case Algorithm::ln_sbplx:
+      return "LN_SBPLX";
+    case Algorithm::ln_neldermead:
+      return "LN_NELDERMEAD";
+    case Algorithm::gn_orig_direct_l:
+      return "GN_ORIG_DIRECT_L";
+    case Algorithm::gn_isres:
+      return "GN_ISRES";
+    case Algorithm::ceres:
+      return "ceres";
   }
+  return "unknown";
+}
+
+std::optional<Algorithm> parse_algorithm(std::string_view text) {
+  for (const Algorithm algorithm : driver_algorithms()) {
+    if (text == to_string(algorithm)) return algorithm;
+  }
+  return std::nullopt;
+}
+
+// A function-local static: safe to use during static initialisation (e.g. by a
+// benchmark registered at namespace scope).
+const std::vector<Algorithm>& driver_algorithms() {
+  static const std::vector<Algorithm> algorithms = {
+      Algorithm::ln_cobyla,     Algorithm::ln_bobyqa,        Algorithm::ln_sbplx,
+      Algorithm::ln_neldermead, Algorithm::gn_orig_direct_l, Algorithm::gn_isres,
+      Algorithm::ceres};
+  return algorithms;
+}
+
+void DriverOptions::validate() const {
   if (!(initial_step > 0.0 && initial_step <= 1.0)) {
     invalid_option("initial_step", format_double(initial_step), "in (0, 1]");
   }
@@ -830,8 +862,6 @@ void DriverOptions::validate() const {
                    "finite (0: the initial design's objective)");
   }
 }
-
-const std::vector<std::string>& driver_algorithms() { return algorithm_names(); }
 
 OptimiserResult run_driver(DesignProblem& problem, const DriverOptions& options,
                            const std::vector<double>& start, const std::function<bool()>& stop) {
@@ -895,14 +925,14 @@ OptimiserResult run_multistart(DesignProblem& problem, const DriverOptions& opti
   result.driver = "multistart(" + std::to_string(starts) + ")x" + driver_name(options);
   std::set<std::vector<double>> visited;
   std::optional<std::size_t> best;
-  std::map<std::string, int> statuses;
-  std::string interruption;
+  std::map<std::string, int> statuses;  // by name: the message lists them alphabetically
+  std::optional<OptimiserStatus> interruption;
   for (std::size_t k = 0; k < starts; ++k) {
     if (!outcomes[k]) continue;
     const OptimiserResult& r = outcomes[k]->result;
     visited.insert(outcomes[k]->visited.begin(), outcomes[k]->visited.end());
-    ++statuses[r.status];
-    if (!outcomes[k]->cut_short.empty()) interruption = outcomes[k]->cut_short;
+    ++statuses[to_string(r.status)];
+    if (outcomes[k]->cut_short) interruption = outcomes[k]->cut_short;
     if (r.best && (!best || r.best->objective < outcomes[*best]->result.best->objective)) best = k;
   }
 
@@ -922,11 +952,11 @@ OptimiserResult run_multistart(DesignProblem& problem, const DriverOptions& opti
     result.sensitivities = r.sensitivities;
     msg << "; best from start " << *best << ": " << r.message;
   } else {
-    result.status = "no_feasible_point";
+    result.status = OptimiserStatus::no_feasible_point;
     msg << "; no start found a feasible design";
   }
   // A multi-start cut short reports why, whatever its best start did.
-  if (!interruption.empty() && result.best) result.status = interruption;
+  if (interruption && result.best) result.status = *interruption;
   result.message = msg.str();
   result.evaluations = static_cast<int>(visited.size());
   result.simulations = problem.simulations() - simulations0;

@@ -11,23 +11,41 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "optim/design_problem.h"
 
 namespace pistonopt {
 
+// The drivers; to_string gives the names of the optimisation files ("LN_COBYLA", ...).
+enum class Algorithm {
+  ln_cobyla,         // "LN_COBYLA"
+  ln_bobyqa,         // "LN_BOBYQA"
+  ln_sbplx,          // "LN_SBPLX"
+  ln_neldermead,     // "LN_NELDERMEAD" (through AUGLAG)
+  gn_orig_direct_l,  // "GN_ORIG_DIRECT_L"
+  gn_isres,          // "GN_ISRES"
+  ceres,             // "ceres"
+};
+const char* to_string(Algorithm algorithm);
+// The algorithm named `text` (as to_string writes it), if any.
+std::optional<Algorithm> parse_algorithm(std::string_view text);
+// Every algorithm, in declaration order.
+const std::vector<Algorithm>& driver_algorithms();
+
 struct DriverOptions {
-  std::string algorithm = "LN_COBYLA";  // an NLopt algorithm name above, or "ceres"
-  double initial_step = 0.1;            // initial step, fraction of each variable's range
-  double xtol_rel = 1e-4;               // relative tolerance on the design
-  double ftol_rel = 1e-6;               // relative tolerance on the objective
-  int max_evaluations = 200;            // per start
-  double max_time_s = 0.0;              // wall-clock limit of the whole run; 0: none
-  int starts = 1;                       // multi-start: 1 = the initial point only
-  unsigned seed = 1;                    // space-filling points of the multi-start
-  int jobs = 1;                         // starts run in parallel
+  Algorithm algorithm = Algorithm::ln_cobyla;
+  double initial_step = 0.1;  // initial step, fraction of each variable's range
+  double xtol_rel = 1e-4;     // relative tolerance on the design
+  double ftol_rel = 1e-6;     // relative tolerance on the objective
+  int max_evaluations = 200;  // per start
+  double max_time_s = 0.0;    // wall-clock limit of the whole run; 0: none
+  int starts = 1;             // multi-start: 1 = the initial point only
+  unsigned seed = 1;          // space-filling points of the multi-start
+  int jobs = 1;               // starts run in parallel
   // Ceres least squares: residuals sqrt(objective / reference) and
   // sqrt(weight) * softplus-smoothed constraint violations.
   double ceres_relative_step = 1e-3;  // central-difference step, fraction of each range
@@ -38,7 +56,7 @@ struct DriverOptions {
 };
 
 // One local run from `start` (clipped into the bounds). `stop` is polled between
-// evaluations; returning true ends the run with status "forced_stop".
+// evaluations; returning true ends the run with status forced_stop.
 OptimiserResult run_driver(DesignProblem& problem, const DriverOptions& options,
                            const std::vector<double>& start,
                            const std::function<bool()>& stop = {});
@@ -49,8 +67,5 @@ OptimiserResult run_driver(DesignProblem& problem, const DriverOptions& options,
 // options.jobs.
 OptimiserResult run_multistart(DesignProblem& problem, const DriverOptions& options,
                                const std::function<bool()>& stop = {});
-
-// Names of the algorithms accepted by DriverOptions::algorithm.
-const std::vector<std::string>& driver_algorithms();
 
 }  // namespace pistonopt

@@ -78,14 +78,16 @@ EpsilonSolve run_solve(DesignProblem& sub, const DriverOptions& driver,
     } else {
       r = run_driver(sub, driver, start, stop);
     }
-    solve.status = r.status;
+    solve.status = solve_status(r.status);
     solve.message = r.message;
     solve.best = r.best;
     solve.evaluations = r.evaluations;
     solve.simulations = r.simulations;
-    if (!r.best && solve.status == "converged") solve.status = "no_feasible_point";
+    if (!r.best && solve.status == SolveStatus::converged) {
+      solve.status = SolveStatus::no_feasible_point;
+    }
   } catch (const std::exception& e) {
-    solve.status = "failed";
+    solve.status = SolveStatus::failed;
     solve.message = e.what();
   }
   solve.wall_time_s = seconds_since(begin);
@@ -236,12 +238,13 @@ void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const Dri
   out.solves.push_back(least_second);
   if (hooks.progress) {
     for (const auto& s : out.solves) {
-      hooks.progress(s.name + ": " + s.status + ", " + std::to_string(s.simulations) +
+      hooks.progress(s.name + ": " + to_string(s.status) + ", " + std::to_string(s.simulations) +
                      " simulations");
     }
   }
   if (!least_first.best) {
-    out.note = "the least-" + first + " solve found no feasible design (" + least_first.status +
+    out.note = "the least-" + first + " solve found no feasible design (" +
+               to_string(least_first.status) +
                (least_first.message.empty() ? "" : ": " + least_first.message) + ")";
     return;
   }
@@ -324,7 +327,7 @@ void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const Dri
   };
   auto report = [&](const EpsilonSolve& s) {
     if (!hooks.progress) return;
-    std::string line = s.name + ": " + s.status;
+    std::string line = s.name + ": " + to_string(s.status);
     if (!s.message.empty() && !s.best) line += " (" + s.message + ")";
     if (s.best) {
       line += ", " + first + " " + short_number(s.best->objective);
@@ -527,11 +530,76 @@ void as_problem_sees_it(DesignProblem& problem, std::vector<EpsilonSolve>& solve
 
 }  // namespace
 
+const char* to_string(ParetoMethod method) {
+  switch (method) {
+    case ParetoMethod::epsilon:
+      return "epsilon";
+    case ParetoMethod::nsga2:
+      return "nsga2";
+  }
+  return "unknown";
+}
+
+std::optional<ParetoMethod> parse_pareto_method(std::string_view text) {
+  for (const ParetoMethod method : pareto_methods()) {
+    if (text == to_string(method)) return method;
+  }
+  return std::nullopt;
+}
+
+const std::vector<ParetoMethod>& pareto_methods() {
+  static const std::vector<ParetoMethod> methods = {ParetoMethod::epsilon, ParetoMethod::nsga2};
+  return methods;
+}
+
+const char* to_string(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::not_run:
+      return "not_run";
+    case SolveStatus::converged:
+      return "converged";
+    case SolveStatus::max_evaluations:
+      return "max_evaluations";
+    case SolveStatus::max_time:
+      return "max_time";
+    case SolveStatus::roundoff_limited:
+      return "roundoff_limited";
+    case SolveStatus::forced_stop:
+      return "forced_stop";
+    case SolveStatus::failure:
+      return "failure";
+    case SolveStatus::no_feasible_point:
+      return "no_feasible_point";
+    case SolveStatus::failed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+SolveStatus solve_status(OptimiserStatus status) {
+  switch (status) {
+    case OptimiserStatus::not_run:
+      return SolveStatus::not_run;
+    case OptimiserStatus::converged:
+      return SolveStatus::converged;
+    case OptimiserStatus::max_evaluations:
+      return SolveStatus::max_evaluations;
+    case OptimiserStatus::max_time:
+      return SolveStatus::max_time;
+    case OptimiserStatus::roundoff_limited:
+      return SolveStatus::roundoff_limited;
+    case OptimiserStatus::forced_stop:
+      return SolveStatus::forced_stop;
+    case OptimiserStatus::failure:
+      return SolveStatus::failure;
+    case OptimiserStatus::no_feasible_point:
+      return SolveStatus::no_feasible_point;
+  }
+  return SolveStatus::failure;
+}
+
 void ParetoOptions::validate() const {
   if (figure.empty()) throw std::invalid_argument("figure must name a summary figure");
-  if (method != "epsilon" && method != "nsga2") {
-    throw std::invalid_argument("method \"" + method + "\" is not known; one of: epsilon, nsga2");
-  }
   if (spacing != "auto" && spacing != "log" && spacing != "linear") {
     throw std::invalid_argument("spacing \"" + spacing +
                                 "\" is not known; one of: auto, log, linear");
@@ -685,7 +753,7 @@ ParetoFront compute_pareto_front(DesignProblem& problem, const ParetoOptions& op
   local.validate();
   ParetoFront out;
   out.method = options.method;
-  if (options.method == "nsga2") {
+  if (options.method == ParetoMethod::nsga2) {
     run_nsga2(problem, options, hooks, out);
   } else {
     run_epsilon(problem, options, local, hooks, out);

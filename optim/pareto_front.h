@@ -26,6 +26,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "optim/design_problem.h"
@@ -33,10 +34,21 @@
 
 namespace pistonopt {
 
+// How the front is found; to_string gives the names of the files ("epsilon", "nsga2").
+enum class ParetoMethod {
+  epsilon,  // the epsilon-constraint ladder on the local driver
+  nsga2,    // NSGA-II (pagmo2)
+};
+const char* to_string(ParetoMethod method);
+// The method named `text` (as to_string writes it), if any.
+std::optional<ParetoMethod> parse_pareto_method(std::string_view text);
+// Every method, in declaration order.
+const std::vector<ParetoMethod>& pareto_methods();
+
 struct ParetoOptions {
   std::string figure = "wear_rate_m3_per_s";  // the second objective (a summary figure)
   bool maximise = false;                      // the second figure is maximised (e.g. min_film_um)
-  std::string method = "epsilon";             // "epsilon" or "nsga2"
+  ParetoMethod method = ParetoMethod::epsilon;
   // epsilon: levels of the ladder strictly below the least-first design's value
   // (the last is the least value found). The front has at most
   // points + refine + 1 designs (the least-first design and one per bound).
@@ -65,13 +77,30 @@ struct ParetoOptions {
 // The second objective in minimised form: the figure, negated when maximised.
 double second_objective(const ParetoOptions& options, const Evaluation& e);
 
+// How an epsilon-constraint solve ended: its driver's status (OptimiserStatus,
+// same names), or failed when the solve threw.
+enum class SolveStatus {
+  not_run,
+  converged,
+  max_evaluations,
+  max_time,
+  roundoff_limited,
+  forced_stop,
+  failure,
+  no_feasible_point,
+  failed,  // the solve threw; the reason is its message
+};
+const char* to_string(SolveStatus status);
+// The solve status of a driver's status (the same name).
+SolveStatus solve_status(OptimiserStatus status);
+
 // One epsilon-constraint solve.
 struct EpsilonSolve {
   std::string name;      // "least power_total_W", "eps 3: wear_rate_m3_per_s <= 1e-19", ...
   double epsilon = 0.0;  // the bound on the second figure (its unit; NaN for the anchor)
   int round = 0;         // bisection round it ran in (0: anchors), or its last restart's
   int restarts = 0;      // restarts from another solve's better optimum (repair rounds)
-  std::string status;    // the driver's status, or "failed" with the reason in message
+  SolveStatus status = SolveStatus::not_run;
   std::string message;
   // Its optimum (feasible for the solve's bound), if any, as the problem sees
   // it: objective = the first figure, index = the problem's evaluation index.
@@ -82,7 +111,7 @@ struct EpsilonSolve {
 };
 
 struct ParetoFront {
-  std::string method;
+  ParetoMethod method = ParetoMethod::epsilon;
   std::vector<Evaluation> candidates;  // the method's answers (solve optima / final population)
   std::vector<Evaluation>
       front;  // their non-dominated feasible designs, by increasing first figure

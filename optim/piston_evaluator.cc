@@ -9,6 +9,23 @@
 #include "optim/figures.h"
 
 namespace pistonopt {
+namespace {
+
+DesignStatus design_status(SimulationStatus status) {
+  switch (status) {
+    case SimulationStatus::not_run:
+      return DesignStatus::not_run;
+    case SimulationStatus::converged:
+      return DesignStatus::converged;
+    case SimulationStatus::not_converged:
+      return DesignStatus::not_converged;
+    case SimulationStatus::numerical_failure:
+      return DesignStatus::numerical_failure;
+  }
+  return DesignStatus::failed;
+}
+
+}  // namespace
 
 ModelConfig design_config(const ModelConfig& base, const std::vector<DesignVariable>& variables,
                           const std::vector<double>& x) {
@@ -56,7 +73,7 @@ DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
   try {
     for (const double value : x) {
       if (!std::isfinite(value)) {
-        r.status = "invalid_design";
+        r.status = DesignStatus::invalid_design;
         r.reason = "a design variable is not finite";
         return run;
       }
@@ -65,7 +82,7 @@ DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
       run.options = build_options(design_config(base_, variables_, x));
       run.loaded = true;
     } catch (const ConfigError& e) {
-      r.status = "invalid_design";
+      r.status = DesignStatus::invalid_design;
       r.reason = e.what();
       return run;
     }
@@ -73,13 +90,13 @@ DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
       run.simulation = simulate(run.options, start);
       run.simulated = true;
     } catch (const std::invalid_argument& e) {
-      r.status = "invalid_design";
+      r.status = DesignStatus::invalid_design;
       r.reason = e.what();
       return run;
     }
     const SimulationSummary& s = run.simulation.summary;
     r.figures = summary_figures(s);
-    r.status = to_string(s.status);
+    r.status = design_status(s.status);
     if (!s.converged()) {
       r.reason =
           s.message.empty() ? "the simulation did not reach the periodic steady state" : s.message;
@@ -87,7 +104,7 @@ DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
     }
     for (const auto& [figure, value] : r.figures) {
       if (!std::isfinite(value)) {
-        r.status = "non_finite";
+        r.status = DesignStatus::non_finite;
         r.reason = figure + " is not finite (" + shortest(value) + ")";
         return run;
       }
@@ -95,11 +112,11 @@ DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
     r.ok = true;
   } catch (const std::exception& e) {
     r.ok = false;
-    r.status = "failed";
+    r.status = DesignStatus::failed;
     r.reason = e.what();
   } catch (...) {
     r.ok = false;
-    r.status = "failed";
+    r.status = DesignStatus::failed;
     r.reason = "unknown exception in the simulation";
   }
   return run;

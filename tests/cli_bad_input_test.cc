@@ -465,6 +465,12 @@ TEST_F(CliBadHistory, TextInANumber) {
                         {"history.csv:3", "groove.edge_from_skirt_mm", "abc", "not a number"});
 }
 
+TEST_F(CliBadHistory, UnknownStatus) {
+  check_resume_rejected(kHistoryHeader + "1,7.04,2.5,2.5,true,true,converged,,0.1\n" +
+                            "2,7.5,2.5,2.5,true,true,done,,0.1\n",
+                        {"history.csv:3", "status = \"done\" is not known", "converged"});
+}
+
 TEST_F(CliBadHistory, MissingFields) {
   check_resume_rejected(kHistoryHeader + "1,7.04,2.5\n",
                         {"history.csv:2", "3 fields", "header has 9"});

@@ -23,7 +23,7 @@ std::vector<DesignVariable> two_variables() {
 EvaluatorResult analytic(const std::vector<double>& x) {
   EvaluatorResult r;
   r.ok = true;
-  r.status = "converged";
+  r.status = DesignStatus::converged;
   r.figures["f"] = x[0] * x[0] + x[1] * x[1];
   r.figures["g"] = x[0] + x[1];
   r.figures["h"] = x[0] - x[1];
@@ -175,7 +175,7 @@ TEST(DesignProblem, AFailedDesignIsAnInfeasiblePointWithItsReason) {
   Fixture fx([](const std::vector<double>& x) {
     if (x[0] > 3.0) {
       EvaluatorResult r;
-      r.status = "not_converged";
+      r.status = DesignStatus::not_converged;
       r.reason = "cycle budget spent";
       r.figures["f"] = 1.0;  // last-cycle figures do not make it usable
       return r;
@@ -187,7 +187,7 @@ TEST(DesignProblem, AFailedDesignIsAnInfeasiblePointWithItsReason) {
   const Evaluation e = fx.problem.evaluate({3.5, 1.0});
   EXPECT_FALSE(e.result.ok);
   EXPECT_FALSE(e.feasible);
-  EXPECT_EQ(e.result.status, "not_converged");
+  EXPECT_EQ(e.result.status, DesignStatus::not_converged);
   EXPECT_EQ(e.result.reason, "cycle budget spent");
   EXPECT_EQ(e.objective, std::numeric_limits<double>::infinity());
   ASSERT_EQ(e.constraints.size(), 3u);
@@ -212,11 +212,11 @@ TEST(DesignProblem, AnEvaluatorExceptionIsRecordedNotThrown) {
   Evaluation e;
   ASSERT_NO_THROW(e = fx.problem.evaluate({1.0, 3.5}));
   EXPECT_FALSE(e.result.ok);
-  EXPECT_EQ(e.result.status, "failed");
+  EXPECT_EQ(e.result.status, DesignStatus::failed);
   EXPECT_EQ(e.result.reason, "solver exploded at x1 > 3");
   EXPECT_TRUE(std::isinf(e.objective));
   ASSERT_NO_THROW(e = fx.problem.evaluate({1.0, 2.75}));
-  EXPECT_EQ(e.result.status, "failed");
+  EXPECT_EQ(e.result.status, DesignStatus::failed);
   EXPECT_FALSE(e.result.reason.empty());
   EXPECT_EQ(fx.problem.evaluations().size(), 2u);
 }
@@ -230,11 +230,11 @@ TEST(DesignProblem, OkResultsMissingAFigureOrNonFiniteAreNotOk) {
   });
   const Evaluation missing = fx.problem.evaluate({3.5, 1.0});
   EXPECT_FALSE(missing.result.ok);
-  EXPECT_EQ(missing.result.status, "missing_figure");
+  EXPECT_EQ(missing.result.status, DesignStatus::missing_figure);
   EXPECT_NE(missing.result.reason.find('g'), std::string::npos);
   const Evaluation nan = fx.problem.evaluate({0.25, 1.0});
   EXPECT_FALSE(nan.result.ok);
-  EXPECT_EQ(nan.result.status, "non_finite");
+  EXPECT_EQ(nan.result.status, DesignStatus::non_finite);
   EXPECT_TRUE(std::isinf(nan.objective));
 }
 
@@ -242,7 +242,7 @@ TEST(DesignProblem, NonFiniteDesignsAreNeitherEvaluatedNorRecorded) {
   Fixture fx;
   const Evaluation e = fx.problem.evaluate({std::numeric_limits<double>::quiet_NaN(), 1.0});
   EXPECT_FALSE(e.feasible);
-  EXPECT_EQ(e.result.status, "invalid_design");
+  EXPECT_EQ(e.result.status, DesignStatus::invalid_design);
   EXPECT_EQ(fx.calls.load(), 0);
   EXPECT_TRUE(fx.problem.evaluations().empty());
   EXPECT_THROW((void)fx.problem.evaluate({1.0}), std::invalid_argument);

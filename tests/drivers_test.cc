@@ -1,5 +1,4 @@
 #include "optim/drivers.h"
-#include "optim/sensitivity.h"
 
 #include <gtest/gtest.h>
 
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "optim/design_problem.h"
+#include "optim/sensitivity.h"
 #include "optim/sobol.h"
 
 namespace pistonopt {
@@ -41,7 +41,7 @@ DesignEvaluator analytic(Analytic figures, std::atomic<int>* calls = nullptr) {
     if (calls != nullptr) ++*calls;
     EvaluatorResult r;
     r.ok = true;
-    r.status = "converged";
+    r.status = DesignStatus::converged;
     r.figures = figures(x);
     return r;
   };
@@ -89,7 +89,7 @@ std::vector<DesignVariable> square(double x0, double y0) {
 // penalty; Ceres with a softplus penalty whose minimiser is about 5e-3 inside,
 // see optim/drivers.cc) see feasible points near it.
 struct AlgorithmCase {
-  const char* algorithm;
+  Algorithm algorithm;
   int budget;
   double quadratic_tol;
   int rosenbrock_budget;
@@ -98,13 +98,13 @@ struct AlgorithmCase {
 };
 
 const AlgorithmCase kCases[] = {
-    {"LN_COBYLA", 2000, 4e-3, 12000, 1e-2, 1e-3},
-    {"LN_BOBYQA", 2000, 4e-3, 6000, 1e-2, 2e-3},
-    {"LN_SBPLX", 3000, 4e-3, 6000, 1e-2, 2e-3},
-    {"LN_NELDERMEAD", 4000, 4e-3, 6000, 1e-2, 2e-3},
-    {"GN_ORIG_DIRECT_L", 2000, 2e-2, 6000, 1e-2, 5e-2},
-    {"GN_ISRES", 10000, 2e-2, 20000, 1e-2, 1e-2},
-    {"ceres", 2000, 4e-3, 0, -1.0, 1e-2},
+    {Algorithm::ln_cobyla, 2000, 4e-3, 12000, 1e-2, 1e-3},
+    {Algorithm::ln_bobyqa, 2000, 4e-3, 6000, 1e-2, 2e-3},
+    {Algorithm::ln_sbplx, 3000, 4e-3, 6000, 1e-2, 2e-3},
+    {Algorithm::ln_neldermead, 4000, 4e-3, 6000, 1e-2, 2e-3},
+    {Algorithm::gn_orig_direct_l, 2000, 2e-2, 6000, 1e-2, 5e-2},
+    {Algorithm::gn_isres, 10000, 2e-2, 20000, 1e-2, 1e-2},
+    {Algorithm::ceres, 2000, 4e-3, 0, -1.0, 1e-2},
 };
 
 DriverOptions options_for(const AlgorithmCase& c) {
@@ -117,12 +117,12 @@ DriverOptions options_for(const AlgorithmCase& c) {
   return o;
 }
 
-void PrintTo(const AlgorithmCase& c, std::ostream* out) { *out << c.algorithm; }
+void PrintTo(const AlgorithmCase& c, std::ostream* out) { *out << to_string(c.algorithm); }
 
 class Drivers : public ::testing::TestWithParam<AlgorithmCase> {};
 
 std::string case_name(const ::testing::TestParamInfo<AlgorithmCase>& info) {
-  return info.param.algorithm;
+  return to_string(info.param.algorithm);
 }
 
 TEST_P(Drivers, BoundedQuadraticInteriorOptimum) {
@@ -130,7 +130,9 @@ TEST_P(Drivers, BoundedQuadraticInteriorOptimum) {
   const OptimiserResult r = run_driver(problem, options_for(GetParam()), problem.initial());
   ASSERT_TRUE(r.best.has_value()) << r.message;
   EXPECT_LT(distance(r.best->x, kQuadraticOptimum), GetParam().quadratic_tol) << r.message;
-  EXPECT_TRUE(r.status == "converged" || r.status == "max_evaluations") << r.status;
+  EXPECT_TRUE(r.status == OptimiserStatus::converged ||
+              r.status == OptimiserStatus::max_evaluations)
+      << to_string(r.status);
   EXPECT_TRUE(r.active_constraints.empty());
   EXPECT_GT(r.evaluations, 0);
   // + 1: the initial design (the reference objective) for DIRECT, which does not start there.
@@ -153,7 +155,7 @@ TEST_P(RosenbrockDrivers, FromTheClassicStart) {
 
 void expect_constrained_optimum(const OptimiserResult& r, const DesignProblem& problem,
                                 double tol) {
-  ASSERT_TRUE(r.best.has_value()) << r.status << ": " << r.message;
+  ASSERT_TRUE(r.best.has_value()) << to_string(r.status) << ": " << r.message;
   EXPECT_TRUE(r.best->feasible);
   EXPECT_GE(r.best->x[0] + r.best->x[1], 1.0 - problem.feasibility_tolerance());
   EXPECT_LT(distance(r.best->x, {0.5, 0.5}), tol) << r.message;
@@ -169,7 +171,7 @@ TEST_P(Drivers, ActiveFigureConstraint) {
   DesignProblem problem(square(1.2, 1.6), "f", {c}, {}, analytic(disc));
   const OptimiserResult r = run_driver(problem, options_for(GetParam()), problem.initial());
   expect_constrained_optimum(r, problem, GetParam().constrained_tol);
-  ASSERT_TRUE(r.best.has_value()) << r.status << ": " << r.message;
+  ASSERT_TRUE(r.best.has_value()) << to_string(r.status) << ": " << r.message;
   ASSERT_EQ(r.best->constraints.size(), 1u);
   // The best point is on the constraint (within the 1e-3 the drivers report
   // active constraints at), so s is reported active, without a multiplier.
@@ -242,7 +244,7 @@ void run_with_failures(const AlgorithmCase& param, bool throws) {
     EvaluatorResult r;
     if (x[0] > 1.0) {
       if (throws) throw std::runtime_error("solver blew up");
-      r.status = "not_converged";
+      r.status = DesignStatus::not_converged;
       r.reason = "no periodic state";
       return r;
     }
@@ -280,7 +282,7 @@ TEST_P(Drivers, StopEndsTheRunWithTheBestPoint) {
   DesignProblem problem(square(1.5, 1.0), "f", {}, {}, analytic(quadratic, &calls));
   const OptimiserResult r = run_driver(problem, options_for(GetParam()), problem.initial(),
                                        [&calls] { return calls.load() >= 6; });
-  EXPECT_EQ(r.status, "forced_stop") << r.message;
+  EXPECT_EQ(r.status, OptimiserStatus::forced_stop) << r.message;
   ASSERT_TRUE(r.best.has_value());
   // Stopped at the first poll after the 6th simulation; the best is the best seen.
   EXPECT_EQ(calls.load(), 6);
@@ -303,7 +305,7 @@ TEST_P(Drivers, MaxTimeEndsTheRun) {
   o.max_evaluations = 100000;
   o.max_time_s = 0.2;
   const OptimiserResult r = run_driver(problem, o, problem.initial());
-  EXPECT_EQ(r.status, "max_time") << r.message;
+  EXPECT_EQ(r.status, OptimiserStatus::max_time) << r.message;
   ASSERT_TRUE(r.best.has_value());
   // About 10 evaluations fit; the limit is checked between evaluations, so the
   // run overshoots by at most one (20 ms) plus scheduling.
@@ -378,14 +380,14 @@ double two_well_minimum(double x0) {
 class LocalDrivers : public Drivers {};
 
 TEST_P(LocalDrivers, MultistartFindsTheGlobalWell) {
-  const std::string algorithm = GetParam().algorithm;
+  const Algorithm algorithm = GetParam().algorithm;
   const double local = two_well_minimum(1.0), global = two_well_minimum(-1.0);
   DesignProblem problem({variable("x", -2.0, 2.0, 1.5)}, "f", {}, {}, analytic(two_well));
   DriverOptions o = options_for(GetParam());
   o.max_evaluations = 400;
   const OptimiserResult single = run_driver(problem, o, problem.initial());
   ASSERT_TRUE(single.best.has_value()) << single.message;
-  if (algorithm == "ceres") {
+  if (algorithm == Algorithm::ceres) {
     // Gauss-Newton on the single residual sqrt(f / f_ref) aims at f = 0 and
     // leaps; the trust region accepts a leap into the other well whenever it
     // lowers f, so from 1.5 Ceres may end in either well (here: the global one).
@@ -474,14 +476,26 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, RosenbrockDrivers,
                          case_name);
 INSTANTIATE_TEST_SUITE_P(Algorithms, LocalDrivers,
                          ::testing::ValuesIn(cases_where([](const AlgorithmCase& c) {
-                           return std::string(c.algorithm).rfind("GN_", 0) != 0;
+                           return std::string(to_string(c.algorithm)).rfind("GN_", 0) != 0;
                          })),
                          case_name);
 
 TEST(Drivers, EveryAlgorithmIsListed) {
-  std::set<std::string> listed(driver_algorithms().begin(), driver_algorithms().end());
-  for (const auto& c : kCases) EXPECT_EQ(listed.count(c.algorithm), 1u) << c.algorithm;
+  std::set<Algorithm> listed(driver_algorithms().begin(), driver_algorithms().end());
+  for (const auto& c : kCases) EXPECT_EQ(listed.count(c.algorithm), 1u) << to_string(c.algorithm);
   EXPECT_EQ(listed.size(), std::size(kCases));
+}
+
+TEST(Drivers, AlgorithmNamesReadBack) {
+  for (const Algorithm a : driver_algorithms()) {
+    EXPECT_EQ(parse_algorithm(to_string(a)), a) << to_string(a);
+  }
+  EXPECT_STREQ(to_string(Algorithm::ln_cobyla), "LN_COBYLA");
+  EXPECT_STREQ(to_string(Algorithm::gn_orig_direct_l), "GN_ORIG_DIRECT_L");
+  EXPECT_STREQ(to_string(Algorithm::ceres), "ceres");
+  EXPECT_FALSE(parse_algorithm("LD_LBFGS").has_value());
+  EXPECT_FALSE(parse_algorithm("ln_cobyla").has_value());  // the names are case-sensitive
+  EXPECT_FALSE(parse_algorithm("").has_value());
 }
 
 TEST(Drivers, MultistartExceptionFromAnyThreadReachesTheCaller) {
@@ -503,7 +517,7 @@ TEST(Drivers, MultistartStopEndsEveryStart) {
   o.starts = 6;
   o.jobs = 2;
   const OptimiserResult r = run_multistart(problem, o, [&calls] { return calls.load() >= 10; });
-  EXPECT_EQ(r.status, "forced_stop") << r.message;
+  EXPECT_EQ(r.status, OptimiserStatus::forced_stop) << r.message;
   ASSERT_TRUE(r.best.has_value());
   // Each of the two running starts may finish the evaluation it is in.
   EXPECT_LE(calls.load(), 12);
@@ -518,7 +532,7 @@ TEST(Drivers, NoFeasiblePoint) {
   DriverOptions o;
   o.max_evaluations = 100;
   const OptimiserResult r = run_driver(problem, o, problem.initial());
-  EXPECT_EQ(r.status, "no_feasible_point");
+  EXPECT_EQ(r.status, OptimiserStatus::no_feasible_point);
   EXPECT_FALSE(r.best.has_value());
   EXPECT_GT(r.evaluations, 0);
 }
@@ -536,7 +550,6 @@ TEST(DriverOptions, EachInvalidFieldIsNamed) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
   };
-  expect_invalid("algorithm", [](DriverOptions& o) { o.algorithm = "LD_LBFGS"; });
   expect_invalid("initial_step", [](DriverOptions& o) { o.initial_step = 0.0; });
   expect_invalid("initial_step", [](DriverOptions& o) { o.initial_step = 1.5; });
   expect_invalid("xtol_rel", [](DriverOptions& o) { o.xtol_rel = 0.0; });
@@ -566,7 +579,7 @@ TEST(DriverOptions, RunDriverValidatesAndChecksTheStart) {
 TEST(Drivers, CeresNeedsAPositiveReference) {
   DesignProblem problem(square(1.5, 1.0), "f", {}, {}, analytic(quadratic));
   DriverOptions o;
-  o.algorithm = "ceres";
+  o.algorithm = Algorithm::ceres;
   o.reference_objective = -2.0;
   EXPECT_THROW(run_driver(problem, o, problem.initial()), std::invalid_argument);
 }

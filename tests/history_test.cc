@@ -53,7 +53,7 @@ std::vector<Evaluation> sample() {
   ok.index = 1;
   ok.x = {7.04, 0.1 + 0.2};  // 0.30000000000000004 must come back bitwise
   ok.result.ok = true;
-  ok.result.status = "converged";
+  ok.result.status = DesignStatus::converged;
   ok.result.figures = {{"power_total_W", 2.6803799437255504},
                        {"min_film_um", 1.0 / 3.0},
                        {"wear_rate_m3_per_s", 1.6091164859056757e-25},
@@ -65,7 +65,7 @@ std::vector<Evaluation> sample() {
   Evaluation failed;
   failed.index = 2;
   failed.x = {8.04, std::nextafter(2.82, 3.0)};
-  failed.result.status = "not_converged";
+  failed.result.status = DesignStatus::not_converged;
   failed.result.reason = "cycle budget spent, residual \"3e-3\",\nafter 60 cycles";
   failed.result.figures = {{"power_total_W", 2.7}, {"min_film_um", -0.0}};
   failed.objective = std::numeric_limits<double>::infinity();
@@ -74,7 +74,7 @@ std::vector<Evaluation> sample() {
   Evaluation invalid;
   invalid.index = 3;
   invalid.x = {12.0, 8.0};
-  invalid.result.status = "invalid_design";
+  invalid.result.status = DesignStatus::invalid_design;
   invalid.result.reason = "--set groove.width_mm = 8: groove.width_mm = 8 puts the head-side edge";
   invalid.objective = std::numeric_limits<double>::infinity();
   return {ok, failed, invalid};
@@ -196,6 +196,10 @@ TEST_F(HistoryTest, MalformedFilesAreErrorsNamingTheLine) {
   std::string bad_flag = row;
   bad_flag.replace(bad_flag.find(",true,"), 6, ",yes,");
   expect_error(header + bad_flag, "is not true or false");
+  std::string bad_status = row;
+  bad_status.replace(bad_status.find(",converged,"), 11, ",finished,");
+  expect_error(header + row + bad_status,
+               ":3: status = \"finished\" is not known; one of: not_run, converged,");
   EXPECT_THROW((void)read_history(dir_ / "missing.csv", keys()), HistoryError);
 }
 

@@ -64,9 +64,9 @@ TEST(OptimiseConfig, ShippedConfigsLoad) {
     EXPECT_EQ(c.base_options.numerics.axial_nodes, 17);
   }
   EXPECT_EQ(load_optimise_config((kConfigDir / "optimise.toml").string()).driver.algorithm,
-            "LN_COBYLA");
+            Algorithm::ln_cobyla);
   EXPECT_EQ(load_optimise_config((kConfigDir / "optimise_ceres.toml").string()).driver.algorithm,
-            "ceres");
+            Algorithm::ceres);
 }
 
 TEST(OptimiseConfig, DefaultsAndTheFileValues) {
@@ -113,7 +113,7 @@ ceres_relative_step = 2e-3
 penalty_weight = 50
 reference_objective = 2.5
 )");
-  EXPECT_EQ(driver.driver.algorithm, "LN_BOBYQA");
+  EXPECT_EQ(driver.driver.algorithm, Algorithm::ln_bobyqa);
   EXPECT_EQ(driver.driver.initial_step, 0.2);
   EXPECT_EQ(driver.driver.xtol_rel, 1e-3);
   EXPECT_EQ(driver.driver.ftol_rel, 1e-5);
@@ -342,7 +342,11 @@ INSTANTIATE_TEST_SUITE_P(
                     kObjective + "[lands]\nhead_min_mm = 2\nreason = \"r\"\n",
                 {},
                 "piston.length_mm cannot"},
-        BadCase{"bad_algorithm", kMinimal + "[driver]\nalgorithm = \"LN_COBYLO\"\n", {}, "one of:"},
+        BadCase{"bad_algorithm",
+                kMinimal + "[driver]\nalgorithm = \"LN_COBYLO\"\n",
+                {},
+                "algorithm \"LN_COBYLO\" is not known; one of: LN_COBYLA, LN_BOBYQA, LN_SBPLX, "
+                "LN_NELDERMEAD, GN_ORIG_DIRECT_L, GN_ISRES, ceres"},
         BadCase{"bad_budget", kMinimal + "[driver]\nmax_evaluations = 0\n", {}, "max_evaluations"},
         BadCase{"budget_not_an_integer",
                 kMinimal + "[driver]\nmax_evaluations = 1.5\n",

@@ -72,7 +72,7 @@ class OptimiseReport : public ::testing::Test {
     OptimiseOutcome o;
     o.baseline = problem.evaluate(problem.initial());
     o.result.driver = "test";
-    o.result.status = "converged";
+    o.result.status = OptimiserStatus::converged;
     o.result.message = "a message";
     const Evaluation best = problem.evaluate(best_x);
     if (best.feasible) o.result.best = best;
@@ -176,7 +176,7 @@ TEST_F(OptimiseReport, JsonHasTheBaselineTheBestAndTheCounts) {
 
   OptimiseOutcome none = o;
   none.result.best.reset();
-  none.result.status = "no_feasible_point";
+  none.result.status = OptimiserStatus::no_feasible_point;
   EXPECT_TRUE(nlohmann::json::parse(optimise_json(c, none)).at("best").is_null());
 }
 

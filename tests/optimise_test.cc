@@ -88,7 +88,7 @@ struct CountingEvaluator {
 // between two runs of the same problem.
 // Figures as their exact text, so that NaN (a failed run's residual) compares equal.
 using Row = std::tuple<int, std::vector<double>, std::map<std::string, std::string>, bool, bool,
-                       std::string, std::string>;
+                       DesignStatus, std::string>;
 std::vector<Row> rows(const fs::path& history, const OptimiseConfig& config) {
   std::vector<std::string> keys;
   for (const auto& v : config.variables) keys.push_back(v.key);
@@ -203,7 +203,7 @@ TEST_P(PistonOptimumSlow, IsFeasibleAndBeatsTheBaseline) {
   const OptimiseConfig config = coarse(GetParam(), 40);
   const OptimiseOutcome o = run_optimise(config, {});
   ASSERT_TRUE(o.baseline.feasible);
-  ASSERT_TRUE(o.result.best) << o.result.status << ": " << o.result.message;
+  ASSERT_TRUE(o.result.best) << to_string(o.result.status) << ": " << o.result.message;
   const Evaluation& best = *o.result.best;
   EXPECT_TRUE(best.feasible);
   for (const double c : best.constraints) EXPECT_LE(c, 1e-6);

@@ -40,7 +40,7 @@ DesignEvaluator quadratics(double r0 = 0.0, std::atomic<int>* calls = nullptr) {
     if (calls != nullptr) ++*calls;
     EvaluatorResult r;
     r.ok = true;
-    r.status = "converged";
+    r.status = DesignStatus::converged;
     const double d1 = x[0] * x[0] + x[1] * x[1];
     const double d2 = (x[0] - 1) * (x[0] - 1) + (x[1] - 1) * (x[1] - 1);
     r.figures = {{"f1", d1}, {"f2", std::max(0.0, d2 - r0 * r0)}, {"g", -d2}};
@@ -54,7 +54,7 @@ DesignProblem quadratic_problem(double r0 = 0.0, std::vector<FigureConstraint> c
                        std::move(constraints), {}, quadratics(r0, calls));
 }
 
-ParetoOptions options_for(const std::string& method) {
+ParetoOptions options_for(ParetoMethod method) {
   ParetoOptions o;
   o.figure = "f2";
   o.method = method;
@@ -142,6 +142,14 @@ TEST(ParetoFront, BisectionRounds) {
   }
 }
 
+TEST(ParetoFront, MethodNamesReadBack) {
+  for (const ParetoMethod m : pareto_methods()) EXPECT_EQ(parse_pareto_method(to_string(m)), m);
+  EXPECT_STREQ(to_string(ParetoMethod::epsilon), "epsilon");
+  EXPECT_STREQ(to_string(ParetoMethod::nsga2), "nsga2");
+  EXPECT_FALSE(parse_pareto_method("moead").has_value());
+  EXPECT_EQ(pareto_methods().size(), 2u);
+}
+
 TEST(ParetoFront, OptionsValidate) {
   ParetoOptions o;
   EXPECT_NO_THROW(o.validate());
@@ -150,7 +158,6 @@ TEST(ParetoFront, OptionsValidate) {
     change(p);
     EXPECT_THROW(p.validate(), std::invalid_argument);
   };
-  bad([](ParetoOptions& p) { p.method = "moead"; });
   bad([](ParetoOptions& p) { p.points = 0; });
   bad([](ParetoOptions& p) { p.refine = -1; });
   bad([](ParetoOptions& p) { p.population = 30; });
@@ -190,12 +197,13 @@ void expect_on_front(const ParetoFront& front, double distance, double hv_fracti
 
 TEST(ParetoFront, EpsilonConstraintReachesTheQuadraticFront) {
   DesignProblem problem = quadratic_problem();
-  const ParetoFront front = compute_pareto_front(problem, options_for("epsilon"), local_driver());
+  const ParetoFront front =
+      compute_pareto_front(problem, options_for(ParetoMethod::epsilon), local_driver());
   EXPECT_TRUE(front.note.empty()) << front.note;
   // Two anchors, 8 levels and 4 refinements, every one solved.
   ASSERT_EQ(front.solves.size(), 14u);
   for (const auto& s : front.solves) {
-    EXPECT_TRUE(s.best.has_value()) << s.name << ": " << s.status << " " << s.message;
+    EXPECT_TRUE(s.best.has_value()) << s.name << ": " << to_string(s.status) << " " << s.message;
   }
   // The least-f2 anchor and the tightest level are the same design: 9 points.
   expect_on_front(front, 1e-4, 0.90, 9);
@@ -223,7 +231,7 @@ TEST(ParetoFront, EpsilonConstraintReachesTheQuadraticFront) {
 TEST(ParetoFront, RefinementFillsTheWidestGaps) {
   auto run = [](int refine) {
     DesignProblem problem = quadratic_problem();
-    ParetoOptions o = options_for("epsilon");
+    ParetoOptions o = options_for(ParetoMethod::epsilon);
     o.points = 3;
     o.refine = refine;
     return compute_pareto_front(problem, o, local_driver());
@@ -244,7 +252,8 @@ TEST(ParetoFront, RefinementFillsTheWidestGaps) {
 
 TEST(ParetoFront, Nsga2ReachesTheQuadraticFront) {
   DesignProblem problem = quadratic_problem();
-  const ParetoFront front = compute_pareto_front(problem, options_for("nsga2"), local_driver());
+  const ParetoFront front =
+      compute_pareto_front(problem, options_for(ParetoMethod::nsga2), local_driver());
   EXPECT_EQ(front.generations, 40);
   // 40 x 40 evaluations: the final population is spread along the front but not
   // every member is on it (measured: within 0.039, 2 % of the range, hypervolume
@@ -255,7 +264,7 @@ TEST(ParetoFront, Nsga2ReachesTheQuadraticFront) {
 TEST(ParetoFront, Nsga2IsReproducibleForAnyJobs) {
   auto run = [](int jobs) {
     DesignProblem problem = quadratic_problem();
-    ParetoOptions o = options_for("nsga2");
+    ParetoOptions o = options_for(ParetoMethod::nsga2);
     o.generations = 10;
     o.jobs = jobs;
     const ParetoFront f = compute_pareto_front(problem, o, local_driver());
@@ -271,7 +280,7 @@ TEST(ParetoFront, Nsga2IsReproducibleForAnyJobs) {
 TEST(ParetoFront, EpsilonIsReproducibleForAnyJobs) {
   auto run = [](int jobs) {
     DesignProblem problem = quadratic_problem();
-    ParetoOptions o = options_for("epsilon");
+    ParetoOptions o = options_for(ParetoMethod::epsilon);
     o.points = 5;
     o.jobs = jobs;
     const ParetoFront f = compute_pareto_front(problem, o, local_driver());
@@ -298,21 +307,22 @@ double zero_region_distance(double f1, double f2) {
 }
 
 TEST(ParetoFront, ZeroRegionOfTheSecondFigure) {
-  for (const std::string method : {"epsilon", "nsga2"}) {
+  for (const ParetoMethod method : pareto_methods()) {
     DesignProblem problem = quadratic_problem(0.5);
     ParetoOptions o = options_for(method);
     o.spacing = "auto";
     const ParetoFront front = compute_pareto_front(problem, o, local_driver());
-    ASSERT_FALSE(front.front.empty()) << method;
+    ASSERT_FALSE(front.front.empty()) << to_string(method);
     const double zero_end = std::pow(std::sqrt(2.0) - 0.5, 2);
-    EXPECT_LE(front.second.back(), 1e-6) << method;
-    EXPECT_NEAR(front.first.back(), zero_end, method == "epsilon" ? 1e-4 : 2e-2) << method;
+    EXPECT_LE(front.second.back(), 1e-6) << to_string(method);
+    EXPECT_NEAR(front.first.back(), zero_end, method == ParetoMethod::epsilon ? 1e-4 : 2e-2)
+        << to_string(method);
     for (std::size_t i = 0; i < front.front.size(); ++i) {
       EXPECT_LT(zero_region_distance(front.first[i], front.second[i]),
-                method == "epsilon" ? 1e-4 : 0.06)
-          << method << " point " << i;
+                method == ParetoMethod::epsilon ? 1e-4 : 0.06)
+          << to_string(method) << " point " << i;
     }
-    if (method == "epsilon") {
+    if (method == ParetoMethod::epsilon) {
       const EpsilonSolve& tightest = front.solves[2 + 7];  // level 8 of 8
       EXPECT_EQ(tightest.epsilon, 0.0);
       ASSERT_TRUE(tightest.best.has_value());
@@ -333,15 +343,15 @@ TEST(ParetoFront, ConstraintsCutTheFront) {
   c.upper = true;
   c.limit = 1.0;
   c.reason = "test";
-  for (const std::string method : {"epsilon", "nsga2"}) {
+  for (const ParetoMethod method : pareto_methods()) {
     DesignProblem problem = quadratic_problem(0.0, {c});
     const ParetoFront front = compute_pareto_front(problem, options_for(method), local_driver());
-    ASSERT_FALSE(front.front.empty()) << method;
-    for (const double f1 : front.first) EXPECT_LE(f1, 1.0 + 1e-6) << method;
+    ASSERT_FALSE(front.front.empty()) << to_string(method);
+    for (const double f1 : front.first) EXPECT_LE(f1, 1.0 + 1e-6) << to_string(method);
     // The constrained least-f2 end: f1 = 1 on the segment, f2 = (sqrt 2 - 1)^2.
     EXPECT_NEAR(front.second.back(), std::pow(std::sqrt(2.0) - 1.0, 2),
-                method == "epsilon" ? 1e-4 : 1e-2)
-        << method;
+                method == ParetoMethod::epsilon ? 1e-4 : 1e-2)
+        << to_string(method);
   }
 }
 
@@ -349,7 +359,7 @@ TEST(ParetoFront, ConstraintsCutTheFront) {
 // front is the same curve.
 TEST(ParetoFront, MaximisedSecondFigure) {
   DesignProblem problem = quadratic_problem();
-  ParetoOptions o = options_for("epsilon");
+  ParetoOptions o = options_for(ParetoMethod::epsilon);
   o.figure = "g";
   o.maximise = true;
   o.reference = {2.0, -2.0};  // in the figure's own sign
@@ -365,7 +375,7 @@ TEST(ParetoFront, MaximisedSecondFigure) {
 // Same figure twice: no trade-off, a one-point front and a note saying why.
 TEST(ParetoFront, DegenerateFront) {
   DesignProblem problem = quadratic_problem();
-  ParetoOptions o = options_for("epsilon");
+  ParetoOptions o = options_for(ParetoMethod::epsilon);
   o.figure = "f1";
   const ParetoFront front = compute_pareto_front(problem, o, local_driver());
   EXPECT_NE(front.note.find("degenerate"), std::string::npos) << front.note;
@@ -376,25 +386,25 @@ TEST(ParetoFront, DegenerateFront) {
 // Failed designs (half of the space fails to simulate) are recorded and the run
 // goes on; no front point is a failed design.
 TEST(ParetoFront, FailedDesignsAreNotFatal) {
-  for (const std::string method : {"epsilon", "nsga2"}) {
+  for (const ParetoMethod method : pareto_methods()) {
     DesignProblem problem({variable("x", -1, 2, 0.5), variable("y", -1, 2, -0.5)}, "f1", {}, {},
                           [](const V& x) {
                             EvaluatorResult r = quadratics()(x);
                             if (x[0] + x[1] > 1.6) {
                               r.ok = false;
-                              r.status = "not_converged";
+                              r.status = DesignStatus::not_converged;
                               r.reason = "test: x + y > 1.6";
                             }
                             return r;
                           });
     const ParetoFront front = compute_pareto_front(problem, options_for(method), local_driver());
-    ASSERT_FALSE(front.front.empty()) << method;
+    ASSERT_FALSE(front.front.empty()) << to_string(method);
     int failed = 0;
     for (const auto& e : problem.evaluations()) failed += e.result.ok ? 0 : 1;
-    EXPECT_GT(failed, 0) << method;
+    EXPECT_GT(failed, 0) << to_string(method);
     for (const auto& e : front.front) {
-      EXPECT_TRUE(e.result.ok) << method;
-      EXPECT_LE(e.x[0] + e.x[1], 1.6) << method;
+      EXPECT_TRUE(e.result.ok) << to_string(method);
+      EXPECT_LE(e.x[0] + e.x[1], 1.6) << to_string(method);
     }
   }
 }
@@ -406,7 +416,7 @@ TEST(ParetoFront, StopEndsTheRun) {
   std::atomic<int> polls{0};
   hooks.stop = [&polls] { return ++polls > 3; };
   const ParetoFront front =
-      compute_pareto_front(problem, options_for("nsga2"), local_driver(), hooks);
+      compute_pareto_front(problem, options_for(ParetoMethod::nsga2), local_driver(), hooks);
   EXPECT_TRUE(front.stopped);
   EXPECT_LT(front.generations, 40);
 }

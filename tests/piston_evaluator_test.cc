@@ -9,9 +9,9 @@
 #include <thread>
 #include <vector>
 
-#include "model/piston_simulation.h"
 #include "app/config.h"
 #include "app/optimise_config.h"
+#include "model/piston_simulation.h"
 
 namespace pistonopt {
 namespace {
@@ -56,7 +56,7 @@ TEST(PistonEvaluator, AConvergedDesignHasEverySummaryFigure) {
   const std::vector<double> x = {5.04, 3.5};
   const EvaluatorResult r = evaluator(x);
   ASSERT_TRUE(r.ok) << r.reason;
-  EXPECT_EQ(r.status, "converged");
+  EXPECT_EQ(r.status, DesignStatus::converged);
   EXPECT_TRUE(r.reason.empty());
   for (const auto& figure : summary_figure_names())
     EXPECT_EQ(r.figures.count(figure), 1u) << figure;
@@ -81,7 +81,7 @@ TEST(PistonEvaluator, AnInvalidGeometryIsAnInvalidDesignWithTheLoadersMessage) {
   const PistonEvaluator evaluator(coarse_base(), kVariables);
   const EvaluatorResult r = evaluator({12.0, 8.0});  // groove reaches past the head end
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.status, "invalid_design");
+  EXPECT_EQ(r.status, DesignStatus::invalid_design);
   EXPECT_NE(r.reason.find("groove.width_mm"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("piston.length_mm = 16.57"), std::string::npos) << r.reason;
   EXPECT_TRUE(r.figures.empty());
@@ -89,14 +89,14 @@ TEST(PistonEvaluator, AnInvalidGeometryIsAnInvalidDesignWithTheLoadersMessage) {
 
   const EvaluatorResult nan = evaluator({std::nan(""), 2.0});
   EXPECT_FALSE(nan.ok);
-  EXPECT_EQ(nan.status, "invalid_design");
+  EXPECT_EQ(nan.status, DesignStatus::invalid_design);
 }
 
 TEST(PistonEvaluator, ANonConvergedRunKeepsItsLastCycleFiguresAndReason) {
   const PistonEvaluator evaluator(coarse_base({"numerics.max_cycles = 1"}), kVariables);
   const EvaluatorResult r = evaluator({7.04, 2.82});
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.status, "not_converged");
+  EXPECT_EQ(r.status, DesignStatus::not_converged);
   EXPECT_FALSE(r.reason.empty());
   EXPECT_TRUE(std::isfinite(r.figures.at("power_total_W")));
 }

@@ -58,8 +58,8 @@ std::vector<std::vector<std::string>> comparison_rows(const OptimiseConfig& conf
                     number6(a), number6(b), compared ? change(a, b) : ""});
   }
   rows.push_back({});
-  rows.push_back({"status", "", outcome.baseline.result.status,
-                  best != nullptr ? best->result.status : "–", ""});
+  rows.push_back({"status", "", to_string(outcome.baseline.result.status),
+                  best != nullptr ? to_string(best->result.status) : "–", ""});
   rows.push_back({"feasible", "", outcome.baseline.feasible ? "yes" : "no",
                   best != nullptr ? "yes" : "no feasible design", ""});
   rows.push_back({"evaluation", "", "#" + std::to_string(outcome.baseline.index),
@@ -162,9 +162,9 @@ OrderedJson evaluation_json(const OptimiseConfig& config, const Evaluation& e) {
   OrderedJson object = OrderedJson::object();
   for (const auto& field : summary_fields(SimulationSummary{})) {
     if (field.key == "status") {
-      object[field.key] = e.result.status;
+      object[field.key] = to_string(e.result.status);
     } else if (field.key == "converged") {
-      object[field.key] = e.result.status == "converged" || e.result.ok;
+      object[field.key] = e.result.status == DesignStatus::converged || e.result.ok;
     } else if (field.key == "message") {
       object[field.key] = e.result.reason;
     } else {
@@ -235,7 +235,7 @@ std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& o
   document["baseline"] = evaluation_json(config, outcome.baseline);
   document["best"] = r.best ? evaluation_json(config, *r.best) : OrderedJson(nullptr);
   document["evaluations"] = outcome.simulations;
-  document["status"] = r.status;
+  document["status"] = to_string(r.status);
   document["message"] = r.message;
   document["driver"] = r.driver;
   document["objective"] = config.objective;
@@ -301,7 +301,7 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
   }
 
   md << "\n## Result\n\n"
-     << "- driver: " << r.driver << ", status **" << r.status << "**"
+     << "- driver: " << r.driver << ", status **" << to_string(r.status) << "**"
      << (r.message.empty() ? "" : ": " + one_line(r.message)) << "\n"
      << "- simulations run: " << outcome.simulations << " (" << outcome.evaluations.size()
      << " distinct designs";
@@ -338,7 +338,7 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
   std::map<std::string, int> by_status;
   int feasible = 0;
   for (const auto& e : outcome.evaluations) {
-    ++by_status[e.result.status];
+    ++by_status[to_string(e.result.status)];
     feasible += e.feasible ? 1 : 0;
   }
   md << outcome.evaluations.size() << " designs, " << feasible << " feasible; by status:";
@@ -367,7 +367,8 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
       }
       if (why.empty()) why = "; outside the bounds";
     }
-    md << " " << (e.feasible ? "yes" : "no") << " | " << e.result.status << why << " |\n";
+    md << " " << (e.feasible ? "yes" : "no") << " | " << to_string(e.result.status) << why
+       << " |\n";
   }
   return md.str();
 }

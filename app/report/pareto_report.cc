@@ -52,7 +52,9 @@ std::vector<std::vector<std::string>> front_rows(const OptimiseConfig& config,
   };
   rows.push_back(
       row("baseline", outcome.baseline,
-          outcome.baseline.feasible ? "" : "infeasible: " + outcome.baseline.result.status));
+          outcome.baseline.feasible
+              ? ""
+              : "infeasible: " + std::string(to_string(outcome.baseline.result.status))));
   const ParetoFront& f = outcome.front;
   for (std::size_t i = 0; i < f.front.size(); ++i) {
     std::string note;
@@ -118,8 +120,9 @@ std::string pareto_table_text(const OptimiseConfig& config, const ParetoOutcome&
            figure_value(config.pareto.figure, figure_of(knee, config.pareto.figure)) + "\n";
   }
   if (!outcome.baseline.feasible) {
-    out += "the baseline is infeasible (" + outcome.baseline.result.status + "): every front " +
-           "design is an improvement on it\n";
+    out += "the baseline is infeasible (" +
+           std::string(to_string(outcome.baseline.result.status)) +
+           "): every front design is an improvement on it\n";
   } else if (outcome.dominating.empty()) {
     out += "no front design dominates the baseline (it is on or near the front)\n";
   } else {
@@ -138,7 +141,8 @@ std::string pareto_summary_text(const OptimiseConfig& config, const ParetoOutcom
   const ParetoOptions& p = config.pareto;
   std::ostringstream out;
   out << "front of " << config.objective << " (minimise) against " << p.figure << " ("
-      << goal_word(p) << "), method " << f.method << ": " << f.front.size() << " points\n";
+      << goal_word(p) << "), method " << to_string(f.method) << ": " << f.front.size()
+      << " points\n";
   if (f.reference.size() == 2) {
     const double ref2 = p.maximise ? -f.reference[1] : f.reference[1];
     out << "hypervolume " << format_number("%.6g", f.hypervolume) << " ["
@@ -147,7 +151,7 @@ std::string pareto_summary_text(const OptimiseConfig& config, const ParetoOutcom
         << ", " << figure_value(p.figure, ref2) << ")"
         << (p.reference.empty() ? " (the front's worst values + 10 % of its ranges)" : "") << "\n";
   }
-  if (f.method == "epsilon") {
+  if (f.method == ParetoMethod::epsilon) {
     int failed = 0;
     for (const auto& s : f.solves) failed += s.best ? 0 : 1;
     out << f.solves.size() << " solves (2 anchors + "
@@ -169,7 +173,7 @@ std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outco
   const ParetoFront& f = outcome.front;
   const ParetoOptions& p = config.pareto;
   OrderedJson document = OrderedJson::object();
-  document["method"] = f.method;
+  document["method"] = to_string(f.method);
   document["objectives"] = {config.objective, p.figure};
   document["goals"] = {"min", p.maximise ? "max" : "min"};
   document["points"] = f.front.size();
@@ -197,7 +201,7 @@ std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outco
         {"epsilon", json_number_value(s.epsilon)},
         {"round", s.round},
         {"restarts", s.restarts},
-        {"status", s.status},
+        {"status", to_string(s.status)},
         {"message", one_line(s.message)},
         {"best", s.best ? OrderedJson(s.best->index) : OrderedJson(nullptr)},
         {"evaluations", s.evaluations},
@@ -233,9 +237,9 @@ std::string pareto_markdown(const OptimiseConfig& config, const ParetoOutcome& o
         << "| --- | ---: | --- | ---: | ---: | ---: |\n";
     for (const auto& s : outcome.front.solves) {
       out << "| " << markdown_cell(s.name) << " | " << s.round << " | "
-          << markdown_cell(s.status + (s.message.empty() ? "" : ": " + s.message)) << " | "
-          << (s.best ? std::to_string(s.best->index) : "–") << " | " << s.simulations << " | "
-          << format_number("%.1f", s.wall_time_s) << " |\n";
+          << markdown_cell(to_string(s.status) + (s.message.empty() ? "" : ": " + s.message))
+          << " | " << (s.best ? std::to_string(s.best->index) : "–") << " | " << s.simulations
+          << " | " << format_number("%.1f", s.wall_time_s) << " |\n";
     }
   }
   return out.str();
@@ -310,7 +314,7 @@ PlotReport write_pareto_plot(const fs::path& dir, const OptimiseConfig& config,
   }
   GnuplotCall call("pareto.gp");
   call.text("plot_title",
-            gnuplot_enhanced_escape("Pareto front (" + f.method +
+            gnuplot_enhanced_escape("Pareto front (" + std::string(to_string(f.method)) +
                                     "): " + std::to_string(f.front.size()) + " designs of " +
                                     std::to_string(outcome.evaluations.size()) + " evaluated"));
   call.text("first_label", gnuplot_enhanced_escape(labelled(config.objective)));
