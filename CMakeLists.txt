@@ -83,7 +83,7 @@ file(GLOB_RECURSE PISTONOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE
 list(FILTER PISTONOPT_APP_SOURCES EXCLUDE REGEX ".*/app/main\\.cc$")
 add_library(pistonopt_app ${PISTONOPT_APP_SOURCES})
 add_library(pistonopt::app ALIAS pistonopt_app)
-target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus::tomlplusplus
+target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11
                                               nlohmann_json::nlohmann_json)
 # The gnuplot scripts of the plots, read at run time (app/output.h, plot_scripts_dir).
 target_compile_definitions(pistonopt_app PRIVATE

@@ -1,0 +1,117 @@
+#include "app/commands/cli_common.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <system_error>
+
+#include "app/history.h"
+
+namespace pistonopt::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_interrupt(int /*signal*/) {
+  g_interrupted = true;
+  std::signal(SIGINT, SIG_DFL);
+}
+
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  g_interrupted = false;
+  std::signal(SIGINT, on_interrupt);
+}
+
+InterruptGuard::~InterruptGuard() { std::signal(SIGINT, SIG_DFL); }
+
+bool interrupted() { return g_interrupted.load(); }
+
+bool check_out_dir(const std::string& out, bool plot) {
+  if (plot && out.empty()) {
+    std::cerr << "error: --plot needs --out DIR (the PNGs are written there)\n";
+    return false;
+  }
+  if (!out.empty()) {
+    std::error_code ec;
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+      std::cerr << "error: --out " << out << " exists and is not a directory\n";
+      return false;
+    }
+    // The directory (or the nearest existing one above it, where it will be
+    // created) must be a writable directory, checked before anything runs.
+    fs::path existing = fs::absolute(fs::path(out), ec);
+    while (!existing.empty() && !fs::exists(existing, ec) && existing.has_relative_path()) {
+      existing = existing.parent_path();
+    }
+    if (!fs::is_directory(existing, ec)) {
+      std::cerr << "error: --out " << out << " cannot be created: " << existing.string()
+                << " is not a directory (must be a writable directory or a path that can be "
+                   "created)\n";
+      return false;
+    }
+    if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+      std::cerr << "error: --out " << out << " cannot be written: " << existing.string()
+                << " is not writable (must be a writable directory or a path that can be "
+                   "created)\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string seconds_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  char buffer[32];
+  if (seconds < 120) {
+    std::snprintf(buffer, sizeof buffer, "%.0f s", seconds);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%d min %02d s", static_cast<int>(seconds) / 60,
+                  static_cast<int>(seconds) % 60);
+  }
+  return buffer;
+}
+
+bool resumable(const fs::path& history, const OptimiseConfig& config) {
+  std::error_code ec;
+  if (!fs::is_regular_file(history, ec)) {
+    std::cerr << "error: --resume: no " << history.string()
+              << " to continue (run without --resume first)\n";
+    return false;
+  }
+  std::vector<std::string> keys;
+  for (const auto& v : config.variables) keys.push_back(v.key);
+  try {
+    (void)pistonopt::read_history(history, keys);
+  } catch (const pistonopt::HistoryError& e) {
+    std::cerr << "error: --resume: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
+std::optional<OptimiseConfig> load_run_file(const std::string& path,
+                                            const std::vector<std::string>& sets,
+                                            const std::string& out, bool plot, bool resume,
+                                            const char* history_name) {
+  if (!check_out_dir(out, plot)) return std::nullopt;
+  if (resume && out.empty()) {
+    std::cerr << "error: --resume needs --out DIR (it continues DIR/" << history_name << ")\n";
+    return std::nullopt;
+  }
+  try {
+    return pistonopt::load_optimise_config(path, sets);
+  } catch (const pistonopt::OptimiseConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return std::nullopt;
+  }
+}
+
+}  // namespace pistonopt::cli

@@ -1,0 +1,48 @@
+// What the commands of the command line share: exit codes, the checks of
+// --out and --resume, Ctrl-C handling and time on the terminal.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/optimise_config.h"
+
+namespace pistonopt::cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitNotConverged = 3;
+
+// Checks --out and the options that need it; prints the error and returns false.
+bool check_out_dir(const std::string& out, bool plot);
+
+// "42 s" or "3 min 05 s".
+std::string seconds_text(double seconds);
+
+// --resume: the history must exist and belong to the file's design variables.
+// Checked before anything runs so that a history that does not fit is bad
+// input (exit 2, nothing written); the run reads it again. Prints the error.
+bool resumable(const std::filesystem::path& history, const OptimiseConfig& config);
+
+// Checks --out, --plot and --resume (which continues DIR/history_name) and
+// loads the optimisation file; prints the error and returns nullopt when bad.
+std::optional<OptimiseConfig> load_run_file(const std::string& path,
+                                            const std::vector<std::string>& sets,
+                                            const std::string& out, bool plot, bool resume,
+                                            const char* history_name);
+
+// While alive, the first Ctrl-C sets interrupted() (the run stops at its next
+// evaluation and the results so far are reported); a second one kills as usual.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+};
+bool interrupted();
+
+}  // namespace pistonopt::cli

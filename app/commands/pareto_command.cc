@@ -1,0 +1,134 @@
+#include "app/commands/pareto_command.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/commands/cli_common.h"
+#include "app/commands/pareto_run.h"
+#include "app/optimise_config.h"
+#include "app/report/pareto_report.h"
+
+namespace pistonopt::cli {
+namespace fs = std::filesystem;
+
+CLI::App* add_pareto_command(CLI::App& app, ParetoArgs& args) {
+  CLI::App* pareto = app.add_subcommand(
+      "pareto", "trace the Pareto front of the objective against a second figure ([pareto])");
+  pareto
+      ->add_option("config", args.config,
+                   "TOML optimisation file with a [pareto] table (see configs/pareto.toml)")
+      ->required();
+  pareto
+      ->add_option("--set", args.sets,
+                   "override a config key in every evaluation, after the file's own set "
+                   "(repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  pareto->add_option("--out", args.out,
+                     "write evaluations.csv (as it goes), pareto.csv, pareto.json and pareto.md "
+                     "into DIR");
+  pareto->add_option("--method", args.method, "epsilon or nsga2 (default: [pareto] method)")
+      ->check(CLI::IsMember({"epsilon", "nsga2"}))
+      ->type_name("METHOD");
+  pareto
+      ->add_option("--jobs", args.jobs,
+                   "solves (epsilon) or evaluations (nsga2) at the same time (default: [pareto] "
+                   "jobs)")
+      ->check(CLI::Range(1, 4096))
+      ->type_name("N");
+  pareto->add_flag("--resume", args.resume,
+                   "continue from DIR/evaluations.csv (needs --out): its designs are not "
+                   "simulated again");
+  pareto->add_flag("--plot", args.plot,
+                   "draw the front (pareto.png) with gnuplot into the --out DIR");
+  pareto->add_flag("--json", args.json,
+                   "print the result as one JSON object on stdout (and no progress on stderr)");
+  return pareto;
+}
+
+int run_pareto_command(const ParetoArgs& args) {
+  std::optional<pistonopt::OptimiseConfig> loaded =
+      load_run_file(args.config, args.sets, args.out, args.plot, args.resume, "evaluations.csv");
+  if (!loaded) return kExitBadInput;
+  pistonopt::OptimiseConfig& config = *loaded;
+  if (!config.has_pareto) {
+    std::cerr << "error: " << args.config
+              << ": no [pareto] table (it names the second figure of the front; see "
+                 "configs/pareto.toml)\n";
+    return kExitBadInput;
+  }
+  if (!args.method.empty()) config.pareto.method = *pistonopt::parse_pareto_method(args.method);
+  if (args.jobs > 0) config.pareto.jobs = args.jobs;
+
+  const fs::path dir(args.out);
+  pistonopt::OptimiseRunOptions run;
+  if (!args.out.empty()) run.history = dir / "evaluations.csv";
+  run.resume = args.resume;
+  if (args.resume && !resumable(run.history, config)) return kExitBadInput;
+
+  const auto start = std::chrono::steady_clock::now();
+  std::atomic<int> simulations{0};
+  if (!args.json) {
+    const pistonopt::ParetoOptions& p = config.pareto;
+    std::cerr << "pareto " << args.config << ": " << config.variables.size() << " variables, "
+              << config.objective << " (min) against " << p.figure << " ("
+              << (p.maximise ? "max" : "min") << "), " << pistonopt::to_string(p.method);
+    if (p.method == pistonopt::ParetoMethod::epsilon) {
+      std::cerr << " (" << p.points << " levels, " << pistonopt::to_string(config.driver.algorithm)
+                << ")";
+    } else {
+      std::cerr << " (" << p.population << " x " << p.generations << " generations, seed " << p.seed
+                << ")";
+    }
+    std::cerr << ", " << p.jobs << " job" << (p.jobs > 1 ? "s" : "") << "\n";
+  }
+  run.progress = [&simulations](const pistonopt::Evaluation&) { ++simulations; };
+  run.note = [&args](const std::string& text) {
+    if (!args.json) std::cerr << "note: " << text << "\n";
+  };
+  run.stop = [] { return interrupted(); };
+  const auto lines = [&](const std::string& text) {
+    if (args.json) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "[%s, %d simulations] %s\n", seconds_text(elapsed).c_str(),
+                 simulations.load(), text.c_str());
+  };
+
+  pistonopt::ParetoOutcome outcome;
+  {
+    const InterruptGuard guard;
+    outcome = pistonopt::run_pareto(config, run, lines);
+  }
+
+  if (args.json) {
+    std::cout << pistonopt::pareto_json(config, outcome) << std::flush;
+  } else {
+    std::cout << pistonopt::pareto_table_text(config, outcome) << "\n"
+              << pistonopt::pareto_summary_text(config, outcome) << std::flush;
+  }
+  if (!args.out.empty()) {
+    for (const auto& file : pistonopt::write_pareto_results(dir, config, outcome)) {
+      if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+    }
+    if (!args.json) std::cerr << "wrote " << run.history.string() << "\n";
+    if (args.plot) {
+      const pistonopt::PlotReport plot = pistonopt::write_pareto_plot(dir, config, outcome);
+      if (!plot.ok) std::cerr << "warning: " << plot.message << "\n";
+      for (const auto& file : plot.files) {
+        if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+      }
+    }
+  }
+  if (outcome.front.front.empty()) {
+    std::cerr << "pistonopt: the front is empty (no feasible design was found"
+              << (outcome.front.note.empty() ? "" : ": " + outcome.front.note) << ")\n";
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace pistonopt::cli

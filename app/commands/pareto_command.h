@@ -1,0 +1,27 @@
+// pistonopt pareto: the Pareto front of the objective against a second figure.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace pistonopt::cli {
+
+struct ParetoArgs {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string out;
+  std::string method;  // empty: [pareto] method
+  int jobs = 0;        // 0: [pareto] jobs
+  bool resume = false;
+  bool plot = false;
+  bool json = false;
+};
+
+// Declares the command and its options on `app`, bound to `args`.
+CLI::App* add_pareto_command(CLI::App& app, ParetoArgs& args);
+
+// Runs the parsed command; returns the exit code (cli_common.h).
+int run_pareto_command(const ParetoArgs& args);
+
+}  // namespace pistonopt::cli

@@ -1,0 +1,98 @@
+#include "app/commands/simulate_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/commands/cli_common.h"
+#include "app/config.h"
+#include "app/output.h"
+#include "model/piston_simulation.h"
+
+namespace pistonopt::cli {
+namespace fs = std::filesystem;
+
+CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
+  CLI::App* simulate =
+      app.add_subcommand("simulate", "simulate one converged piston cycle from a config");
+  simulate->add_option("config", args.config, "TOML configuration file")->required();
+  simulate
+      ->add_option("--set", args.sets,
+                   "override a config key, e.g. --set piston.clearance_um=4 (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  simulate->add_option("--out", args.out,
+                       "write summary.json and cycle.csv (and the plots) into DIR");
+  simulate->add_flag("--plot", args.plot, "draw PNG plots with gnuplot into the --out DIR");
+  simulate->add_flag("--json", args.json, "print the summary as one JSON object on stdout");
+  simulate
+      ->add_option("--pressure-at", args.pressure_at_deg,
+                   "write the film pressure field at this crank angle [deg] into the --out DIR "
+                   "as pressure_<deg>deg.csv (repeatable; the nearest crank step is used)")
+      ->check(CLI::Range(-3600.0, 3600.0))
+      ->allow_extra_args(false)
+      ->type_name("DEG");
+  return simulate;
+}
+
+int run_simulate_command(const SimulateArgs& args) {
+  if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
+  if (!args.pressure_at_deg.empty() && args.out.empty()) {
+    std::cerr << "error: --pressure-at needs --out DIR (the fields are written there)\n";
+    return kExitBadInput;
+  }
+
+  pistonopt::PistonModelOptions options;
+  try {
+    options = pistonopt::load_config(args.config, args.sets);
+  } catch (const pistonopt::ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  pistonopt::SimulationRequest request;
+  request.snapshot_crank_deg = args.pressure_at_deg;
+  if (!args.json) {
+    request.progress = [](const pistonopt::SimulationProgress& p) {
+      std::fprintf(stderr, "cycle %3d  %-8s  periodic residual %.3e\n", p.cycle, p.phase.c_str(),
+                   p.periodic_residual);
+    };
+  }
+  const pistonopt::SimulationResult result = pistonopt::simulate(options, request);
+  const pistonopt::SimulationSummary& summary = result.summary;
+
+  if (args.json) {
+    std::cout << pistonopt::summary_json(summary) << std::flush;
+  } else {
+    std::cout << pistonopt::summary_text(summary) << std::flush;
+  }
+
+  if (!args.out.empty()) {
+    const fs::path dir(args.out);
+    for (const auto& file : pistonopt::write_results(dir, result)) {
+      if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+    }
+    for (const auto& snap : result.snapshots) {
+      const fs::path file = pistonopt::write_pressure_field(dir, snap);
+      if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+    }
+    if (args.plot) {
+      const std::string title = fs::path(args.config).stem().string();
+      const pistonopt::PlotReport plots = pistonopt::write_plots(dir, result, options, title);
+      if (!plots.ok) std::cerr << "warning: " << plots.message << "\n";
+      for (const auto& file : plots.files) {
+        if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+      }
+    }
+  }
+
+  if (!summary.converged()) {
+    std::cerr << "pistonopt: the run did not reach the periodic steady state ("
+              << pistonopt::to_string(summary.status)
+              << (summary.message.empty() ? "" : ": " + summary.message) << ")\n";
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace pistonopt::cli

@@ -1,0 +1,113 @@
+#include "app/commands/study_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/commands/cli_common.h"
+#include "app/report/study_output.h"
+#include "app/study.h"
+
+namespace pistonopt::cli {
+namespace fs = std::filesystem;
+
+CLI::App* add_study_command(CLI::App& app, StudyArgs& args) {
+  CLI::App* study = app.add_subcommand(
+      "study", "run the cases of a parametric study file in parallel and tabulate them");
+  study->add_option("config", args.study, "TOML study file (see configs/study.toml)")->required();
+  study
+      ->add_option("--set", args.sets,
+                   "override a config key in every case, after the study's own set and before "
+                   "the case's (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  study->add_option(
+      "--out", args.out,
+      "write study.csv, study.md, study.json and <case>/{summary.json,cycle.csv} into DIR");
+  study
+      ->add_option("--jobs", args.jobs,
+                   "cases run at the same time (default: the number of hardware threads)")
+      ->check(CLI::Range(1, 4096))
+      ->type_name("N");
+  study->add_flag("--plot", args.plot,
+                  "draw per-group overlay PNGs with gnuplot into the --out DIR");
+  study->add_flag("--json", args.json,
+                  "print {\"cases\": [...]} as JSON on stdout (and no progress on stderr)");
+  return study;
+}
+
+int run_study_command(const StudyArgs& args) {
+  if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
+
+  pistonopt::Study study;
+  try {
+    study = pistonopt::load_study(args.study, args.sets);
+  } catch (const pistonopt::StudyError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  pistonopt::StudyProgressCallback progress;
+  if (!args.json) {
+    std::cerr << "study " << args.study << ": " << study.cases.size() << " cases in "
+              << study.groups.size() << " groups\n";
+    progress = [](const pistonopt::StudyProgress& p) {
+      const pistonopt::StudyCaseResult& r = *p.result;
+      std::string line = "[" + std::to_string(p.finished) + "/" + std::to_string(p.total) + "] " +
+                         p.study_case->name + "  " + pistonopt::to_string(r.status);
+      if (r.simulated()) {
+        char time[32];
+        std::snprintf(time, sizeof time, "  (%d cycles, %.1f s)", r.simulation.summary.cycles,
+                      r.simulation.summary.wall_time_s);
+        line += time;
+      }
+      if (!r.converged() && !r.message.empty()) line += ": " + r.message;
+      std::cerr << line << "\n" << std::flush;
+    };
+  }
+  const pistonopt::StudyResult result = pistonopt::run_study(study, args.jobs, progress);
+  if (!args.json) {
+    std::fprintf(stderr, "%zu cases on %d threads in %.1f s\n", study.cases.size(), result.jobs,
+                 result.wall_time_s);
+  }
+
+  if (args.json) {
+    std::cout << pistonopt::study_json(study, result) << std::flush;
+  } else {
+    std::cout << pistonopt::study_table_text(study, result) << std::flush;
+  }
+
+  if (!args.out.empty()) {
+    const fs::path dir(args.out);
+    pistonopt::write_study_results(dir, study, result);
+    if (!args.json) {
+      std::cerr << "wrote " << (dir / "study.csv").string() << ", study.md, study.json and "
+                << study.cases.size() << " case directories <case>/{summary.json,cycle.csv}\n";
+    }
+    if (args.plot) {
+      const pistonopt::PlotReport plots = pistonopt::write_study_plots(dir, study, result);
+      if (!plots.ok) std::cerr << "warning: " << plots.message << "\n";
+      for (const auto& file : plots.files) {
+        if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+      }
+    }
+  }
+
+  std::size_t failed = 0;
+  for (const auto& r : result.cases) failed += r.converged() ? 0 : 1;
+  if (failed > 0) {
+    std::cerr << "pistonopt: " << failed << " of " << study.cases.size()
+              << " cases did not converge:";
+    for (std::size_t i = 0; i < study.cases.size(); ++i) {
+      if (!result.cases[i].converged()) {
+        std::cerr << " " << study.cases[i].name << " ("
+                  << pistonopt::to_string(result.cases[i].status) << ")";
+      }
+    }
+    std::cerr << "\n";
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace pistonopt::cli

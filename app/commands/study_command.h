@@ -1,0 +1,25 @@
+// pistonopt study: the cases of a parametric study, in parallel, tabulated.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace pistonopt::cli {
+
+struct StudyArgs {
+  std::string study;
+  std::vector<std::string> sets;
+  std::string out;
+  bool plot = false;
+  bool json = false;
+  int jobs = 0;
+};
+
+// Declares the command and its options on `app`, bound to `args`.
+CLI::App* add_study_command(CLI::App& app, StudyArgs& args);
+
+// Runs the parsed command; returns the exit code (cli_common.h).
+int run_study_command(const StudyArgs& args);
+
+}  // namespace pistonopt::cli
