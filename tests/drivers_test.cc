@@ -87,7 +87,7 @@ std::vector<DesignVariable> square(double x0, double y0) {
 // best FEASIBLE point: the exact constraint drivers (COBYLA, AUGLAG) approach
 // the boundary; the penalty drivers (BOBYQA, SBPLX with the sequential
 // penalty; Ceres with a softplus penalty whose minimiser is about 5e-3 inside,
-// see optim/drivers.cc) see feasible points near it.
+// see optim/ceres_driver.cc) see feasible points near it.
 struct AlgorithmCase {
   Algorithm algorithm;
   int budget;
