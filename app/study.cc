@@ -86,7 +86,6 @@ std::string slug_of(const std::string& name) {
   return slug;
 }
 
-
 }  // namespace
 
 std::string resolve_table_override(const std::string& entry, const fs::path& base_dir) {
@@ -220,7 +219,8 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
   // The base config with the shared overrides must load: otherwise every case
   // would fail the same way, which is an error of the study (or command line).
   try {
-    (void)load_config(study.base_config, study.overrides);
+    study.base = load_model_config(study.base_config, study.overrides);
+    (void)build_options(study.base);
   } catch (const ConfigError& e) {
     throw StudyError(source_name + ": the base config " + study.base_config +
                      " with the overrides shared by every case does not load: " + e.what());
@@ -235,9 +235,9 @@ Study load_study(const std::string& path, const std::vector<std::string>& extra_
 }
 
 StudyResult run_study(const Study& study, int jobs, const StudyProgressCallback& progress) {
-  // The base config and the shared overrides are read once; each case is a
-  // copy with its own overrides.
-  const ModelConfig base = load_model_config(study.base_config, study.overrides);
+  // Each case is a copy of the base config (read once, by load_study) with its
+  // own overrides.
+  const ModelConfig& base = study.base;
   std::vector<StudyCaseInput> inputs(study.cases.size());
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
     try {

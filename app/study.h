@@ -37,6 +37,7 @@
 
 #include "model/piston_options.h"
 #include "model/piston_simulation.h"
+#include "optim/model_config.h"
 #include "optim/study_runner.h"
 
 namespace pistonopt {
@@ -61,6 +62,7 @@ struct StudyGroup {
 struct Study {
   std::string source;                  // the study file (labels messages)
   std::string base_config;             // path of the base config
+  ModelConfig base;                    // base_config with `overrides`, read once
   std::vector<std::string> overrides;  // applied to every case before its own
   std::string reference;               // name of the case drawn in every group's figures, or empty
   std::vector<StudyGroup> groups;      // in file order

@@ -12,12 +12,7 @@
 #include "model/number_format.h"
 
 namespace pistonopt {
-namespace {
-
-// One "limit's worth" of a figure constraint: |limit|, or 1 for a zero limit.
-double limit_scale(double limit) { return limit != 0.0 ? std::abs(limit) : 1.0; }
-
-}  // namespace
+namespace {}  // namespace
 
 const char* to_string(DesignStatus status) {
   switch (status) {
@@ -176,7 +171,7 @@ Evaluation DesignProblem::complete(const std::vector<double>& x, EvaluatorResult
       continue;
     }
     const double value = r.figures.at(c.figure);
-    const double scale = c.scale > 0.0 ? c.scale : limit_scale(c.limit);
+    const double scale = c.value_scale();
     e.constraints.push_back(c.upper ? (value - c.limit) / scale : (c.limit - value) / scale);
   }
   for (const auto& c : linear_constraints_) {

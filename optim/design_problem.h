@@ -72,6 +72,10 @@ struct FigureConstraint {
   // is (figure - limit) / scale (or its negative for a lower bound). 0: |limit|,
   // or 1 for a zero limit.
   double scale = 0.0;
+  // The scale in use: scale, or the default above.
+  double value_scale() const {
+    return scale > 0.0 ? scale : (limit != 0.0 ? (limit < 0 ? -limit : limit) : 1.0);
+  }
 };
 
 // A linear constraint on the design variables, a . x <= b (e.g. the head land:

@@ -398,6 +398,21 @@ std::string KeySpec::default_value() const {
   return to_text(value);
 }
 
+std::string KeySpec::when_not_given() const {
+  if (required.empty()) return default_value();
+  if (required == kAlways) return "required";
+  std::string text = "required " + required;
+  if (!default_text.empty()) text += "; " + default_text;
+  return text;
+}
+
+KeyType type_of(const KeyValue& value) {
+  if (std::holds_alternative<double>(value)) return KeyType::real;
+  if (std::holds_alternative<std::int64_t>(value)) return KeyType::integer;
+  if (std::holds_alternative<bool>(value)) return KeyType::boolean;
+  return KeyType::text;
+}
+
 const std::vector<KeySpec>& key_registry() {
   static const std::vector<KeySpec> registry = make_registry();
   return registry;
@@ -442,24 +457,17 @@ std::string registry_markdown() {
          << "| key | type | unit | to SI | allowed | default | meaning |\n"
          << "|---|---|---|---|---|---|---|\n";
     }
-    std::string allowed = spec.allowed();
-    std::string fallback = spec.required.empty()      ? spec.default_value()
-                           : spec.required == kAlways ? std::string("required")
-                                                      : "required " + spec.required;
-    if (spec.required.size() > 0 && spec.required != kAlways && !spec.default_text.empty()) {
-      fallback += "; " + spec.default_text;
-    }
-    auto cell = [](std::string text) {
+    const auto cell = [](const std::string& text) {
       std::string out;
-      for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+      for (const char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
       return out;
     };
     const std::string to_si = spec.type == KeyType::real && spec.si_scale != 1.0
                                   ? "x " + ten_digits(spec.si_scale)
                                   : std::string("-");
     md << "| `" << spec.name << "` | " << to_string(spec.type) << " | " << spec.unit << " | "
-       << to_si << " | " << cell(allowed) << " | " << cell(fallback) << " | " << cell(spec.doc)
-       << " |\n";
+       << to_si << " | " << cell(spec.allowed()) << " | " << cell(spec.when_not_given()) << " | "
+       << cell(spec.doc) << " |\n";
   }
   return md.str();
 }

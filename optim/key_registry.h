@@ -80,7 +80,13 @@ struct KeySpec {
   // The default as text: default_text, or read() of default options; empty
   // when the key is required.
   std::string default_value() const;
+  // What applies when the key is not given: "required", "required when ...",
+  // or the default.
+  std::string when_not_given() const;
 };
+
+// The KeyType a value holds (an int64_t: integer, a double: real, ...).
+KeyType type_of(const KeyValue& value);
 
 // Every key, in documentation order (section by section).
 const std::vector<KeySpec>& key_registry();

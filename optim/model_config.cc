@@ -17,13 +17,6 @@ namespace {
 // points (the last point to the first + 360 deg included) wider than this.
 constexpr double kMaxTableGapDeg = 90.0;
 
-const char* type_of(const KeyValue& value) {
-  if (std::holds_alternative<double>(value)) return "float";
-  if (std::holds_alternative<std::int64_t>(value)) return "integer";
-  if (std::holds_alternative<bool>(value)) return "boolean";
-  return "string";
-}
-
 // The widest gap between the crank angles of a table, as "from X to Y deg" if
 // it exceeds kMaxTableGapDeg, else empty.
 std::string pressure_table_gap(const std::vector<double>& angles) {
@@ -306,8 +299,8 @@ void ModelConfig::set(const std::string& key, KeyValue value, const std::string&
   if (!type_ok) {
     std::string expected = to_string(spec->type);
     if (spec->type == KeyType::real) expected += " (or integer)";
-    throw ConfigError(origin + ": wrong type for " + key + ": got " + type_of(value) + " " +
-                          to_text(value) + ", expected " + expected,
+    throw ConfigError(origin + ": wrong type for " + key + ": got " + to_string(type_of(value)) +
+                          " " + to_text(value) + ", expected " + expected,
                       key);
   }
   if (const double* real = std::get_if<double>(&value)) {

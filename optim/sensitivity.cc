@@ -12,8 +12,7 @@ double constraint_per_limit(const DesignProblem& problem, std::size_t i) {
   const auto& figures = problem.figure_constraints();
   if (i < figures.size()) {
     const FigureConstraint& c = figures[i];
-    const double scale = c.scale > 0.0 ? c.scale : (c.limit != 0.0 ? std::abs(c.limit) : 1.0);
-    return c.upper ? -1.0 / scale : 1.0 / scale;
+    return c.upper ? -1.0 / c.value_scale() : 1.0 / c.value_scale();
   }
   return -1.0 / problem.linear_constraints()[i - figures.size()].scale;
 }

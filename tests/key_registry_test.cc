@@ -53,7 +53,8 @@ bool same(const KeyValue& a, const KeyValue& b) {
 }
 
 // Keys that hold no field of their own: a preset and a path (build_options
-// interprets them), and the roughness pair whose read splits sigma.
+// interprets them). The roughness keys are coupled through their read (sigma
+// split equally); the loop below allows for that.
 bool interpreted(const KeySpec& spec) {
   return spec.name == "numerics.grid" || spec.name == "pressure.table";
 }

@@ -15,10 +15,7 @@ int run_keys(bool markdown, std::ostream& out) {
   }
   std::vector<std::vector<std::string>> rows = {{"key", "type", "allowed", "default"}};
   for (const KeySpec& spec : key_registry()) {
-    const std::string fallback = spec.required.empty()       ? spec.default_value()
-                                 : spec.required == "always" ? "required"
-                                                             : "required " + spec.required;
-    rows.push_back({spec.name, to_string(spec.type), spec.allowed(), fallback});
+    rows.push_back({spec.name, to_string(spec.type), spec.allowed(), spec.when_not_given()});
   }
   out << aligned_table(rows, 4);
   return 0;
