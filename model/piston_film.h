@@ -69,6 +69,11 @@ class PistonFilm {
   long jacobians() const { return jacobians_; }
   const PistonMesh& mesh() const { return *mesh_; }
   const ReynoldsSolver& reynolds() const { return *reynolds_; }
+  // Of the last evaluation, per node: the film h of the land surface [m] (the
+  // groove's depth not added) and the asperity contact pressure p_c [Pa] (0
+  // where there is no land).
+  const Eigen::VectorXd& films() const { return h_; }
+  const Eigen::VectorXd& contact_pressures() const { return pc_; }
   // Nodes x 2: the film force and moment (F_h, M_h) per unit pressure at each
   // node [m^2, m^3], both halves (0 off the lands): G_h = W^T p.
   const Eigen::MatrixXd& pressure_weights() const { return pressure_weights_; }

@@ -83,6 +83,10 @@ struct PressureSnapshot {
   std::vector<double> xi_m;                      // axial node positions
   std::vector<double> theta_deg;                 // circumferential node positions, half domain
   std::vector<std::vector<double>> pressure_Pa;  // [theta][xi], gauge; NaN-free, 0 off-patch
+  // [theta][xi] like pressure_Pa: the film h of the land surface (the groove's
+  // depth not added) and the asperity contact pressure (0 where there is no land).
+  std::vector<std::vector<double>> film_m;
+  std::vector<std::vector<double>> contact_pressure_Pa;
 };
 
 struct SimulationResult {

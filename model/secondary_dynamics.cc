@@ -149,14 +149,21 @@ PressureSnapshot SecondaryDynamics::snapshot(double crank_deg) const {
   snap.crank_deg = crank_deg;
   snap.xi_m = m.xi();
   const Eigen::VectorXd& p = film_.reynolds().pressure();
+  const Eigen::VectorXd& h = film_.films();
+  const Eigen::VectorXd& pc = film_.contact_pressures();
+  const auto row_of = [&m](const Eigen::VectorXd& field, int patch, int j) {
+    std::vector<double> row;
+    for (int i = 0; i < m.axial_count(); ++i) row.push_back(field[m.node(patch, i, j)]);
+    return row;
+  };
   for (int pi = 0; pi < static_cast<int>(m.patches().size()); ++pi) {
     const auto& patch = m.patches()[static_cast<size_t>(pi)];
     for (int j = 0; j < patch.n_theta; ++j) {
       snap.theta_deg.push_back((patch.theta0_rad + j * patch.dtheta_rad) * 180.0 /
                                std::numbers::pi);
-      std::vector<double> row;
-      for (int i = 0; i < m.axial_count(); ++i) row.push_back(p[m.node(pi, i, j)]);
-      snap.pressure_Pa.push_back(std::move(row));
+      snap.pressure_Pa.push_back(row_of(p, pi, j));
+      snap.film_m.push_back(row_of(h, pi, j));
+      snap.contact_pressure_Pa.push_back(row_of(pc, pi, j));
     }
   }
   return snap;

@@ -1,0 +1,76 @@
+// The snapshots of a simulation (SimulationRequest::snapshot_crank_deg): the
+// film and the contact pressure beside the pressure, on the same nodes, from
+// the film evaluation the crank step was accepted with.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "app/config.h"
+#include "model/piston_simulation.h"
+
+namespace pistonopt {
+namespace {
+
+SimulationResult simulate_base(const std::vector<std::string>& overrides, double crank_deg) {
+  std::vector<std::string> all = {"numerics.grid=thesis"};
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  SimulationRequest request;
+  request.snapshot_crank_deg = {crank_deg};
+  return simulate(load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml", all),
+                  request);
+}
+
+const StepRecord& step_at(const SimulationResult& result, double crank_deg) {
+  const auto it = std::find_if(result.steps.begin(), result.steps.end(),
+                               [&](const StepRecord& s) { return s.crank_deg == crank_deg; });
+  EXPECT_NE(it, result.steps.end());
+  return *it;
+}
+
+double minimum(const std::vector<std::vector<double>>& rows) {
+  double least = rows.at(0).at(0);
+  for (const auto& row : rows) least = std::min(least, *std::min_element(row.begin(), row.end()));
+  return least;
+}
+
+TEST(PressureSnapshot, HoldsFilmAndContactOnThePressureNodes) {
+  const SimulationResult result = simulate_base({}, 90.0);
+  ASSERT_TRUE(result.summary.converged());
+  ASSERT_EQ(result.snapshots.size(), 1u);
+  const PressureSnapshot& snap = result.snapshots[0];
+  ASSERT_EQ(snap.film_m.size(), snap.theta_deg.size());
+  ASSERT_EQ(snap.contact_pressure_Pa.size(), snap.theta_deg.size());
+  for (std::size_t j = 0; j < snap.theta_deg.size(); ++j) {
+    ASSERT_EQ(snap.film_m[j].size(), snap.xi_m.size());
+    ASSERT_EQ(snap.contact_pressure_Pa[j].size(), snap.xi_m.size());
+    for (const double pc : snap.contact_pressure_Pa[j]) EXPECT_GE(pc, 0.0);
+  }
+  // The ends of the piston are lands: the least film of the map is the step's.
+  EXPECT_EQ(minimum(snap.film_m), step_at(result, snap.crank_deg).min_film_m);
+}
+
+TEST(PressureSnapshot, ContactIsGreatestWhereTheFilmIsThinnest) {
+  // Rougher surfaces (0.85 um rms combined) touch at the base case's films.
+  const std::vector<std::string> rough = {"surface.roughness_um=0.8485281374",
+                                          "surface.piston_roughness_um=0.6",
+                                          "surface.bore_roughness_um=0.6"};
+  const double crank_deg = simulate_base(rough, 90.0).summary.min_film_crank_deg;
+  const SimulationResult result = simulate_base(rough, crank_deg);
+  ASSERT_EQ(result.snapshots.size(), 1u);
+  const PressureSnapshot& snap = result.snapshots[0];
+  const double least = minimum(snap.film_m);
+  double greatest = 0.0, at_least_film = 0.0;
+  for (std::size_t j = 0; j < snap.theta_deg.size(); ++j) {
+    for (std::size_t i = 0; i < snap.xi_m.size(); ++i) {
+      greatest = std::max(greatest, snap.contact_pressure_Pa[j][i]);
+      if (snap.film_m[j][i] == least) at_least_film = snap.contact_pressure_Pa[j][i];
+    }
+  }
+  EXPECT_GT(greatest, 0.0);
+  EXPECT_EQ(at_least_film, greatest);
+}
+
+}  // namespace
+}  // namespace pistonopt
