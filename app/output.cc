@@ -335,6 +335,17 @@ std::string cycle_csv(const std::vector<StepRecord>& steps) {
   return out;
 }
 
+std::vector<std::vector<double>> cycle_csv_values(const std::vector<StepRecord>& steps) {
+  std::vector<std::vector<double>> values(kColumns.size());
+  for (std::size_t i = 0; i < kColumns.size(); ++i) {
+    values[i].reserve(steps.size());
+    for (const auto& step : steps) {
+      values[i].push_back(to_unit(step.*kColumns[i].field, kColumns[i].exponent));
+    }
+  }
+  return values;
+}
+
 void write_file_atomic(const fs::path& path, const std::string& content) {
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::string temp_name = ".";

@@ -49,6 +49,9 @@ std::string summary_text(const SimulationSummary& summary);
 // Header line (column names with units) of cycle.csv, and the whole file.
 std::vector<std::string> cycle_csv_columns();
 std::string cycle_csv(const std::vector<StepRecord>& steps);
+// The numbers of cycle.csv: one vector per column (cycle_csv_columns order), one
+// value per step, in the column's unit.
+std::vector<std::vector<double>> cycle_csv_values(const std::vector<StepRecord>& steps);
 
 // Writes content to path through a temporary file in the same directory and a
 // rename. Throws std::runtime_error on failure (the temporary is removed).
