@@ -12,6 +12,11 @@ option(PISTONOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PISTONOPT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(PISTONOPT_BUILD_EXAMPLES "Build the library examples (examples/)" ON)
 option(PISTONOPT_WERROR "Treat warnings as errors" OFF)
+option(PISTONOPT_BUILD_PYTHON
+       "Build the Python module (python/) when pybind11 and Python 3 are found" ON)
+if(PISTONOPT_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries go into the module
+endif()
 
 # --- Sanitizers: `make test` runs the unit tests in such a build. ---
 option(PISTONOPT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
@@ -234,6 +239,10 @@ if(PISTONOPT_BUILD_TESTS)
   endforeach()
 endif()
 # --- end fuzz targets ---
+
+if(PISTONOPT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The examples run as tests: the sweep's first design is the base case (its
 # total power on the default grid, docs/verification.md golden figures).

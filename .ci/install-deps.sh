@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev liblapack-dev
   gnuplot-nox
   clang libclang-rt-14-dev
+  pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-matplotlib
 )
 
 if ! command -v dpkg-query > /dev/null 2>&1; then

@@ -1,0 +1,75 @@
+# The Python module `pistonopt` (pybind11) over pistonopt::app, written to
+# <build>/python/ (PYTHONPATH=build/python python3 -c "import pistonopt") and
+# installed into the interpreter's site-packages. Its tests (tests/python,
+# pytest) run under ctest with the labels "python" and, for the whole
+# optimisations, "slow".
+
+# The interpreter: Python3_EXECUTABLE if given, otherwise the first python3 on
+# the PATH that imports NumPy (a pyenv or virtualenv python without it is passed
+# over for the system's).
+function(pistonopt_python_has_numpy result candidate)
+  execute_process(COMMAND ${candidate} -c "import numpy" RESULT_VARIABLE status
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(NOT status EQUAL 0)
+    set(${result} FALSE PARENT_SCOPE)
+  endif()
+endfunction()
+if(NOT Python3_EXECUTABLE)
+  find_program(PISTONOPT_PYTHON3 NAMES python3 VALIDATOR pistonopt_python_has_numpy)
+  if(PISTONOPT_PYTHON3)
+    set(Python3_EXECUTABLE ${PISTONOPT_PYTHON3})
+  endif()
+endif()
+
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG)
+endif()
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "Python module not built: needs Python 3 with its headers and pybind11 "
+                 "(Debian: python3-dev pybind11-dev python3-numpy); -DPISTONOPT_BUILD_PYTHON=OFF "
+                 "silences this")
+  return()
+endif()
+message(STATUS "Python module: built for ${Python3_EXECUTABLE} (${Python3_VERSION})")
+
+pybind11_add_module(pistonopt_python MODULE NO_EXTRAS module.cc conversions.cc config_object.cc
+                    simulation.cc problem.cc)
+set_target_properties(pistonopt_python PROPERTIES OUTPUT_NAME pistonopt
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+target_link_libraries(pistonopt_python PRIVATE pistonopt::app)
+pistonopt_warnings(pistonopt_python)
+
+# Where the interpreter finds installed modules: the directory of the install
+# prefix on its sys.path (Debian: /usr/local/lib/python3.X/dist-packages); for a
+# prefix it does not search, <prefix>/lib/python3.X/site-packages (then on
+# PYTHONPATH).
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} -c
+          "import os, sys; v = 'python%d.%d' % sys.version_info[:2]; print(next((p for p in (os.path.join(sys.argv[1], 'lib', v, d) for d in ('dist-packages', 'site-packages')) if p in sys.path), ''))"
+          ${CMAKE_INSTALL_PREFIX}
+  OUTPUT_VARIABLE prefix_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT prefix_site)
+  set(prefix_site
+      ${CMAKE_INSTALL_PREFIX}/lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
+endif()
+set(PISTONOPT_PYTHON_INSTALL_DIR "${prefix_site}" CACHE PATH
+    "Directory cmake --install puts the Python module into")
+install(TARGETS pistonopt_python LIBRARY DESTINATION ${PISTONOPT_PYTHON_INSTALL_DIR})
+
+if(PISTONOPT_BUILD_TESTS)
+  # PYTHONDONTWRITEBYTECODE and no pytest cache: nothing is written into the
+  # source tree.
+  set(environment
+      PYTHONPATH=${PROJECT_BINARY_DIR}/python
+      PYTHONDONTWRITEBYTECODE=1
+      PISTONOPT_BINARY=$<TARGET_FILE:pistonopt>
+      PISTONOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+  set(pytest ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+             ${PROJECT_SOURCE_DIR}/tests/python)
+  add_test(NAME python_tests COMMAND ${pytest} -m "not slow")
+  add_test(NAME python_tests_slow COMMAND ${pytest} -m slow)
+  set_tests_properties(python_tests PROPERTIES LABELS python ENVIRONMENT "${environment}")
+  set_tests_properties(python_tests_slow PROPERTIES LABELS "python;slow"
+                       ENVIRONMENT "${environment}")
+endif()
