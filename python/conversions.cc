@@ -92,7 +92,9 @@ KeyValue key_value_of(const std::string& key, py::handle value) {
   if (PyBool_Check(value.ptr())) return value.cast<bool>();
   if (PyUnicode_Check(value.ptr())) return value.cast<std::string>();
   if (PyIndex_Check(value.ptr())) {
-    const py::int_ integer = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+    PyObject* index = PyNumber_Index(value.ptr());
+    if (index == nullptr) throw py::error_already_set();
+    const py::int_ integer = py::reinterpret_steal<py::int_>(index);
     int overflow = 0;
     const long long result = PyLong_AsLongLongAndOverflow(integer.ptr(), &overflow);
     if (overflow != 0)
@@ -128,7 +130,7 @@ std::string override_of(const std::string& key, py::handle value) {
 std::vector<std::string> overrides_of(const py::object& set) {
   std::vector<std::string> overrides;
   if (set.is_none()) return overrides;
-  if (!PyMapping_Check(set.ptr()) || PyUnicode_Check(set.ptr())) {
+  if (!py::hasattr(set, "items")) {
     throw py::type_error(
         "set: expected a dict of dotted keys to values, e.g. "
         "{\"groove.width_mm\": 5.0}");

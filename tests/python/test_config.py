@@ -96,3 +96,13 @@ def test_a_malformed_file_names_the_line(tmp_path):
     bad.write_text("[piston]\ndiameter_mm = = 3\n")
     with pytest.raises(pistonopt.ConfigError, match=r"bad\.toml:2:.*TOML syntax error"):
         pistonopt.load_config(bad)
+
+
+def test_numpy_values_and_a_set_that_is_no_dict(base_config):
+    np = pytest.importorskip("numpy")
+    cfg = pistonopt.load_config(
+        base_config, set={"groove.width_mm": np.float64(4), "numerics.axial_nodes": np.int64(17)}
+    )
+    assert (cfg["groove.width_mm"], cfg["numerics.axial_nodes"]) == (4.0, 17)
+    with pytest.raises(TypeError, match="expected a dict of dotted keys"):
+        pistonopt.simulate(base_config, set=[("groove.width_mm", 4.0)])
