@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libtomlplusplus-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libsuitesparse-dev
   libnlopt-cxx-dev libceres-dev libpagmo-dev
-  nlohmann-json3-dev liblapack-dev
+  nlohmann-json3-dev libboost-dev liblapack-dev
   gnuplot-nox
   clang libclang-rt-14-dev
   pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-matplotlib

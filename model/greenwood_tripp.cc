@@ -1,7 +1,7 @@
 #include "model/greenwood_tripp.h"
 
 #include <algorithm>
-#include <array>
+#include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -14,84 +14,6 @@
 
 namespace pistonopt {
 namespace {
-
-// 7-point Gauss / 15-point Kronrod rule on [-1, 1] (Piessens et al., QUADPACK, 1983, qk15).
-// Abscissae in decreasing order; kKronrodX[1], [3], [5], [7] are the Gauss nodes.
-constexpr std::array<double, 8> kKronrodX = {
-    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-    0.207784955007898467600689403773245, 0.0};
-constexpr std::array<double, 8> kKronrodW = {
-    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
-constexpr std::array<double, 4> kGaussW = {
-    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
-
-struct Panel {
-  double a = 0.0;
-  double b = 0.0;
-  double value = 0.0;
-  double error = 0.0;
-};
-
-template <class F>
-Panel gauss_kronrod(const F& f, double a, double b) {
-  const double centre = 0.5 * (a + b);
-  const double half = 0.5 * (b - a);
-  const double f_centre = f(centre);
-  double kronrod = kKronrodW[7] * f_centre;
-  double gauss = kGaussW[3] * f_centre;
-  for (std::size_t j = 0; j < 7; ++j) {
-    const double dx = half * kKronrodX[j];
-    const double sum = f(centre - dx) + f(centre + dx);
-    kronrod += kKronrodW[j] * sum;
-    if (j % 2 == 1) gauss += kGaussW[j / 2] * sum;
-  }
-  return {a, b, kronrod * half, std::abs((kronrod - gauss) * half)};
-}
-
-// Globally adaptive Gauss-Kronrod (QUADPACK QAG strategy): bisect the panel with the
-// largest error estimate until the summed estimate |K15 - G7| (pessimistic for smooth
-// integrands) is below rel_tol * |integral|.
-template <class F>
-double integrate(const F& f, double a, double b, int initial_panels, double rel_tol) {
-  std::vector<Panel> panels;
-  const auto by_error = [](const Panel& p, const Panel& q) { return p.error < q.error; };
-  for (int i = 0; i < initial_panels; ++i) {
-    const double lo = a + (b - a) * i / initial_panels;
-    const double hi = a + (b - a) * (i + 1) / initial_panels;
-    panels.push_back(gauss_kronrod(f, lo, hi));
-  }
-  std::make_heap(panels.begin(), panels.end(), by_error);
-  constexpr int kMaxPanels = 4000;
-  while (true) {
-    double value = 0.0;
-    double error = 0.0;
-    for (const Panel& p : panels) {
-      value += p.value;
-      error += p.error;
-    }
-    const Panel& worst = panels.front();
-    const bool resolvable =
-        worst.b - worst.a > 64.0 * std::numeric_limits<double>::epsilon() * std::abs(b);
-    if (error <= rel_tol * std::abs(value) || static_cast<int>(panels.size()) >= kMaxPanels ||
-        !resolvable) {
-      return value;
-    }
-    std::pop_heap(panels.begin(), panels.end(), by_error);
-    const Panel split = panels.back();
-    panels.pop_back();
-    const double mid = 0.5 * (split.a + split.b);
-    panels.push_back(gauss_kronrod(f, split.a, mid));
-    std::push_heap(panels.begin(), panels.end(), by_error);
-    panels.push_back(gauss_kronrod(f, mid, split.b));
-    std::push_heap(panels.begin(), panels.end(), by_error);
-  }
-}
 
 // For x -> -infinity, with a = -x: F_n(x) = E[(a + s)^n] over s ~ N(0, 1) up to a term of
 // order exp(-a^2 / 2), and the binomial expansion gives the asymptotic series
@@ -168,7 +90,10 @@ double greenwood_tripp_integral(double n, double x) {
   //   F_n(x) = (2 / sqrt(2 pi)) int_0^inf u^(2n+1) exp(-(u^2 + x)^2 / 2) du,
   // smooth at u = 0 (no t^n endpoint singularity). The exponent grows by at least L = 80
   // from its minimum over t >= 0 once t >= -x + sqrt(max(x, 0)^2 + 2L); the neglected tail
-  // is below exp(-80) ~ 2e-35 relative.
+  // is below exp(-80) ~ 2e-35 relative. The finite cut-off is integrated rather than
+  // [0, inf) through Boost's change of variables onto (-1, 1), which gives the same values
+  // but, squeezing the peak at u ~ sqrt(-x) for x << 0, takes 1.3 to 2 times the
+  // integrand evaluations over the table range and 20 times at x = -20.
   constexpr double kTailExponent = 80.0;
   const double x_plus = std::max(x, 0.0);
   const double t_max = -x + std::sqrt(x_plus * x_plus + 2.0 * kTailExponent);
@@ -179,7 +104,14 @@ double greenwood_tripp_integral(double n, double x) {
     const double s = u * u + x;
     return two_over_root_two_pi * std::pow(u, power) * std::exp(-0.5 * s * s);
   };
-  return integrate(integrand, 0.0, u_max, 16, 1e-13);
+  // Boost.Math's adaptive 15-point Gauss / 31-point Kronrod rule: starting from the whole of
+  // [0, u_max], a panel is bisected (at most kMaxDepth levels) while its |K31 - G15|, a
+  // pessimistic estimate for this smooth integrand, exceeds both kRelTol times the panel's
+  // own value and its share (2^-level) of kRelTol times the first whole-interval value.
+  constexpr unsigned kMaxDepth = 15;
+  constexpr double kRelTol = 1e-13;
+  return boost::math::quadrature::gauss_kronrod<double, 31>::integrate(integrand, 0.0, u_max,
+                                                                       kMaxDepth, kRelTol);
 }
 
 namespace gt_detail {
