@@ -41,6 +41,8 @@ endif()
 # --- end fuzzing ---
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Boost.Math (header-only): the Gauss-Kronrod quadrature of model/greenwood_tripp.cc.
+find_package(Boost 1.74 REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
@@ -71,7 +73,7 @@ add_library(pistonopt_model ${PISTONOPT_MODEL_SOURCES})
 add_library(pistonopt::model ALIAS pistonopt_model)
 target_include_directories(pistonopt_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(pistonopt_model PUBLIC cxx_std_20)
-target_link_libraries(pistonopt_model PUBLIC Eigen3::Eigen)
+target_link_libraries(pistonopt_model PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
 pistonopt_warnings(pistonopt_model)
 
 # pistonopt_optim: key registry, figures, design problem, drivers, Pareto; the
