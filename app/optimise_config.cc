@@ -492,7 +492,7 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     config.has_pareto = true;
     check_known_keys<OptimiseConfigError>(
         *pareto,
-        {"figure", "goal", "method", "points", "refine", "spacing", "floor", "population",
+        {"figure", "goal", "method", "points", "gaps_per_round", "max_evaluations", "population",
          "generations", "seed", "jobs", "reference"},
         src, "[pareto]");
     const TableReader r(*pareto, src, toml_where(src, *pareto), "[pareto]");
@@ -508,16 +508,6 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
       }
       p.maximise = *v == "max";
     }
-    const auto choice = [&r](const char* key, std::string& field,
-                             std::initializer_list<const char*> allowed) {
-      if (const auto v = r.text(key)) {
-        std::vector<std::string> names(allowed.begin(), allowed.end());
-        if (std::find(names.begin(), names.end(), *v) == names.end()) {
-          r.fail(key, std::string(key) + " = \"" + *v + "\" is not known; one of: " + join(names));
-        }
-        field = *v;
-      }
-    };
     if (const auto v = r.text("method")) {
       const std::optional<ParetoMethod> method = parse_pareto_method(*v);
       if (!method) {
@@ -526,23 +516,19 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
       }
       p.method = *method;
     }
-    choice("spacing", p.spacing, {"auto", "log", "linear"});
     const auto integer = [&r](const char* key, auto& field, std::int64_t lower,
                               std::int64_t upper) {
       if (const auto v = r.integer_in(key, lower, upper)) {
         field = static_cast<std::remove_reference_t<decltype(field)>>(*v);
       }
     };
-    integer("points", p.points, 1, 1000);
-    integer("refine", p.refine, 0, 1000);
+    integer("points", p.points, 0, 1000);
+    integer("gaps_per_round", p.gaps_per_round, 1, 1000);
+    integer("max_evaluations", p.max_evaluations, 0, 100000000);
     integer("population", p.population, 8, 100000);
     integer("generations", p.generations, 1, 100000);
     integer("seed", p.seed, 0, 4294967295);
     integer("jobs", p.jobs, 1, 4096);
-    if (const auto v = r.real("floor")) {
-      if (*v < 0.0) r.fail("floor", "floor = " + shortest(*v) + " must be >= 0 (0: automatic)");
-      p.floor = *v;
-    }
     if (const toml::node* node = r.node("reference")) {
       const toml::array* array = node->as_array();
       if (array == nullptr || array->size() != 2) {

@@ -72,14 +72,6 @@ struct JobsBfe {
   std::string get_name() const { return "pistonopt threads"; }
 };
 
-// The members of a population as the problem's (cached) evaluations.
-std::vector<Evaluation> population_designs(DesignProblem& problem,
-                                           const pagmo::population& population) {
-  std::vector<Evaluation> designs;
-  for (const auto& x : population.get_x()) designs.push_back(problem.evaluate(x));
-  return designs;
-}
-
 }  // namespace
 
 void run_nsga2(DesignProblem& problem, const ParetoOptions& options, const ParetoRunHooks& hooks,
@@ -100,7 +92,6 @@ void run_nsga2(DesignProblem& problem, const ParetoOptions& options, const Paret
   // as good as the starting design.
   const std::vector<double> initial = problem.initial();
   population.set_xf(0, initial, udp.fitness(initial));
-  out.candidates = population_designs(problem, population);
   for (int g = 0; g < options.generations; ++g) {
     if (hooks.stop && hooks.stop()) {
       out.stopped = true;
@@ -108,9 +99,8 @@ void run_nsga2(DesignProblem& problem, const ParetoOptions& options, const Paret
     }
     population = algorithm.evolve(population);
     out.generations = g + 1;
-    out.candidates = population_designs(problem, population);
     if (hooks.progress) {
-      const auto front = feasible_front(out.candidates, options);
+      const auto front = feasible_front(problem.evaluations(), options);
       hooks.progress("generation " + std::to_string(g + 1) + "/" +
                      std::to_string(options.generations) + ": " +
                      std::to_string(problem.simulations()) + " simulations, " +

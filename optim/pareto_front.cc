@@ -8,6 +8,7 @@
 #include <pagmo/utils/hypervolume.hpp>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -112,18 +113,16 @@ SolveStatus solve_status(OptimiserStatus status) {
 
 void ParetoOptions::validate() const {
   if (figure.empty()) throw std::invalid_argument("figure must name a summary figure");
-  if (spacing != "auto" && spacing != "log" && spacing != "linear") {
-    throw std::invalid_argument("spacing \"" + spacing +
-                                "\" is not known; one of: auto, log, linear");
+  if (points < 0 || points > 1000) {
+    throw std::invalid_argument("points = " + std::to_string(points) + " must be in [0, 1000]");
   }
-  if (refine < 0 || refine > 1000) {
-    throw std::invalid_argument("refine = " + std::to_string(refine) + " must be in [0, 1000]");
+  if (max_evaluations < 0) {
+    throw std::invalid_argument("max_evaluations = " + std::to_string(max_evaluations) +
+                                " must be >= 0 (0: no limit)");
   }
-  if (points < 1 || points > 1000) {
-    throw std::invalid_argument("points = " + std::to_string(points) + " must be in [1, 1000]");
-  }
-  if (!(floor >= 0.0) || !std::isfinite(floor)) {
-    throw std::invalid_argument("floor = " + shortest(floor) + " must be a finite number >= 0");
+  if (gaps_per_round < 1 || gaps_per_round > 1000) {
+    throw std::invalid_argument("gaps_per_round = " + std::to_string(gaps_per_round) +
+                                " must be in [1, 1000]");
   }
   if (population < 8 || population % 4 != 0 || population > 100000) {
     throw std::invalid_argument("population = " + std::to_string(population) +
@@ -156,23 +155,29 @@ double second_objective(const ParetoOptions& options, const Evaluation& e) {
 
 std::vector<Evaluation> feasible_front(const std::vector<Evaluation>& evaluations,
                                        const ParetoOptions& options) {
-  std::vector<Evaluation> candidates;
-  std::vector<std::vector<double>> points;
-  std::map<std::pair<double, double>, bool> seen;
+  struct Candidate {
+    double first, second;
+    const Evaluation* e;
+  };
+  std::vector<Candidate> candidates;
   for (const auto& e : evaluations) {
     if (!e.feasible || !std::isfinite(e.objective)) continue;
     const std::optional<double> s = second_figure(options, e);
-    if (!s) continue;
-    const double g = options.maximise ? -*s : *s;
-    if (!seen.emplace(std::make_pair(e.objective, g), true).second) continue;  // a duplicate
-    candidates.push_back(e);
-    points.push_back({e.objective, g});
+    if (s) candidates.push_back({e.objective, options.maximise ? -*s : *s, &e});
   }
-  std::vector<Evaluation> front;
-  for (const std::size_t i : non_dominated(points)) front.push_back(candidates[i]);
-  std::stable_sort(front.begin(), front.end(), [](const Evaluation& a, const Evaluation& b) {
-    return a.objective < b.objective;
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return std::tie(a.first, a.second, a.e->x) < std::tie(b.first, b.second, b.e->x);
   });
+  const auto same = [](const Candidate& a, const Candidate& b) {
+    return a.first == b.first && a.second == b.second;
+  };
+  candidates.erase(std::unique(candidates.begin(), candidates.end(), same), candidates.end());
+  std::vector<std::vector<double>> points;
+  for (const auto& c : candidates) points.push_back({c.first, c.second});
+  std::vector<std::size_t> kept = non_dominated(points);
+  std::sort(kept.begin(), kept.end());
+  std::vector<Evaluation> front;
+  for (const std::size_t i : kept) front.push_back(*candidates[i].e);
   return front;
 }
 
@@ -219,16 +224,8 @@ ParetoFront compute_pareto_front(DesignProblem& problem, const ParetoOptions& op
   } else {
     pareto_detail::run_epsilon(problem, options, local, hooks, out);
     as_problem_sees_it(problem, out.solves);
-    // The least-second anchor only locates the lower end: the tightest level's
-    // optimum replaces it (the anchor is no better in the second figure beyond
-    // the feasibility tolerance, and worse in the first), unless that solve failed.
-    const bool tightest_solved = out.solves.size() > 2 && out.solves.back().best;
-    for (std::size_t i = 0; i < out.solves.size(); ++i) {
-      if (i == 1 && tightest_solved) continue;
-      if (out.solves[i].best) out.candidates.push_back(*out.solves[i].best);
-    }
   }
-  out.front = feasible_front(out.candidates, options);
+  out.front = feasible_front(problem.evaluations(), options);
   std::vector<std::vector<double>> points;
   for (const auto& e : out.front) {
     out.first.push_back(e.objective);
@@ -248,6 +245,16 @@ ParetoFront compute_pareto_front(DesignProblem& problem, const ParetoOptions& op
     out.reference = default_reference(points);
   }
   out.hypervolume = hypervolume_2d(points, out.reference);
+  const auto outside = std::count_if(points.begin(), points.end(), [&out](const auto& p) {
+    return p[0] > out.reference[0] || p[1] > out.reference[1];
+  });
+  if (outside > 0) {
+    out.warnings.push_back(std::to_string(outside) + " of the " + std::to_string(points.size()) +
+                           " front designs are worse than the hypervolume reference (" +
+                           shortest(out.reference[0]) + ", " +
+                           shortest(options.maximise ? -out.reference[1] : out.reference[1]) +
+                           ") in a figure and add nothing to the hypervolume");
+  }
   return out;
 }
 

@@ -1,26 +1,26 @@
 // The Pareto front of two figures of a design problem: the problem's
 // own objective (minimised) against a second summary figure (minimised or
 // maximised), under the problem's constraints, by
-//  - the epsilon-constraint method on the local driver (optim/drivers.h):
-//    minimise the first figure subject to second <= eps_k for a ladder of eps_k
-//    between the two anchors (the least-first design and the least-second one),
-//    log-spaced when the ladder spans a decade or more of positive values; each
-//    level is solved from the optima of its two solved neighbours (the tighter
-//    one's is feasible for it, the looser one's is often in another basin) and
-//    keeps the better, the levels are solved in bisection rounds so that the
-//    solves of one round are independent and run in parallel, and the result is
-//    the same for any number of jobs; a level whose optimum is beaten by another
-//    solve's optimum that also meets its bound (a local solver stopping in a
-//    poorer basin) is solved again from that optimum (up to two repair rounds);
-//    then `refine` more bounds fill the widest gaps of the front found;
+//  - the epsilon-constraint method on the local driver (optim/drivers.h): the
+//    two anchors (the least-first design and the least-second one, each a
+//    multi-start), the least-first design at the least second value found
+//    (where the second figure is flat, e.g. zero wear, the least-second
+//    anchor's design can cost much more of the first), then rounds of bounds
+//    second <= eps, each eps in the middle
+//    of one of the widest gaps of the front of every design the run has
+//    evaluated so far (objectives normalised to that front's ranges), a gap
+//    never bounded twice, each bound solved from both ends of its gap (the
+//    tighter one is feasible for it, the looser one often lies in another
+//    basin). The gaps_per_round bounds of a round are independent and run in
+//    parallel; the result is the same for any number of jobs;
 //  - NSGA-II (pagmo2) with a penalty that puts every infeasible design behind
 //    every feasible one (pagmo's multi-objective algorithms take no
 //    constraints), evaluated in batches on `jobs` threads, seeded.
 // Both evaluate through the problem (its cache, observer and history). The
-// front is the non-dominated set of the method's answers: the solves' optima
-// (epsilon) or the feasible members of the final population (NSGA-II); the
-// other designs evaluated on the way are only recorded. The hypervolume is
-// pagmo's.
+// front is the non-dominated set of every feasible design the problem knows
+// (each solve's iterates, every population, and the designs a resumed run
+// preloads): never a design another evaluated one dominates. The hypervolume
+// is pagmo's.
 #pragma once
 
 #include <functional>
@@ -49,26 +49,24 @@ struct ParetoOptions {
   std::string figure = "wear_rate_m3_per_s";  // the second objective (a summary figure)
   bool maximise = false;                      // the second figure is maximised (e.g. min_film_um)
   ParetoMethod method = ParetoMethod::epsilon;
-  // epsilon: levels of the ladder strictly below the least-first design's value
-  // (the last is the least value found). The front has at most
-  // points + refine + 1 designs (the least-first design and one per bound).
-  int points = 8;
-  // epsilon: extra bounds solved after the ladder, each in the middle of the
-  // widest gap between neighbouring front designs (normalised objectives).
-  int refine = 4;
-  // epsilon: "auto" (log-spaced when the ladder spans a decade or more of positive
-  // values or ends at zero, else linear), "log" or "linear".
-  std::string spacing = "auto";
-  // epsilon: the smallest positive level of a log ladder whose lower end is zero
-  // (designs with exactly zero wear) or below it; 0: 1e-4 of the upper end (the
-  // least-first design's value), four decades.
-  double floor = 0.0;
+  // epsilon: the number of bounds solved in the gaps of the front after the
+  // anchors and the least-second end (fewer when no gap is left to bound), each
+  // from two starts.
+  int points = 12;
+  // epsilon: bounds per round, placed in that many of the widest gaps and
+  // solved in parallel. The front depends on it, not on jobs.
+  int gaps_per_round = 2;
+  // epsilon: the evaluations of the whole run (0: no limit). The anchors run in
+  // full; the later solves share what is left (each at most the driver's
+  // max_evaluations), and none starts with fewer than 10.
+  int max_evaluations = 0;
   int population = 32;   // nsga2: a multiple of 4, >= 8
   int generations = 30;  // nsga2
   unsigned seed = 1;     // nsga2: its random numbers; epsilon: unused
   int jobs = 1;          // parallel solves (epsilon) or evaluations (nsga2)
   // Hypervolume reference point (first, second figure in their units); empty:
-  // the front's worst values plus 10 % of its ranges.
+  // the front's worst values plus 10 % of its ranges. Front designs worse than
+  // it in a figure add nothing to the hypervolume (and a warning).
   std::vector<double> reference;
   // Throws std::invalid_argument naming the field.
   void validate() const;
@@ -98,8 +96,7 @@ SolveStatus solve_status(OptimiserStatus status);
 struct EpsilonSolve {
   std::string name;      // "least power_total_W", "eps 3: wear_rate_m3_per_s <= 1e-19", ...
   double epsilon = 0.0;  // the bound on the second figure (its unit; NaN for the anchor)
-  int round = 0;         // bisection round it ran in (0: anchors), or its last restart's
-  int restarts = 0;      // restarts from another solve's better optimum (repair rounds)
+  int round = 0;         // the round it ran in (0: the anchors)
   SolveStatus status = SolveStatus::not_run;
   std::string message;
   // Its optimum (feasible for the solve's bound), if any, as the problem sees
@@ -112,9 +109,8 @@ struct EpsilonSolve {
 
 struct ParetoFront {
   ParetoMethod method = ParetoMethod::epsilon;
-  std::vector<Evaluation> candidates;  // the method's answers (solve optima / final population)
-  std::vector<Evaluation>
-      front;  // their non-dominated feasible designs, by increasing first figure
+  // The non-dominated feasible designs of every evaluation, by increasing first figure.
+  std::vector<Evaluation> front;
   std::vector<double> first, second;  // their objectives (second in its figure's sign)
   std::size_t knee = 0;               // index into front (when not empty)
   double hypervolume = 0.0;           // of (first, minimised second) against reference
@@ -123,6 +119,7 @@ struct ParetoFront {
   int generations = 0;                // nsga2 only: generations evolved
   bool stopped = false;               // the stop callback ended the run early
   std::string note;                   // e.g. why the front is degenerate
+  std::vector<std::string> warnings;  // e.g. front designs outside the reference point
 };
 
 struct ParetoRunHooks {
@@ -138,8 +135,9 @@ ParetoFront compute_pareto_front(DesignProblem& problem, const ParetoOptions& op
                                  const DriverOptions& local, const ParetoRunHooks& hooks = {});
 
 // The non-dominated feasible designs of `evaluations` in (objective, second
-// objective), duplicates (equal objective pairs) kept once (the first), sorted by
-// the first objective.
+// objective), sorted by the first objective (then the second, then x), a
+// duplicate (equal objective pair) kept once: the same front for any order of
+// the evaluations.
 std::vector<Evaluation> feasible_front(const std::vector<Evaluation>& evaluations,
                                        const ParetoOptions& options);
 
@@ -151,18 +149,5 @@ double hypervolume_2d(const std::vector<std::vector<double>>& points,
 // The default reference point of a front: its worst values plus 10 % of its
 // ranges (a range of zero: 10 % of the magnitude, or 1 for a zero value).
 std::vector<double> default_reference(const std::vector<std::vector<double>>& points);
-
-// The epsilon ladder: `points` levels strictly below `upper`, down to `lower`
-// (lower < upper), decreasing. spacing "auto": when 0 <= lower < floor < upper,
-// log-spaced from upper to floor with a last level `lower`; else log-spaced when
-// lower > 0 and upper / lower >= 10; else linear. "log" needs lower > 0 or a
-// usable floor (else it is linear too); "linear" is linear.
-std::vector<double> epsilon_ladder(double upper, double lower, int points, double floor,
-                                   const std::string& spacing = "auto");
-
-// The order epsilon levels 1..n are solved in, as rounds: each round holds the
-// midpoints of the gaps left by the levels solved before (level 0 and level n
-// are solved first, as anchors). Independent of the number of jobs.
-std::vector<std::vector<int>> bisection_rounds(int n);
 
 }  // namespace pistonopt

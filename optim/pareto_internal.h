@@ -1,6 +1,6 @@
 // The pieces of the Pareto front (optim/pareto_front.h) shared by its files,
 // not part of the API: pareto_front.cc (options, dispatch, the non-dominated
-// filter, the hypervolume), epsilon_front.cc (the epsilon-constraint ladder)
+// filter, the hypervolume), epsilon_front.cc (the epsilon-constraint method)
 // and nsga2_front.cc (NSGA-II through pagmo).
 #pragma once
 
@@ -21,8 +21,7 @@ std::optional<double> second_figure(const ParetoOptions& options, const Evaluati
 void run_epsilon(DesignProblem& problem, const ParetoOptions& options, const DriverOptions& local,
                  const ParetoRunHooks& hooks, ParetoFront& out);
 
-// NSGA-II: the final population into out.candidates, out.generations and
-// out.stopped.
+// NSGA-II: out.generations and out.stopped.
 void run_nsga2(DesignProblem& problem, const ParetoOptions& options, const ParetoRunHooks& hooks,
                ParetoFront& out);
 

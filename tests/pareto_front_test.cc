@@ -5,7 +5,7 @@
 //    r2 D - D^2 / 6 + (r1 - D) r2;
 //  - the same with a flat zero region of f2 (a disc around b, like the zero wear
 //    of a full film), a constraint cutting the front, and a degenerate pair;
-// plus the ladder, the bisection rounds and pagmo's hypervolume on exact cases.
+// plus where the epsilon bounds go and pagmo's hypervolume on exact cases.
 #include "optim/pareto_front.h"
 
 #include <gtest/gtest.h>
@@ -62,7 +62,6 @@ ParetoOptions options_for(ParetoMethod method) {
   o.population = 40;
   o.generations = 40;
   o.seed = 3;
-  o.spacing = "linear";
   o.reference = {2.0, 2.0};
   return o;
 }
@@ -103,45 +102,6 @@ TEST(ParetoFront, HypervolumeExactCases) {
   EXPECT_DOUBLE_EQ(ref[1], 11.0);
 }
 
-TEST(ParetoFront, EpsilonLadder) {
-  // Log-spaced over four decades, ending at the lower end.
-  const V log = epsilon_ladder(1e-16, 1e-20, 4, 0.0);
-  ASSERT_EQ(log.size(), 4u);
-  EXPECT_NEAR(log[0], 1e-17, 1e-30);
-  EXPECT_NEAR(log[2], 1e-19, 1e-32);
-  EXPECT_EQ(log[3], 1e-20);
-  // Zero lower end: log to the floor, then zero.
-  const V zero = epsilon_ladder(1e-16, 0.0, 5, 1e-20);
-  ASSERT_EQ(zero.size(), 5u);
-  EXPECT_NEAR(zero[0], 1e-17, 1e-30);
-  EXPECT_EQ(zero[3], 1e-20);
-  EXPECT_EQ(zero[4], 0.0);
-  // Less than a decade, or negative (a maximised figure): linear.
-  EXPECT_EQ(epsilon_ladder(4.0, 2.0, 4, 0.0), (V{3.5, 3.0, 2.5, 2.0}));
-  EXPECT_EQ(epsilon_ladder(-1.0, -3.0, 2, 0.0), (V{-2.0, -3.0}));
-  EXPECT_EQ(epsilon_ladder(4.0, 2.0, 1, 0.0), (V{2.0}));
-  for (const V& ladder : {log, zero}) {
-    EXPECT_TRUE(std::is_sorted(ladder.rbegin(), ladder.rend()));
-  }
-  EXPECT_THROW((void)epsilon_ladder(1.0, 1.0, 3, 0.0), std::invalid_argument);
-}
-
-TEST(ParetoFront, BisectionRounds) {
-  using R = std::vector<std::vector<int>>;
-  EXPECT_EQ(bisection_rounds(1), R{});
-  EXPECT_EQ(bisection_rounds(2), (R{{1}}));
-  EXPECT_EQ(bisection_rounds(8), (R{{4}, {2, 6}, {1, 3, 5, 7}}));
-  // Every level 1..n-1 exactly once.
-  for (int n = 1; n <= 40; ++n) {
-    std::vector<int> all;
-    for (const auto& round : bisection_rounds(n)) all.insert(all.end(), round.begin(), round.end());
-    std::sort(all.begin(), all.end());
-    std::vector<int> expected;
-    for (int k = 1; k < n; ++k) expected.push_back(k);
-    EXPECT_EQ(all, expected) << n;
-  }
-}
-
 TEST(ParetoFront, MethodNamesReadBack) {
   for (const ParetoMethod m : pareto_methods()) EXPECT_EQ(parse_pareto_method(to_string(m)), m);
   EXPECT_STREQ(to_string(ParetoMethod::epsilon), "epsilon");
@@ -158,16 +118,39 @@ TEST(ParetoFront, OptionsValidate) {
     change(p);
     EXPECT_THROW(p.validate(), std::invalid_argument);
   };
-  bad([](ParetoOptions& p) { p.points = 0; });
-  bad([](ParetoOptions& p) { p.refine = -1; });
+  bad([](ParetoOptions& p) { p.points = -1; });
+  bad([](ParetoOptions& p) { p.gaps_per_round = 0; });
+  bad([](ParetoOptions& p) { p.max_evaluations = -1; });
   bad([](ParetoOptions& p) { p.population = 30; });
   bad([](ParetoOptions& p) { p.population = 4; });
   bad([](ParetoOptions& p) { p.generations = 0; });
   bad([](ParetoOptions& p) { p.jobs = 0; });
-  bad([](ParetoOptions& p) { p.floor = -1; });
   bad([](ParetoOptions& p) { p.reference = {1.0}; });
   bad([](ParetoOptions& p) { p.reference = {1.0, NAN}; });
   bad([](ParetoOptions& p) { p.figure.clear(); });
+}
+
+// The front is every non-dominated feasible design evaluated: sorted and
+// monotone (a trade-off), and no feasible evaluation of the problem dominates a
+// front point.
+// (second figure: "f2" minimised, or "g" maximised).
+void expect_non_dominated(const DesignProblem& problem, const ParetoFront& front,
+                          const std::string& figure = "f2") {
+  const double sign = figure == "g" ? -1.0 : 1.0;  // to minimised form
+  for (std::size_t i = 1; i < front.front.size(); ++i) {
+    EXPECT_LT(front.first[i - 1], front.first[i]);
+    EXPECT_GT(sign * front.second[i - 1], sign * front.second[i]);
+  }
+  for (const auto& e : problem.evaluations()) {
+    if (!e.feasible) continue;
+    const double f2 = sign * e.result.figures.at(figure);
+    for (std::size_t i = 0; i < front.front.size(); ++i) {
+      const double q2 = sign * front.second[i];
+      EXPECT_FALSE(e.objective <= front.first[i] && f2 <= q2 &&
+                   (e.objective < front.first[i] || f2 < q2))
+          << "evaluation " << e.index << " dominates front point " << i;
+    }
+  }
 }
 
 // Both methods reach the known front: every front point within `distance` of
@@ -180,10 +163,6 @@ void expect_on_front(const ParetoFront& front, double distance, double hv_fracti
   for (std::size_t i = 0; i < front.front.size(); ++i) {
     EXPECT_LT(front_distance(front.first[i], front.second[i]), distance)
         << "point " << i << ": f1 " << front.first[i] << " f2 " << front.second[i];
-    if (i > 0) {
-      EXPECT_LT(front.first[i - 1], front.first[i]);
-      EXPECT_GT(front.second[i - 1], front.second[i]);  // monotone: a trade-off
-    }
   }
   EXPECT_LT(front.first.front(), 1e-3);  // the least-f1 end
   EXPECT_LT(front.second.back(), 1e-3);  // the least-f2 end
@@ -195,59 +174,99 @@ void expect_on_front(const ParetoFront& front, double distance, double hv_fracti
   EXPECT_LT(front.knee, front.front.size());
 }
 
+// Every bound solve ends on its bound and on the curve; the front of all
+// evaluations (iterates included, which can lie off the curve in a gap no
+// solve has filled yet) is non-dominated and covers nearly all of the exact
+// hypervolume.
 TEST(ParetoFront, EpsilonConstraintReachesTheQuadraticFront) {
   DesignProblem problem = quadratic_problem();
   const ParetoFront front =
       compute_pareto_front(problem, options_for(ParetoMethod::epsilon), local_driver());
   EXPECT_TRUE(front.note.empty()) << front.note;
-  // Two anchors, 8 levels and 4 refinements, every one solved.
-  ASSERT_EQ(front.solves.size(), 14u);
+  ASSERT_EQ(front.solves.size(), 2u + 1u + 8u);  // two anchors, the least-f2 end, 8 bounds
   for (const auto& s : front.solves) {
-    EXPECT_TRUE(s.best.has_value()) << s.name << ": " << to_string(s.status) << " " << s.message;
+    ASSERT_TRUE(s.best.has_value()) << s.name << ": " << to_string(s.status) << " " << s.message;
+    EXPECT_LT(front_distance(s.best->objective, s.best->result.figures.at("f2")), 1e-4) << s.name;
   }
-  // The least-f2 anchor and the tightest level are the same design: 9 points.
-  expect_on_front(front, 1e-4, 0.90, 9);
-  // Against the exact front points at the same f2 levels, the hypervolume is
-  // exact (every solve found its level's optimum); the finite ladder itself
-  // covers 90 % of the exact hypervolume (checked in expect_on_front).
-  std::vector<V> exact_points;
-  for (const double f2 : front.second) {
-    const double t = 1 - std::sqrt(f2 / kD);
-    exact_points.push_back(V{t * t * kD, f2});
-  }
-  EXPECT_NEAR(front.hypervolume, hypervolume_2d(exact_points, V{2.0, 2.0}), 1e-4);
-  // Each level's optimum sits on its bound (the trade-off is active) and on the curve.
   for (std::size_t i = 2; i < front.solves.size(); ++i) {
     const auto& s = front.solves[i];
     const double f2 = s.best->result.figures.at("f2");
-    EXPECT_LE(f2, s.epsilon * (1 + 1e-5) + 1e-12) << s.name;
-    EXPECT_NEAR(f2, s.epsilon, 1e-3 * std::max(s.epsilon, 1e-3)) << s.name;
-    EXPECT_LT(front_distance(s.best->objective, f2), 1e-4) << s.name;
+    EXPECT_NEAR(f2, s.epsilon, 1e-3 * std::max(s.epsilon, 1e-3)) << s.name;  // active bound
   }
+  expect_non_dominated(problem, front);
+  expect_on_front(front, 0.2, 0.97, 10);
 }
 
-// Refinement fills the widest gaps: with a ladder of 3 levels, 4 refinements
-// add points on the curve and raise the hypervolume towards the exact one.
-TEST(ParetoFront, RefinementFillsTheWidestGaps) {
-  auto run = [](int refine) {
+// The midpoint, in the second figure, of the widest gap between neighbouring
+// designs of a front (objectives normalised to its ranges).
+double widest_gap_midpoint(const ParetoFront& f) {
+  const double range1 = f.first.back() - f.first.front();
+  const double range2 = f.second.front() - f.second.back();
+  double widest = -1.0, midpoint = NAN;
+  for (std::size_t i = 0; i + 1 < f.front.size(); ++i) {
+    const double d = std::hypot((f.first[i + 1] - f.first[i]) / range1,
+                                (f.second[i] - f.second[i + 1]) / range2);
+    if (d > widest) {
+      widest = d;
+      midpoint = 0.5 * (f.second[i] + f.second[i + 1]);
+    }
+  }
+  return midpoint;
+}
+
+// The first bound goes in the middle of the widest gap of the front of what
+// the anchors and the least-f2 end evaluated;
+// no bound is placed twice; each round of bounds raises the hypervolume.
+TEST(ParetoFront, BoundsFillTheWidestGaps) {
+  auto run = [](int points) {
     DesignProblem problem = quadratic_problem();
     ParetoOptions o = options_for(ParetoMethod::epsilon);
-    o.points = 3;
-    o.refine = refine;
+    o.points = points;
+    o.gaps_per_round = 1;
     return compute_pareto_front(problem, o, local_driver());
   };
-  const ParetoFront coarse = run(0);
-  const ParetoFront refined = run(4);
-  ASSERT_EQ(refined.solves.size(), coarse.solves.size() + 4);
-  EXPECT_EQ(refined.front.size(), coarse.front.size() + 4);
-  for (std::size_t i = coarse.solves.size(); i < refined.solves.size(); ++i) {
-    const auto& s = refined.solves[i];
-    ASSERT_TRUE(s.best) << s.name;
-    EXPECT_NE(s.name.find("refine"), std::string::npos);
-    EXPECT_LT(front_distance(s.best->objective, s.best->result.figures.at("f2")), 1e-4) << s.name;
+  const ParetoFront ends = run(0);
+  ASSERT_EQ(ends.solves.size(), 3u);
+  const ParetoFront one = run(1);
+  ASSERT_EQ(one.solves.size(), 4u);
+  EXPECT_DOUBLE_EQ(one.solves[3].epsilon, widest_gap_midpoint(ends));
+  const ParetoFront six = run(6);
+  ASSERT_EQ(six.solves.size(), 9u);
+  for (std::size_t i = 2; i < six.solves.size(); ++i) {
+    for (std::size_t j = 2; j < i; ++j) EXPECT_NE(six.solves[i].epsilon, six.solves[j].epsilon);
   }
-  EXPECT_GT(refined.hypervolume, coarse.hypervolume + 0.05);
-  EXPECT_LE(refined.hypervolume, exact_hypervolume(2.0, 2.0));
+  EXPECT_GT(one.hypervolume, ends.hypervolume);
+  EXPECT_GT(six.hypervolume, one.hypervolume);
+  EXPECT_LE(six.hypervolume, exact_hypervolume(2.0, 2.0));
+}
+
+// The budget bounds the whole run's evaluations.
+TEST(ParetoFront, EvaluationBudgetEndsTheBounds) {
+  std::atomic<int> calls{0};
+  DesignProblem problem = quadratic_problem(0.0, {}, &calls);
+  ParetoOptions o = options_for(ParetoMethod::epsilon);
+  o.points = 100;
+  o.max_evaluations = 400;
+  const ParetoFront front = compute_pareto_front(problem, o, local_driver());
+  int evaluations = 0;
+  for (const auto& s : front.solves) evaluations += s.evaluations;
+  EXPECT_LE(evaluations, 400);
+  EXPECT_LE(calls.load(), 400);
+  EXPECT_GT(front.solves.size(), 3u);    // the budget leaves room for some bounds
+  EXPECT_LT(front.solves.size(), 103u);  // but not for all
+}
+
+// A reference point the front does not lie inside is reported.
+TEST(ParetoFront, ReferenceLeavingDesignsOutIsWarnedAbout) {
+  DesignProblem problem = quadratic_problem();
+  ParetoOptions o = options_for(ParetoMethod::epsilon);
+  o.points = 2;
+  o.reference = {1.0, 1.0};
+  const ParetoFront front = compute_pareto_front(problem, o, local_driver());
+  ASSERT_EQ(front.warnings.size(), 1u);
+  EXPECT_NE(front.warnings[0].find("worse than the hypervolume reference (1, 1)"),
+            std::string::npos)
+      << front.warnings[0];
 }
 
 TEST(ParetoFront, Nsga2ReachesTheQuadraticFront) {
@@ -255,9 +274,9 @@ TEST(ParetoFront, Nsga2ReachesTheQuadraticFront) {
   const ParetoFront front =
       compute_pareto_front(problem, options_for(ParetoMethod::nsga2), local_driver());
   EXPECT_EQ(front.generations, 40);
-  // 40 x 40 evaluations: the final population is spread along the front but not
-  // every member is on it (measured: within 0.039, 2 % of the range, hypervolume
-  // 98.1 % of the exact one).
+  // 40 x 40 evaluations: the front of every evaluation is spread along the
+  // curve but not every point is on it.
+  expect_non_dominated(problem, front);
   expect_on_front(front, 0.06, 0.97, 20);
 }
 
@@ -295,8 +314,7 @@ TEST(ParetoFront, EpsilonIsReproducibleForAnyJobs) {
 // A zero region of f2 (a disc of radius 0.5 around b): the front is
 // f1 = (sqrt 2 - s)^2, f2 = s^2 - 1/4 for s in [1/2, sqrt 2] (s = |x - b|); its
 // least-f2 end is the point of the disc nearest a, f1 = (sqrt 2 - 1/2)^2,
-// f2 = 0, which the zero level of the ladder reaches (to the feasibility
-// tolerance), and the default log ladder ends at zero.
+// f2 = 0, which the least-f2 end solve reaches (to the feasibility tolerance).
 double zero_region_distance(double f1, double f2) {
   double best = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= 20000; ++k) {
@@ -309,28 +327,23 @@ double zero_region_distance(double f1, double f2) {
 TEST(ParetoFront, ZeroRegionOfTheSecondFigure) {
   for (const ParetoMethod method : pareto_methods()) {
     DesignProblem problem = quadratic_problem(0.5);
-    ParetoOptions o = options_for(method);
-    o.spacing = "auto";
-    const ParetoFront front = compute_pareto_front(problem, o, local_driver());
+    const ParetoFront front = compute_pareto_front(problem, options_for(method), local_driver());
     ASSERT_FALSE(front.front.empty()) << to_string(method);
     const double zero_end = std::pow(std::sqrt(2.0) - 0.5, 2);
     EXPECT_LE(front.second.back(), 1e-6) << to_string(method);
     EXPECT_NEAR(front.first.back(), zero_end, method == ParetoMethod::epsilon ? 1e-4 : 2e-2)
         << to_string(method);
+    expect_non_dominated(problem, front);
     for (std::size_t i = 0; i < front.front.size(); ++i) {
-      EXPECT_LT(zero_region_distance(front.first[i], front.second[i]),
-                method == ParetoMethod::epsilon ? 1e-4 : 0.06)
+      EXPECT_LT(zero_region_distance(front.first[i], front.second[i]), 0.06)
           << to_string(method) << " point " << i;
     }
-    if (method == ParetoMethod::epsilon) {
-      const EpsilonSolve& tightest = front.solves[2 + 7];  // level 8 of 8
-      EXPECT_EQ(tightest.epsilon, 0.0);
-      ASSERT_TRUE(tightest.best.has_value());
-      // Log-spaced: each level a constant factor below the previous one.
-      const double r1 = front.solves[3].epsilon / front.solves[2].epsilon;
-      const double r2 = front.solves[4].epsilon / front.solves[3].epsilon;
-      EXPECT_NEAR(r1, r2, 1e-9 * r1);
-      EXPECT_LT(r1, 0.5);
+    for (std::size_t i = 0; i < front.solves.size(); ++i) {
+      if (i == 1) continue;  // the least-f2 anchor: any design of the disc
+      const EpsilonSolve& s = front.solves[i];
+      ASSERT_TRUE(s.best) << s.name;
+      EXPECT_LT(zero_region_distance(s.best->objective, s.best->result.figures.at("f2")), 1e-4)
+          << s.name;
     }
   }
 }
@@ -365,8 +378,10 @@ TEST(ParetoFront, MaximisedSecondFigure) {
   o.reference = {2.0, -2.0};  // in the figure's own sign
   const ParetoFront front = compute_pareto_front(problem, o, local_driver());
   ASSERT_GE(front.front.size(), 5u);
-  for (std::size_t i = 0; i < front.front.size(); ++i) {
-    EXPECT_LT(front_distance(front.first[i], -front.second[i]), 1e-4);
+  expect_non_dominated(problem, front, "g");
+  for (const auto& s : front.solves) {
+    ASSERT_TRUE(s.best) << s.name;
+    EXPECT_LT(front_distance(s.best->objective, -s.best->result.figures.at("g")), 1e-4) << s.name;
   }
   EXPECT_EQ(front.reference, (V{2.0, 2.0}));                         // minimised form
   EXPECT_GE(front.hypervolume, 0.90 * exact_hypervolume(2.0, 2.0));  // as the minimised case

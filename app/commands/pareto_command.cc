@@ -77,7 +77,7 @@ int run_pareto_command(const ParetoArgs& args) {
               << config.objective << " (min) against " << p.figure << " ("
               << (p.maximise ? "max" : "min") << "), " << pistonopt::to_string(p.method);
     if (p.method == pistonopt::ParetoMethod::epsilon) {
-      std::cerr << " (" << p.points << " levels, " << pistonopt::to_string(config.driver.algorithm)
+      std::cerr << " (" << p.points << " bounds, " << pistonopt::to_string(config.driver.algorithm)
                 << ")";
     } else {
       std::cerr << " (" << p.population << " x " << p.generations << " generations, seed " << p.seed

@@ -120,8 +120,7 @@ std::string pareto_table_text(const OptimiseConfig& config, const ParetoOutcome&
            figure_value(config.pareto.figure, figure_of(knee, config.pareto.figure)) + "\n";
   }
   if (!outcome.baseline.feasible) {
-    out += "the baseline is infeasible (" +
-           std::string(to_string(outcome.baseline.result.status)) +
+    out += "the baseline is infeasible (" + std::string(to_string(outcome.baseline.result.status)) +
            "): every front design is an improvement on it\n";
   } else if (outcome.dominating.empty()) {
     out += "no front design dominates the baseline (it is on or near the front)\n";
@@ -155,7 +154,7 @@ std::string pareto_summary_text(const OptimiseConfig& config, const ParetoOutcom
     int failed = 0;
     for (const auto& s : f.solves) failed += s.best ? 0 : 1;
     out << f.solves.size() << " solves (2 anchors + "
-        << (f.solves.size() >= 2 ? f.solves.size() - 2 : 0) << " epsilon levels)";
+        << (f.solves.size() >= 2 ? f.solves.size() - 2 : 0) << " epsilon bounds)";
     if (failed > 0) out << ", " << failed << " without a feasible optimum";
     out << "\n";
   } else {
@@ -166,6 +165,7 @@ std::string pareto_summary_text(const OptimiseConfig& config, const ParetoOutcom
   out << ", " << format_number("%.1f", outcome.wall_time_s) << " s\n";
   if (f.stopped) out << "stopped early (interrupted): the front is what was found so far\n";
   if (!f.note.empty()) out << "note: " << f.note << "\n";
+  for (const std::string& w : f.warnings) out << "warning: " << w << "\n";
   return out.str();
 }
 
@@ -194,13 +194,13 @@ std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outco
   document["generations"] = f.generations;
   document["stopped"] = f.stopped;
   document["note"] = f.note;
+  document["warnings"] = f.warnings;
   document["solves"] = OrderedJson::array();
   for (const EpsilonSolve& s : f.solves) {
     document["solves"].push_back({
         {"name", s.name},
         {"epsilon", json_number_value(s.epsilon)},
         {"round", s.round},
-        {"restarts", s.restarts},
         {"status", to_string(s.status)},
         {"message", one_line(s.message)},
         {"best", s.best ? OrderedJson(s.best->index) : OrderedJson(nullptr)},
