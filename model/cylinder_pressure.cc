@@ -84,8 +84,8 @@ void IdealCycleOptions::validate() const {
                       "finite and > suction_Pa = " + shortest(suction_Pa));
   }
   // Between isothermal (n = 1) and the isentropic exponent of a monatomic gas (5/3).
-  if (!std::isfinite(polytropic_exponent) || !(polytropic_exponent >= 1.0) ||
-      !(polytropic_exponent <= 5.0 / 3.0)) {
+  if (!std::isfinite(polytropic_exponent) || !(polytropic_exponent >= kMinPolytropicExponent) ||
+      !(polytropic_exponent <= kMaxPolytropicExponent)) {
     throw_ideal_field("polytropic_exponent", polytropic_exponent, "in [1, 5/3]");
   }
   if (!std::isfinite(clearance_volume_fraction) || !(clearance_volume_fraction > 0.0) ||

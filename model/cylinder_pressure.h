@@ -21,6 +21,10 @@ namespace pistonopt {
 enum class PressureInterpolation { monotone_cubic, linear };
 
 struct IdealCycleOptions {
+  // The polytropic exponent's range: isothermal to monatomic isentropic.
+  static constexpr double kMinPolytropicExponent = 1.0;
+  static constexpr double kMaxPolytropicExponent = 5.0 / 3.0;
+
   double suction_Pa = 0.624e5;              // suction (shell) pressure, absolute [Pa]
   double discharge_Pa = 7.6e5;              // discharge pressure, absolute [Pa]
   double polytropic_exponent = 1.1;         // n [-]

@@ -1,11 +1,12 @@
 #include "model/piston_options.h"
-#include "model/number_format.h"
 
 #include <charconv>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "model/number_format.h"
 
 namespace pistonopt {
 namespace {
@@ -27,8 +28,7 @@ void require_non_negative(const std::string& field, double value) {
 void require_inside(const std::string& field, double value, double upper,
                     const std::string& upper_name) {
   if (!std::isfinite(value) || !(value > 0.0) || !(value < upper)) {
-    throw_field(field, value,
-                "strictly inside (0, " + upper_name + " = " + shortest(upper) + ")");
+    throw_field(field, value, "strictly inside (0, " + upper_name + " = " + shortest(upper) + ")");
   }
 }
 
@@ -67,9 +67,9 @@ void PistonModelOptions::validate() const {
     const double head_edge = groove.edge_from_skirt_m + groove.width_m;
     if (!(head_edge < length)) {
       throw std::invalid_argument(
-          "PistonModelOptions.groove.edge_from_skirt_m + groove.width_m = " +
-          shortest(head_edge) + " is invalid: must be < piston.length_m = " +
-          shortest(length) + " (the groove must not reach the head end)");
+          "PistonModelOptions.groove.edge_from_skirt_m + groove.width_m = " + shortest(head_edge) +
+          " is invalid: must be < piston.length_m = " + shortest(length) +
+          " (the groove must not reach the head end)");
     }
     require_positive("groove.depth_m", groove.depth_m);
   }
@@ -90,8 +90,9 @@ void PistonModelOptions::validate() const {
                       " when those are given");
     }
   }
-  if (!std::isfinite(surface.pattern_ratio) || !(surface.pattern_ratio >= 1.0 / 9.0) ||
-      !(surface.pattern_ratio <= 9.0)) {
+  if (!std::isfinite(surface.pattern_ratio) ||
+      !(surface.pattern_ratio >= ModelLimits::kMinPatternRatio) ||
+      !(surface.pattern_ratio <= ModelLimits::kMaxPatternRatio)) {
     throw_field("surface.pattern_ratio", surface.pattern_ratio,
                 "in [1/9, 9] (range of the Patir-Cheng flow-factor tables)");
   }
@@ -105,23 +106,28 @@ void PistonModelOptions::validate() const {
   // Model.
   const double half_angle = model.patch_half_angle_rad;
   if (!std::isfinite(half_angle) || !(half_angle > 0.0) ||
-      !(half_angle <= 90.0 * deg * (1 + 1e-12))) {
+      !(half_angle <= ModelLimits::kMaxPatchHalfAngleDeg * deg * (1 + 1e-12))) {
     throw_field("model.patch_half_angle_rad", half_angle, "in (0, pi/2] (0 to 90 deg)");
   }
 
   // Numerics.
   // Both ends and, with a groove, both groove edges are nodes.
-  require_int_range("numerics.axial_nodes", numerics.axial_nodes, groove.enabled ? 4 : 3, 2001);
-  require_int_range("numerics.circumferential_nodes", numerics.circumferential_nodes, 3, 2001);
+  require_int_range("numerics.axial_nodes", numerics.axial_nodes, groove.enabled ? 4 : 3,
+                    ModelLimits::kMaxNodes);
+  require_int_range("numerics.circumferential_nodes", numerics.circumferential_nodes,
+                    ModelLimits::kMinCircumferentialNodes, ModelLimits::kMaxNodes);
   const double step = numerics.step_rad;
-  if (!std::isfinite(step) || !(step > 0.0) || !(step <= 10.0 * deg * (1 + 1e-12))) {
-    throw_field("numerics.step_rad", step, "in (0, 10 deg] = (0, 0.17453292519943295]");
+  const double max_step = ModelLimits::kMaxStepDeg * deg;
+  if (!std::isfinite(step) || !(step > 0.0) || !(step <= max_step * (1 + 1e-12))) {
+    throw_field(
+        "numerics.step_rad", step,
+        "in (0, " + shortest(ModelLimits::kMaxStepDeg) + " deg] = (0, " + shortest(max_step) + "]");
   }
   const double steps_per_cycle = 2.0 * std::numbers::pi / step;
   if (std::abs(steps_per_cycle - std::round(steps_per_cycle)) > 1e-9 * steps_per_cycle) {
-    throw_field("numerics.step_rad", step,
-                "a divisor of 2 pi (360 deg / step = " + shortest(steps_per_cycle) +
-                    " is not an integer)");
+    throw_field(
+        "numerics.step_rad", step,
+        "a divisor of 2 pi (360 deg / step = " + shortest(steps_per_cycle) + " is not an integer)");
   }
   // Intervals on the skirt land: 0 (proportional to the land lengths) or leaving at
   // least one interval for the head land.
@@ -129,7 +135,8 @@ void PistonModelOptions::validate() const {
     require_int_range("numerics.skirt_land_intervals", numerics.skirt_land_intervals, 0,
                       numerics.axial_nodes - 3);
   } else if (numerics.skirt_land_intervals < 0) {
-    require_int_range("numerics.skirt_land_intervals", numerics.skirt_land_intervals, 0, 2001);
+    require_int_range("numerics.skirt_land_intervals", numerics.skirt_land_intervals, 0,
+                      ModelLimits::kMaxNodes);
   }
   require_positive("numerics.periodic_tolerance", numerics.periodic_tolerance);
   if (numerics.max_cycles < 1) {
@@ -147,8 +154,9 @@ void PistonModelOptions::validate() const {
                                 " is invalid: must be >= 1");
   }
   const double floor = numerics.film_floor_fraction;
-  if (!std::isfinite(floor) || !(floor > 0.0) || !(floor <= 0.5)) {
-    throw_field("numerics.film_floor_fraction", floor, "in (0, 0.5]");
+  if (!std::isfinite(floor) || !(floor > 0.0) || !(floor <= ModelLimits::kMaxFilmFloorFraction)) {
+    throw_field("numerics.film_floor_fraction", floor,
+                "in (0, " + shortest(ModelLimits::kMaxFilmFloorFraction) + "]");
   }
 
   // Pressure.

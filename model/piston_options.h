@@ -116,10 +116,24 @@ enum class PressureSource { ideal, table };
 struct PressureOptions {
   double shell_Pa = 0.624e5;  // shell (suction) pressure, absolute [Pa]
   PressureSource source = PressureSource::ideal;
-  PressureSamples table;    // used when source == table
+  PressureSamples table;   // used when source == table
   std::string table_path;  // the file the samples were read from (for reports only)
   PressureInterpolation interpolation = PressureInterpolation::monotone_cubic;
   IdealCycleOptions ideal;  // used when source == ideal
+};
+
+// The limits of the fields whose range the model's numerics set; the key
+// registry (optim/key_registry.h) states the same ranges with these constants
+// (and with IdealCycleOptions' limits of the polytropic exponent).
+struct ModelLimits {
+  static constexpr int kMaxNodes = 2001;                 // axial or circumferential
+  static constexpr int kMinCircumferentialNodes = 3;     // per patch
+  static constexpr double kMaxStepDeg = 10.0;            // crank step
+  static constexpr double kMaxPatchHalfAngleDeg = 90.0;  // half of the film patch
+  static constexpr double kMaxFilmFloorFraction = 0.5;   // of the clearance
+  // The Patir-Cheng flow-factor tables cover 1/9 <= gamma <= 9.
+  static constexpr double kMinPatternRatio = 1.0 / 9.0;
+  static constexpr double kMaxPatternRatio = 9.0;
 };
 
 struct PistonModelOptions {
@@ -132,8 +146,12 @@ struct PistonModelOptions {
   NumericsOptions numerics;
   PressureOptions pressure;
 
-  // Physical-range checks of every field; throws std::invalid_argument with the
-  // field name, the value and what is allowed.
+  // The preconditions of the model on every field (finite, signs, the piston's
+  // own geometry, grid sizes, a step dividing the cycle, ModelLimits), for
+  // callers that fill the struct directly; throws std::invalid_argument with
+  // the field name, the value and what is allowed. A config is checked before,
+  // key by key in its own units, by the key registry and ModelConfig
+  // (optim/model_config.h), against the same limits.
   void validate() const;
 };
 

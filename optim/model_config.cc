@@ -199,16 +199,19 @@ void check_numerics(const Reader& r, PistonModelOptions& o) {
     o.numerics.circumferential_nodes = 11;
   }
   if (const auto v = use_preset ? std::nullopt : r.integer("numerics.axial_nodes")) {
+    const std::string most = std::to_string(ModelLimits::kMaxNodes);
     if (o.groove.enabled && *v == 3) {
-      r.fail("numerics.axial_nodes",
-             "is out of range: must be in [4, 2001] with a groove (both piston ends and both "
-             "groove edges are nodes)");
+      r.fail("numerics.axial_nodes", "is out of range: must be in [4, " + most +
+                                         "] with a groove (both piston ends and both groove "
+                                         "edges are nodes)");
     }
-    r.check("numerics.axial_nodes", *v >= 3 && *v <= 2001, "in [3, 2001]");
+    r.check("numerics.axial_nodes", *v >= 3 && *v <= ModelLimits::kMaxNodes,
+            "in [3, " + most + "]");
   }
   if (const auto v = r.integer("numerics.skirt_land_intervals")) {
     // With a groove: 1 axial interval spans it, at least one is left for the head land.
-    const std::int64_t upper = o.groove.enabled ? o.numerics.axial_nodes - 3 : 2001;
+    const std::int64_t upper =
+        o.groove.enabled ? o.numerics.axial_nodes - 3 : std::int64_t{ModelLimits::kMaxNodes};
     r.check("numerics.skirt_land_intervals", *v >= 0 && *v <= upper,
             "in [0, " + std::to_string(upper) + "]");
   }
