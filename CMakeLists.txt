@@ -141,6 +141,9 @@ if(PISTONOPT_BUILD_TESTS)
       PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       PISTONOPT_BINARY="$<TARGET_FILE:pistonopt>")
     pistonopt_warnings(${name})
+    # The test code itself is assertions around library calls: -O1 compiles it
+    # in about 60 % of the time of -O3; the libraries keep the build type's flags.
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
     if(name MATCHES "_verification_test$")
       set(label verification)
     else()
