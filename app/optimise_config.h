@@ -55,9 +55,9 @@
 #include <vector>
 
 #include "model/piston_options.h"
-#include "optim/model_config.h"
 #include "optim/design_problem.h"
 #include "optim/drivers.h"
+#include "optim/model_config.h"
 #include "optim/pareto_front.h"
 
 namespace pistonopt {

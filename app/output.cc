@@ -1,8 +1,5 @@
 #include "app/output.h"
 
-#include "optim/figures.h"
-#include "model/number_format.h"
-
 #include <unistd.h>
 
 #include <array>
@@ -18,6 +15,8 @@
 #include <system_error>
 
 #include "app/report/json_output.h"
+#include "model/number_format.h"
+#include "optim/figures.h"
 
 namespace pistonopt {
 namespace {

@@ -1,5 +1,4 @@
 #include "app/config.h"
-#include "optim/key_registry.h"
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
@@ -16,6 +15,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "optim/key_registry.h"
 
 namespace pistonopt {
 namespace {

@@ -85,8 +85,8 @@ TEST(GoldenFigures, ShippedBaseConfigsOnBothGrids) {
   const std::filesystem::path configs = std::filesystem::path(PISTONOPT_SOURCE_DIR) / "configs";
   for (const GoldenCase& golden : kGolden) {
     SCOPED_TRACE(std::string(golden.config) + " on the " + golden.grid + " grid");
-    const PistonModelOptions options = load_config(
-        (configs / golden.config).string(), {std::string("numerics.grid = ") + golden.grid});
+    const PistonModelOptions options = load_config((configs / golden.config).string(),
+                                                   {std::string("numerics.grid = ") + golden.grid});
     const SimulationSummary summary = simulate(options).summary;
     ASSERT_TRUE(summary.converged()) << summary.message;
     for (const GoldenFigure& figure : golden.figures) {

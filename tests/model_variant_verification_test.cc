@@ -25,8 +25,8 @@
 #include <cmath>
 #include <string>
 
-#include "model/piston_simulation.h"
 #include "app/config.h"
+#include "model/piston_simulation.h"
 
 namespace pistonopt {
 namespace {

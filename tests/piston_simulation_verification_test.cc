@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <numbers>
 
+#include "app/config.h"
 #include "model/piston_simulation.h"
 #include "model/secondary_dynamics.h"
-#include "app/config.h"
 
 namespace pistonopt {
 namespace {

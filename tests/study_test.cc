@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "model/piston_simulation.h"
 #include "app/config.h"
 #include "app/output.h"
+#include "model/piston_simulation.h"
 
 namespace pistonopt {
 namespace {

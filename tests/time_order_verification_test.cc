@@ -24,7 +24,6 @@
 namespace pistonopt {
 namespace {
 
-
 // Steps [deg] where BDF2's differences are in their asymptotic range: the
 // power's orders over the triples from 2 deg down are 4.8, 0.7, 1.4, then 2.0
 // here and 2.2 at half these steps.

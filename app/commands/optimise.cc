@@ -4,8 +4,8 @@
 #include <memory>
 #include <utility>
 
-#include "optim/drivers.h"
 #include "app/history.h"
+#include "optim/drivers.h"
 #include "optim/piston_evaluator.h"
 #include "optim/sensitivity.h"
 

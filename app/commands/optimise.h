@@ -15,10 +15,10 @@
 #include <memory>
 #include <string>
 
-#include "optim/design_problem.h"
 #include "app/history.h"
 #include "app/optimise_config.h"
 #include "app/report/optimise_report.h"
+#include "optim/design_problem.h"
 
 namespace pistonopt {
 

@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "optim/design_problem.h"
 #include "app/optimise_config.h"
 #include "app/output.h"
+#include "optim/design_problem.h"
 #include "optim/piston_evaluator.h"
 
 namespace pistonopt {

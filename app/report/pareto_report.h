@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "app/commands/pareto_run.h"
 #include "app/optimise_config.h"
 #include "app/output.h"
-#include "app/commands/pareto_run.h"
 
 namespace pistonopt {
 
