@@ -29,15 +29,22 @@ endif()
 
 # --- Fuzzing: libFuzzer targets tests/fuzz/*_fuzzer.cc, needs clang
 # (cmake -DCMAKE_CXX_COMPILER=clang++ -DPISTONOPT_FUZZ=ON, usually with
-# PISTONOPT_SANITIZE=ON); every target gets the coverage instrumentation. ---
+# PISTONOPT_SANITIZE=ON). The coverage instrumentation goes into the code the
+# fuzzers read input with (pistonopt_optim, pistonopt_app and the targets), not
+# into the simulator, whose loops it would slow down for every other test of
+# that build. ---
 option(PISTONOPT_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 if(PISTONOPT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "PISTONOPT_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
   add_link_options(-fsanitize=fuzzer-no-link)
 endif()
+function(pistonopt_fuzz_coverage target)
+  if(PISTONOPT_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
 # --- end fuzzing ---
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -84,6 +91,7 @@ add_library(pistonopt::optim ALIAS pistonopt_optim)
 target_link_libraries(pistonopt_optim PUBLIC pistonopt::model
                                       PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres Pagmo::pagmo)
 pistonopt_warnings(pistonopt_optim)
+pistonopt_fuzz_coverage(pistonopt_optim)
 
 # pistonopt_app: TOML, CSV and JSON, reports and plots, the commands of the CLI.
 file(GLOB_RECURSE PISTONOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
@@ -96,6 +104,7 @@ target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus
 target_compile_definitions(pistonopt_app PRIVATE
                            PISTONOPT_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app/plots")
 pistonopt_warnings(pistonopt_app)
+pistonopt_fuzz_coverage(pistonopt_app)
 
 add_executable(pistonopt app/main.cc)
 target_link_libraries(pistonopt PRIVATE pistonopt::app CLI11::CLI11)
@@ -232,6 +241,7 @@ if(PISTONOPT_BUILD_TESTS)
       target_compile_definitions(${target} PRIVATE
         PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
       pistonopt_warnings(${target})
+      pistonopt_fuzz_coverage(${target})
     endforeach()
     set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/configs)
     foreach(dir seeds regressions)

@@ -21,7 +21,7 @@ BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 # The sanitizer and fuzzing build: clang, ASan + UBSan (every UB report fatal),
-# libFuzzer coverage, -O1 without debug info (quick to build, ~2x slower to run),
+# libFuzzer coverage of the input-reading libraries, -O1 without debug info (quick to build, ~2x slower to run),
 # no benchmarks or examples.
 SAN_BUILD_DIR ?= build-asan
 SAN_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \

@@ -1,6 +1,6 @@
-// The crank-step integrator: the monodromy matrix propagated from the step
-// Jacobians against finite differences of the cycle map, and the equations of
-// motion satisfied at every accepted step.
+// The crank-step integrator: the equations of motion satisfied at every
+// accepted step, and the two-level start's move of a state to a finer step
+// (the monodromy matrix: monodromy_verification_test.cc).
 #include "model/secondary_dynamics.h"
 
 #include <gtest/gtest.h>
@@ -18,48 +18,6 @@ PistonModelOptions thesis_options(std::vector<std::string> overrides = {}) {
   overrides.push_back("numerics.circumferential_nodes=11");
   return load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml", overrides);
 }
-
-DynamicsState scale_of(const PistonModelOptions& o) {
-  const double c = o.piston.clearance_m, L = o.piston.length_m, w = o.crank.speed_rad_s;
-  DynamicsState s;
-  s << c, c / L, c, c / L, c * w, c * w / L, c * w, c * w / L;
-  return s;
-}
-
-class MonodromyTest : public ::testing::TestWithParam<bool> {};
-
-TEST_P(MonodromyTest, MatchesFiniteDifferencesOfTheCycleMap) {
-  const bool inertia = GetParam();
-  PistonModelOptions o =
-      thesis_options({std::string("model.inertia=") + (inertia ? "true" : "false")});
-  SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
-  DynamicsState y = dyn.integrate_cycle(DynamicsState::Zero(), true, false, false).end;
-  y = dyn.integrate_cycle(y, false, false, false).end;
-  const CycleResult base = dyn.integrate_cycle(y, false, false, true);
-  ASSERT_TRUE(base.ok) << base.message;
-  const DynamicsState s = scale_of(o);
-  const Monodromy S = s.asDiagonal(), Si = s.cwiseInverse().asDiagonal();
-  const Monodromy analytic = Si * base.monodromy * S;
-  Monodromy fd;
-  for (int j = 0; j < 8; ++j) {
-    // Central differences with 1e-5 of each state's scale: truncation ~1e-10,
-    // Newton tolerance noise ~1e-9 / 1e-5 = 1e-4 of a unit column at most.
-    const double h = 1e-5 * s[j];
-    DynamicsState yp = y, ym = y;
-    yp[j] += h;
-    ym[j] -= h;
-    const CycleResult a = dyn.integrate_cycle(yp, false, false, false);
-    const CycleResult b = dyn.integrate_cycle(ym, false, false, false);
-    ASSERT_TRUE(a.ok && b.ok);
-    fd.col(j) = Si * (a.end - b.end) / (2 * h) * s[j];
-  }
-  // Pose columns carry the dynamics (entries of order 1); the velocity inputs
-  // act only through the inertia terms (entries ~1e-5).
-  EXPECT_LT((analytic - fd).cwiseAbs().maxCoeff(), 1e-4 * fd.cwiseAbs().maxCoeff());
-  EXPECT_GT(fd.cwiseAbs().maxCoeff(), 0.1);
-}
-
-INSTANTIATE_TEST_SUITE_P(Inertia, MonodromyTest, ::testing::Bool());
 
 // Every accepted crank step, also those whose last Newton update was taken
 // without evaluating the film (StepNewtonOptions::accept_small_update: the
