@@ -346,9 +346,17 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     throw OptimiseConfigError(src + ": the optimisation file has no [objective]");
   }
   {
-    check_known_keys<OptimiseConfigError>(*objective, {"figure"}, src, "[objective]");
+    check_known_keys<OptimiseConfigError>(*objective, {"figure", "near_optimal"}, src,
+                                          "[objective]");
     const TableReader r(*objective, src, toml_where(src, *objective), "[objective]");
     config.objective = check_figure(r, "figure", *r.text("figure", true));
+    if (const auto v = r.real("near_optimal")) {
+      if (!(*v >= 0.0 && *v <= 1.0)) {
+        r.fail("near_optimal", "near_optimal = " + shortest(*v) +
+                                   " must be in [0, 1] (a fraction of the optimum's objective)");
+      }
+      config.near_optimal_fraction = *v;
+    }
   }
 
   // Figure constraints.

@@ -81,6 +81,9 @@ struct OptimiseConfig {
   std::vector<std::string> overrides;  // the file's set, then the caller's extra overrides
   std::vector<DesignVariable> variables;
   std::string objective;  // summary figure minimised
+  // [objective] near_optimal: the designs within this fraction of the optimum's
+  // objective form the near-optimal set of the report (optim/near_optimal.h).
+  double near_optimal_fraction = 1e-3;
   std::vector<FigureConstraint> constraints;
   std::vector<LandLimit> lands;                      // [lands], in the order skirt, head
   std::vector<LinearConstraint> linear_constraints;  // one per LandLimit, same order

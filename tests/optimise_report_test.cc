@@ -174,6 +174,22 @@ TEST_F(OptimiseReport, JsonHasTheBaselineTheBestAndTheCounts) {
   EXPECT_EQ(doc.at("best").at("design").at("groove.width_mm").get<double>(), 4.0);
   EXPECT_EQ(doc.at("best").at("power_total_W").get<double>(), o.result.best->objective);
 
+  EXPECT_TRUE(doc.at("near_optimal").is_null());  // the outcome has none
+
+  // The near-optimal set, by key.
+  OptimiseOutcome flat = o;
+  flat.near_optimal = near_optimal_set(o.evaluations, *o.result.best, 0.5);
+  const nlohmann::json near = nlohmann::json::parse(optimise_json(c, flat)).at("near_optimal");
+  EXPECT_EQ(near.at("fraction").get<double>(), 0.5);
+  EXPECT_EQ(near.at("designs").get<int>(), flat.near_optimal->designs);
+  const auto& width = near.at("ranges").at("groove.width_mm");
+  ASSERT_EQ(width.size(), 2u);
+  EXPECT_LE(width[0].get<double>(), 4.0);
+  EXPECT_GE(width[1].get<double>(), 4.0);
+  EXPECT_NE(near_optimal_text(c, flat).find("groove.width_mm "), std::string::npos);
+  EXPECT_NE(report_markdown(c, flat).find("- near-optimal designs: within 50 % of the optimum"),
+            std::string::npos);
+
   OptimiseOutcome none = o;
   none.result.best.reset();
   none.result.status = OptimiserStatus::no_feasible_point;

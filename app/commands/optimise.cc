@@ -6,6 +6,7 @@
 
 #include "app/history.h"
 #include "optim/drivers.h"
+#include "optim/near_optimal.h"
 #include "optim/piston_evaluator.h"
 #include "optim/sensitivity.h"
 
@@ -76,6 +77,10 @@ OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOpti
         limit_sensitivities(problem, *result.best, active_constraints(*result.best));
   }
   outcome.evaluations = problem.evaluations();
+  if (result.best) {
+    outcome.near_optimal =
+        near_optimal_set(outcome.evaluations, *result.best, config.near_optimal_fraction);
+  }
   outcome.baseline = baseline;  // as stored (with its wall time)
   for (const auto& e : outcome.evaluations) {
     if (e.x == baseline.x) outcome.baseline = e;

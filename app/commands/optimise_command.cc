@@ -194,6 +194,7 @@ int run_optimise_command(const OptimiseArgs& args) {
         std::cout << (i == 0 ? "" : "; ") << limits[i];
       }
       std::cout << "\n";
+      std::cout << "near-optimal: " << pistonopt::near_optimal_text(config, outcome) << "\n";
     }
     std::cout << outcome.simulations << " simulations (" << outcome.evaluations.size()
               << " designs";

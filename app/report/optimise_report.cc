@@ -229,6 +229,20 @@ std::string comparison_table_markdown(const OptimiseConfig& config,
   return out;
 }
 
+std::string near_optimal_text(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
+  if (!outcome.near_optimal || !outcome.result.best) return {};
+  const NearOptimalSet& set = *outcome.near_optimal;
+  std::string text = "within " + format_number("%g", 100.0 * set.fraction) + " % of the optimum (" +
+                     config.objective + " <= " + number6(set.objective_limit) +
+                     "): " + std::to_string(set.designs) + " feasible design" +
+                     (set.designs == 1 ? "" : "s");
+  for (std::size_t j = 0; j < set.ranges.size() && j < config.variables.size(); ++j) {
+    text += (j == 0 ? ", " : "; ") + config.variables[j].key + " " + number6(set.ranges[j].lower) +
+            " to " + number6(set.ranges[j].upper);
+  }
+  return text;
+}
+
 std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
   const OptimiserResult& r = outcome.result;
   OrderedJson document = OrderedJson::object();
@@ -242,6 +256,21 @@ std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& o
   document["designs"] = outcome.evaluations.size();
   document["preloaded"] = outcome.preloaded;
   document["active_constraints"] = r.active_constraints;
+  document["sensitivities"] = OrderedJson::array();
+  for (const double d : r.sensitivities) document["sensitivities"].push_back(json_number_value(d));
+  document["near_optimal"] = OrderedJson(nullptr);
+  if (outcome.near_optimal) {
+    const NearOptimalSet& set = *outcome.near_optimal;
+    OrderedJson ranges = OrderedJson::object();
+    for (std::size_t j = 0; j < set.ranges.size() && j < config.variables.size(); ++j) {
+      ranges[config.variables[j].key] = {json_number_value(set.ranges[j].lower),
+                                         json_number_value(set.ranges[j].upper)};
+    }
+    document["near_optimal"] = {{"fraction", json_number_value(set.fraction)},
+                                {"objective_limit", json_number_value(set.objective_limit)},
+                                {"designs", set.designs},
+                                {"ranges", ranges}};
+  }
   document["wall_time_s"] = json_number_value(outcome.wall_time_s);
   return json_document(document);
 }
@@ -331,6 +360,9 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
       }
     }
     md << "\n";
+  }
+  if (const std::string near = near_optimal_text(config, outcome); !near.empty()) {
+    md << "- near-optimal designs: " << near << "\n";
   }
   md << "\n" << comparison_table_markdown(config, outcome);
 

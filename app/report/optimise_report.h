@@ -25,6 +25,7 @@
 #include "app/optimise_config.h"
 #include "app/output.h"
 #include "optim/design_problem.h"
+#include "optim/near_optimal.h"
 #include "optim/piston_evaluator.h"
 
 namespace pistonopt {
@@ -41,6 +42,8 @@ struct OptimiseOutcome {
   int simulations = 0;                  // simulations run by this process
   int preloaded = 0;                    // evaluations read from history.csv (--resume)
   double wall_time_s = 0.0;             // of the whole run
+  // The evaluated designs within config.near_optimal_fraction of the optimum.
+  std::optional<NearOptimalSet> near_optimal;
 
   bool found_feasible() const { return result.best.has_value(); }
 };
@@ -57,6 +60,10 @@ std::vector<std::string> active_limits(const OptimiseConfig& config, const Evalu
 std::string comparison_table_text(const OptimiseConfig& config, const OptimiseOutcome& outcome);
 std::string comparison_table_markdown(const OptimiseConfig& config, const OptimiseOutcome& outcome);
 std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& outcome);
+// The near-optimal set in one line: "within 0.1 % of the optimum (1.67244 W):
+// 23 feasible designs, groove.edge_from_skirt_mm 2.01 to 6.1, ..."; empty
+// without an optimum.
+std::string near_optimal_text(const OptimiseConfig& config, const OptimiseOutcome& outcome);
 // Small formatting helpers shared with the Pareto report: a printf-formatted
 // number ("–" for NaN, "inf" / "-inf"); a figure of an evaluation (NaN when it
 // has none); "name [unit]" (name alone for an empty unit).
