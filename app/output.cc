@@ -435,8 +435,10 @@ std::string pressure_field_csv(const PressureSnapshot& snapshot) {
 
 std::filesystem::path write_pressure_field(const std::filesystem::path& dir,
                                            const PressureSnapshot& snapshot) {
+  // The crank angle in [0, 360): the step at 360 deg is top dead centre, 0 deg.
+  const double angle = std::fmod(snapshot.crank_deg, 360.0);
   std::ostringstream name;
-  name << "pressure_" << snapshot.crank_deg << "deg.csv";
+  name << "pressure_" << (angle < 0.0 ? angle + 360.0 : angle) << "deg.csv";
   const std::filesystem::path path = dir / name.str();
   write_file_atomic(path, pressure_field_csv(snapshot));
   return path;

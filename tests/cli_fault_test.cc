@@ -1,8 +1,8 @@
-// Issue #7, part 2: faults during a run, with the real executable as a child
+// Faults during a run, with the real executable as a child
 // process. An optimisation killed with SIGKILL at random moments leaves a valid
 // history (every complete row parses and is the row an uninterrupted run
 // writes); --resume continues without simulating the recorded designs again and
-// ends with the uninterrupted run's optimum and history. SIGINT stops cleanly
+// ends with the uninterrupted run's optimum and history. SIGTERM stops cleanly
 // after writing what is done. A simulation that does not converge is a status
 // with its reason, never a NaN in an output file.
 //
@@ -162,7 +162,8 @@ ChildExit CliFault::ref_exit_;
 
 // One run, stopped three times: killed (SIGKILL) after a random number of rows
 // and a random delay (often in the middle of a row), resumed and killed again,
-// resumed and interrupted (SIGINT), and resumed to the end. One test, so that
+// resumed and stopped by SIGTERM (handled as Ctrl-C; pareto_fault_test sends
+// SIGINT), and resumed to the end. One test, so that
 // the reference run is made once (ctest runs each test in its own process).
 TEST_F(CliFault, KilledTwiceAndInterruptedThenResumedGivesTheUninterruptedResult) {
   ASSERT_NO_FATAL_FAILURE(reference());
@@ -195,12 +196,12 @@ TEST_F(CliFault, KilledTwiceAndInterruptedThenResumedGivesTheUninterruptedResult
   const int recorded_second = check_history_prefix();
   EXPECT_GE(recorded_second, second);
 
-  // SIGINT during the next resumed run: a clean stop (exit code 0, or 3 without
-  // a feasible design) with the report of what was done, consistent with the
-  // history, and no temporary file left.
+  // SIGTERM during the next resumed run: a clean stop (exit code 0, or 3
+  // without a feasible design) with the report of what was done, consistent
+  // with the history, and no temporary file left.
   const int third = pick(recorded_second + 1, n / 2);
-  exit = interrupt(true, third, delay_ms(), SIGINT);
-  ASSERT_TRUE(exit.exited) << "SIGINT did not stop the run cleanly (signal " << exit.signal
+  exit = interrupt(true, third, delay_ms(), SIGTERM);
+  ASSERT_TRUE(exit.exited) << "SIGTERM did not stop the run cleanly (signal " << exit.signal
                            << ", timed out " << exit.timed_out << ")";
   EXPECT_TRUE(exit.code == 0 || exit.code == 3) << read(dir_ / "stderr");
   const int recorded_third = check_history_prefix();

@@ -106,7 +106,7 @@ TEST_F(CliTest, PressureFieldsAreWrittenOnRequest) {
   const fs::path out = dir_ / "out";
   const int code = run("simulate " + quote((kSourceDir / "configs/base.toml").string()) +
                        " --set numerics.axial_nodes=9 --set numerics.circumferential_nodes=5"
-                       " --pressure-at 90 --pressure-at 270 --out " +
+                       " --pressure-at 90 --pressure-at 270 --pressure-at 0 --out " +
                        quote(out.string()));
   ASSERT_EQ(code, 0) << stderr_;
   const std::string field = read(out / "pressure_270deg.csv");
@@ -122,6 +122,9 @@ TEST_F(CliTest, PressureFieldsAreWrittenOnRequest) {
   }
   EXPECT_EQ(rows, 10);
   EXPECT_TRUE(fs::exists(out / "pressure_90deg.csv"));
+  // Top dead centre is named 0 deg, whether asked for as 0 or 360.
+  EXPECT_TRUE(fs::exists(out / "pressure_0deg.csv"));
+  EXPECT_FALSE(fs::exists(out / "pressure_360deg.csv"));
   EXPECT_EQ(
       run("simulate " + quote((kSourceDir / "configs/base.toml").string()) + " --pressure-at 90"),
       2)

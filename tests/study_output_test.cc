@@ -166,6 +166,28 @@ TEST(StudyOutputTest, TextTableIsAlignedAndGrouped) {
       << lines[5];
 }
 
+// A case that failed numerically has no figures (its summary's zeros are not
+// results): the text and markdown tables show "–", as the CSV shows nan and
+// the JSON null.
+TEST(StudyOutputTest, ACaseThatFailedNumericallyShowsNoFigures) {
+  Sample s = sample();
+  StudyCaseResult& c = s.result.cases[2];
+  c.status = CaseStatus::numerical_failure;
+  c.message = "Newton failed at 212.5 deg";
+  c.simulation.summary.status = SimulationStatus::numerical_failure;
+  c.simulation.summary.message = c.message;
+  c.simulation.summary.power_total_W = 0.0;
+  c.simulation.summary.min_film_m = 0.0;
+  const std::vector<std::string> lines = lines_of(study_table_text(s.study, s.result));
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_NE(lines[5].find("no (numerical_failure: Newton failed at 212.5 deg)"), std::string::npos)
+      << lines[5];
+  EXPECT_EQ(lines[5].find(" 0 "), std::string::npos) << lines[5];
+  EXPECT_NE(lines[5].find("–"), std::string::npos) << lines[5];
+  const std::string markdown = study_table_markdown(s.study, s.result);
+  EXPECT_NE(markdown.find("| short | one cycle | – | – | – |"), std::string::npos) << markdown;
+}
+
 TEST(StudyOutputTest, MarkdownTableHasOneRowPerCaseAndEscapesPipes) {
   const Sample s = sample();
   const std::vector<std::string> lines = lines_of(study_table_markdown(s.study, s.result));

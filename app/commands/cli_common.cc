@@ -18,9 +18,12 @@ namespace fs = std::filesystem;
 
 std::atomic<bool> g_interrupted{false};
 
-extern "C" void on_interrupt(int /*signal*/) {
+// Ctrl-C (SIGINT) and SIGTERM (kill, a batch system's time limit) both ask the
+// run to stop after the design being evaluated and write what it has; a second
+// signal ends the process at once.
+extern "C" void on_interrupt(int signal_number) {
   g_interrupted = true;
-  std::signal(SIGINT, SIG_DFL);
+  std::signal(signal_number, SIG_DFL);
 }
 
 }  // namespace
@@ -28,9 +31,13 @@ extern "C" void on_interrupt(int /*signal*/) {
 InterruptGuard::InterruptGuard() {
   g_interrupted = false;
   std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
 }
 
-InterruptGuard::~InterruptGuard() { std::signal(SIGINT, SIG_DFL); }
+InterruptGuard::~InterruptGuard() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
 
 bool interrupted() { return g_interrupted.load(); }
 
@@ -63,6 +70,16 @@ bool check_out_dir(const std::string& out, bool plot) {
                    "created)\n";
       return false;
     }
+    // Permission bits do not tell everything (/proc, a read-only mount): make
+    // and remove a directory there.
+    const fs::path probe = existing / (".pistonopt-probe-" + std::to_string(::getpid()));
+    if (!fs::create_directory(probe, ec) || ec) {
+      std::cerr << "error: --out " << out << " cannot be created in " << existing.string() << ": "
+                << (ec ? ec.message() : std::string("the directory exists"))
+                << " (must be a writable directory or a path that can be created)\n";
+      return false;
+    }
+    fs::remove(probe, ec);
   }
   return true;
 }

@@ -34,8 +34,9 @@ std::optional<OptimiseConfig> load_run_file(const std::string& path,
                                             const std::string& out, bool plot, bool resume,
                                             const char* history_name);
 
-// While alive, the first Ctrl-C sets interrupted() (the run stops at its next
-// evaluation and the results so far are reported); a second one kills as usual.
+// While alive, the first Ctrl-C (SIGINT) or SIGTERM sets interrupted() (the run
+// stops at its next evaluation and the results so far are reported); a second
+// one kills as usual.
 class InterruptGuard {
  public:
   InterruptGuard();

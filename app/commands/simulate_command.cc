@@ -1,5 +1,6 @@
 #include "app/commands/simulate_command.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -40,6 +41,13 @@ int run_simulate_command(const SimulateArgs& args) {
   if (!args.pressure_at_deg.empty() && args.out.empty()) {
     std::cerr << "error: --pressure-at needs --out DIR (the fields are written there)\n";
     return kExitBadInput;
+  }
+  for (const double deg : args.pressure_at_deg) {
+    if (!std::isfinite(deg)) {
+      std::cerr << "error: --pressure-at " << deg
+                << ": must be a finite crank angle in [-3600, 3600] deg\n";
+      return kExitBadInput;
+    }
   }
 
   pistonopt::PistonModelOptions options;

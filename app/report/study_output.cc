@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "app/report/json_output.h"
+#include "optim/figures.h"
 
 namespace pistonopt {
 namespace {
@@ -76,18 +77,20 @@ std::vector<std::string> table_cells(const Study& study, const StudyResult& resu
   const StudyCase& c = study.cases.at(i);
   const StudyCaseResult& r = result.cases.at(i);
   std::vector<std::string> cells = {c.name, one_line(c.description)};
-  if (r.simulated()) {
-    const SimulationSummary& s = r.simulation.summary;
-    cells.push_back(fixed("%.6g", s.power_hydrodynamic_W));
-    cells.push_back(fixed("%.3g", s.power_boundary_W));
-    cells.push_back(fixed("%.6g", s.power_total_W));
-    cells.push_back(fixed("%.3g", s.wear_rate_m3_per_s));
-    cells.push_back(fixed("%.4f", s.min_film_m * 1e6));
-    cells.push_back(fixed("%.1f", s.min_film_crank_deg));
-    cells.push_back(std::to_string(s.cycles));
-  } else {
-    for (int k = 0; k < 7; ++k) cells.emplace_back("–");
-  }
+  // The figures through the figure table: NaN, shown "–", for a case without a
+  // completed cycle (as the CSV's nan and the JSON's null), never its zeros.
+  const SimulationSummary* summary = r.simulated() ? &r.simulation.summary : nullptr;
+  const auto cell = [summary](Figure figure, const char* format) {
+    const double value = summary != nullptr ? figure_value(figure, *summary) : NAN;
+    return std::isfinite(value) ? fixed(format, value) : std::string("–");
+  };
+  cells.push_back(cell(Figure::power_hydrodynamic, "%.6g"));
+  cells.push_back(cell(Figure::power_boundary, "%.3g"));
+  cells.push_back(cell(Figure::power_total, "%.6g"));
+  cells.push_back(cell(Figure::wear_rate, "%.3g"));
+  cells.push_back(cell(Figure::min_film, "%.4f"));
+  cells.push_back(cell(Figure::min_film_crank, "%.1f"));
+  cells.push_back(summary != nullptr ? std::to_string(summary->cycles) : std::string("–"));
   cells.push_back(r.converged() ? "yes"
                                 : "no (" + std::string(to_string(r.status)) +
                                       (r.message.empty() ? "" : ": " + one_line(r.message)) + ")");
