@@ -102,7 +102,8 @@ target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus
                                               nlohmann_json::nlohmann_json)
 # The gnuplot scripts of the plots, read at run time (app/output.h, plot_scripts_dir).
 target_compile_definitions(pistonopt_app PRIVATE
-                           PISTONOPT_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app/plots")
+                           PISTONOPT_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app/plots"
+                           PISTONOPT_VERSION="${PROJECT_VERSION}")
 pistonopt_warnings(pistonopt_app)
 pistonopt_fuzz_coverage(pistonopt_app)
 

@@ -316,6 +316,42 @@ TEST_F(OptimiseCli, BadInputIsExitCodeTwoAndWritesNothing) {
   EXPECT_EQ(pistonopt_test::read(out / "history.csv"), history);  // untouched
 }
 
+// --resume continues only the run that made the history: another oil, another
+// constraint limit or a history without its fingerprint is exit 2 naming what
+// differs, and the history is left as it was; the same problem resumes.
+TEST_F(OptimiseCli, ResumeOfAnotherProblemIsRefusedNamingTheDifference) {
+  const fs::path out = dir_ / "out";
+  const fs::path good = write_config("good.toml", coarse_text("LN_COBYLA", 4));
+  const std::string optimise = "optimise " + quote(good.string()) + " --out " + quote(out.string());
+  ASSERT_EQ(run(optimise), 0) << stderr_;
+  ASSERT_TRUE(fs::exists(out / "history.csv.fingerprint.json"));
+  const std::string history = pistonopt_test::read(out / "history.csv");
+
+  EXPECT_EQ(run(optimise + " --resume --set lubricant.viscosity_Pa_s=0.004"), 2);
+  EXPECT_NE(stderr_.find("lubricant.viscosity_Pa_s = 0.004 (the history's run: "),
+            std::string::npos)
+      << stderr_;
+  EXPECT_EQ(pistonopt_test::read(out / "history.csv"), history);
+
+  std::string text = coarse_text("LN_COBYLA", 4);
+  const auto limit = text.find("min = 1.5");
+  ASSERT_NE(limit, std::string::npos) << text;
+  text.replace(limit, 9, "min = 1.6");
+  const fs::path tighter = write_config("tighter.toml", text);
+  EXPECT_EQ(
+      run("optimise " + quote(tighter.string()) + " --out " + quote(out.string()) + " --resume"),
+      2);
+  EXPECT_NE(stderr_.find("constraint 1 = min_film_um >= 1.6 (the history's run: min_film_um >= "
+                         "1.5)"),
+            std::string::npos)
+      << stderr_;
+
+  EXPECT_EQ(run(optimise + " --resume"), 0) << stderr_;  // the same problem
+  fs::remove(out / "history.csv.fingerprint.json");
+  EXPECT_EQ(run(optimise + " --resume"), 2);
+  EXPECT_NE(stderr_.find("history.csv.fingerprint.json"), std::string::npos) << stderr_;
+}
+
 TEST_F(OptimiseCli, NoFeasibleDesignIsExitCodeThree) {
   std::string text = coarse_text("LN_COBYLA", 6);
   text.replace(text.find("min = 1.5"), 9, "min = 100");  // a film thicker than the clearance

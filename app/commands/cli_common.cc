@@ -9,6 +9,7 @@
 #include <iostream>
 #include <system_error>
 
+#include "app/fingerprint.h"
 #include "app/history.h"
 
 namespace pistonopt::cli {
@@ -107,6 +108,7 @@ bool resumable(const fs::path& history, const OptimiseConfig& config) {
   for (const auto& v : config.variables) keys.push_back(v.key);
   try {
     (void)pistonopt::read_history(history, keys);
+    pistonopt::check_fingerprint(history, pistonopt::run_fingerprint(config));
   } catch (const pistonopt::HistoryError& e) {
     std::cerr << "error: --resume: " << e.what() << "\n";
     return false;

@@ -4,6 +4,7 @@
 #include <memory>
 #include <utility>
 
+#include "app/fingerprint.h"
 #include "app/history.h"
 #include "optim/drivers.h"
 #include "optim/near_optimal.h"
@@ -20,6 +21,7 @@ RecordedProblem::RecordedProblem(const OptimiseConfig& config, const OptimiseRun
   if (options.resume) {
     if (options.history.empty()) throw HistoryError("resume needs a history file");
     previous = read_history(options.history, keys);
+    check_fingerprint(options.history, run_fingerprint(config));
     if (!previous.note.empty() && options.note) options.note(previous.note);
   }
 
@@ -48,6 +50,7 @@ RecordedProblem::RecordedProblem(const OptimiseConfig& config, const OptimiseRun
     }
     // A row cut short by a killed run goes before new rows are appended.
     if (options.resume) std::filesystem::resize_file(options.history, previous.valid_bytes);
+    if (!options.resume) write_fingerprint(options.history, run_fingerprint(config));
     history_ = std::make_unique<HistoryWriter>(options.history, history_layout(config.variables),
                                                options.resume);
   }
