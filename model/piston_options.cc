@@ -1,5 +1,6 @@
 #include "model/piston_options.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <numbers>
@@ -42,8 +43,17 @@ void require_int_range(const std::string& field, int value, int lower, int upper
 
 }  // namespace
 
+double simulation_memory_bytes(const PistonModelOptions& options) {
+  const double axial = options.numerics.axial_nodes;
+  const double circumferential = options.numerics.circumferential_nodes;
+  const double unknowns = 2.0 * axial * circumferential;
+  const double half_bandwidth = std::min(axial, circumferential);
+  return unknowns * (3400.0 + 8.0 * (half_bandwidth + 1.0));
+}
+
 void PistonModelOptions::validate() const {
   constexpr double deg = std::numbers::pi / 180.0;
+  constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
 
   // Piston.
   require_positive("piston.diameter_m", piston.diameter_m);
@@ -124,6 +134,11 @@ void PistonModelOptions::validate() const {
         "in (0, " + shortest(ModelLimits::kMaxStepDeg) + " deg] = (0, " + shortest(max_step) + "]");
   }
   const double steps_per_cycle = 2.0 * std::numbers::pi / step;
+  if (!(steps_per_cycle <= ModelLimits::kMaxStepsPerCycle * (1 + 1e-12))) {
+    throw_field("numerics.step_rad", step,
+                ">= " + shortest(ModelLimits::kMinStepDeg) + " deg (at most " +
+                    std::to_string(ModelLimits::kMaxStepsPerCycle) + " steps per cycle)");
+  }
   if (std::abs(steps_per_cycle - std::round(steps_per_cycle)) > 1e-9 * steps_per_cycle) {
     throw_field(
         "numerics.step_rad", step,
@@ -137,6 +152,13 @@ void PistonModelOptions::validate() const {
   } else if (numerics.skirt_land_intervals < 0) {
     require_int_range("numerics.skirt_land_intervals", numerics.skirt_land_intervals, 0,
                       ModelLimits::kMaxNodes);
+  }
+  if (!(simulation_memory_bytes(*this) <= ModelLimits::kMaxSimulationBytes)) {
+    throw std::invalid_argument(
+        "PistonModelOptions.numerics: a grid of " + std::to_string(numerics.axial_nodes) + " x " +
+        std::to_string(numerics.circumferential_nodes) + " nodes needs about " +
+        shortest(simulation_memory_bytes(*this) / kGiB) + " GiB, more than the " +
+        shortest(ModelLimits::kMaxSimulationBytes / kGiB) + " GiB allowed");
   }
   require_positive("numerics.periodic_tolerance", numerics.periodic_tolerance);
   if (numerics.max_cycles < 1) {

@@ -131,10 +131,25 @@ struct ModelLimits {
   static constexpr double kMaxStepDeg = 10.0;            // crank step
   static constexpr double kMaxPatchHalfAngleDeg = 90.0;  // half of the film patch
   static constexpr double kMaxFilmFloorFraction = 0.5;   // of the clearance
+  // Crank steps per cycle (a step of at least 0.0036 deg): a cycle of more
+  // steps runs for hours on any grid.
+  static constexpr int kMaxStepsPerCycle = 100000;
+  static constexpr double kMinStepDeg = 360.0 / kMaxStepsPerCycle;
+  // The memory one simulation may need (simulation_memory_bytes).
+  static constexpr double kMaxSimulationBytes = 8.0 * 1024 * 1024 * 1024;
   // The Patir-Cheng flow-factor tables cover 1/9 <= gamma <= 9.
   static constexpr double kMinPatternRatio = 1.0 / 9.0;
   static constexpr double kMaxPatternRatio = 9.0;
 };
+
+struct PistonModelOptions;
+
+// About how much memory a simulation with these options needs, mostly its grid:
+// per unknown of the Reynolds system (2 patches x axial x circumferential
+// nodes) about 3.4 kB of film, Jacobian and work arrays and its row of the
+// banded factor (8 bytes x (half bandwidth + 1), the half bandwidth the shorter
+// grid side). Measured: within 10 % at 129 x 81, 40 % high at 257 x 161.
+double simulation_memory_bytes(const PistonModelOptions& options);
 
 struct PistonModelOptions {
   PistonGeometry piston;

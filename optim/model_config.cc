@@ -215,6 +215,18 @@ void check_numerics(const Reader& r, PistonModelOptions& o) {
     r.check("numerics.skirt_land_intervals", *v >= 0 && *v <= upper,
             "in [0, " + std::to_string(upper) + "]");
   }
+  // The memory of the grid, estimated before anything is allocated.
+  constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+  const double bytes = simulation_memory_bytes(o);
+  if (!(bytes <= ModelLimits::kMaxSimulationBytes)) {
+    const std::string key = r.integer("numerics.axial_nodes") ? "numerics.axial_nodes"
+                                                              : "numerics.circumferential_nodes";
+    r.fail(key, "gives a grid of " + std::to_string(o.numerics.axial_nodes) + " x " +
+                    std::to_string(o.numerics.circumferential_nodes) + " nodes that needs about " +
+                    shortest(std::round(10 * bytes / kGiB) / 10) + " GiB: at most " +
+                    shortest(ModelLimits::kMaxSimulationBytes / kGiB) +
+                    " GiB are allowed (e.g. 513 x 321 nodes need about 2 GiB)");
+  }
   if (const auto v = r.real("numerics.step_deg")) {
     const double steps = 360.0 / *v;
     r.check("numerics.step_deg", std::abs(steps - std::round(steps)) <= 1e-9 * steps,

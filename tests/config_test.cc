@@ -188,7 +188,7 @@ const std::vector<BadCase> kBadCases = {
      {{"numerics.step_deg", "0.7"}},
      {},
      {"numerics.step_deg = 0.7", "divisor of 360"}},
-    {"step too large", {{"numerics.step_deg", "12.0"}}, {}, {"numerics.step_deg = 12", "(0, 10]"}},
+    {"step too large", {{"numerics.step_deg", "12.0"}}, {}, {"numerics.step_deg = 12", "[0.0036, 10]"}},
     {"zero max cycles", {{"numerics.max_cycles", "0"}}, {}, {"numerics.max_cycles = 0"}},
     {"coarse start factor too large",
      {{"numerics.coarse_start_factor", "9"}},
