@@ -1,5 +1,8 @@
 // Runs the pistonopt executable: exit codes and the "nothing written" promise.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -100,6 +103,35 @@ TEST_F(CliTest, UnconvergedRunExitsWithCode3AndStillWritesItsSummary) {
   EXPECT_NE(stdout_.find("periodic state not reached"), std::string::npos) << stdout_;
   EXPECT_EQ(read(out / "summary.json"), stdout_);
   EXPECT_TRUE(fs::exists(out / "cycle.csv"));
+}
+
+// One run per --out directory: a live run's lock is exit 2 naming its process;
+// a lock file left by a dead run is taken over; the fields of an earlier run
+// are not left beside the new ones.
+TEST_F(CliTest, OneRunPerOutDirectory) {
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  const std::string simulate =
+      "simulate " + quote((kSourceDir / "configs/base.toml").string()) +
+      " --set numerics.axial_nodes=9 --set numerics.circumferential_nodes=5"
+      " --set numerics.step_deg=2 --out " +
+      quote(out.string());
+  {
+    const int fd = ::open((out / ".pistonopt.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    ASSERT_EQ(::write(fd, "4242\n", 5), 5);
+    EXPECT_EQ(run(simulate), 2);
+    EXPECT_NE(stderr_.find("is in use by another pistonopt run (process 4242)"), std::string::npos)
+        << stderr_;
+    EXPECT_FALSE(fs::exists(out / "summary.json"));
+    ::close(fd);
+  }
+  std::ofstream(out / "pressure_45deg.csv") << "an earlier run's field\n";
+  EXPECT_EQ(run(simulate + " --pressure-at 90"), 0) << stderr_;  // the dead lock is taken over
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "pressure_90deg.csv"));
+  EXPECT_FALSE(fs::exists(out / "pressure_45deg.csv"));
 }
 
 TEST_F(CliTest, PressureFieldsAreWrittenOnRequest) {

@@ -1,11 +1,14 @@
 #include "app/commands/cli_common.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <system_error>
 
@@ -41,6 +44,39 @@ InterruptGuard::~InterruptGuard() {
 }
 
 bool interrupted() { return g_interrupted.load(); }
+
+OutDirLock::~OutDirLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock
+}
+
+bool OutDirLock::acquire(const std::string& out) {
+  if (out.empty()) return true;
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  const fs::path path = fs::path(out) / ".pistonopt.lock";
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    std::cerr << "error: --out " << out << ": cannot open " << path.string() << ": "
+              << std::strerror(errno) << "\n";
+    return false;
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char text[32] = {};
+    const ssize_t n = ::pread(fd_, text, sizeof text - 1, 0);
+    const std::string holder = n > 0 ? std::string(text, static_cast<std::size_t>(n)) : "?";
+    std::cerr << "error: --out " << out << " is in use by another pistonopt run (process "
+              << holder.substr(0, holder.find('\n'))
+              << "); wait for it to end or choose another --out\n";
+    ::close(fd_);
+    fd_ = -1;
+    return false;
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+    // The lock holds without the process id; only the message of a second run loses it.
+  }
+  return true;
+}
 
 bool check_out_dir(const std::string& out, bool plot) {
   if (plot && out.empty()) {

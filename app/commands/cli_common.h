@@ -46,4 +46,22 @@ class InterruptGuard {
 };
 bool interrupted();
 
+// One run per --out directory. acquire() creates DIR and takes an exclusive
+// lock (flock) on DIR/.pistonopt.lock, writing the run's process id into it;
+// when another live run holds it, prints the error naming that process and
+// returns false (exit code 2). The kernel drops the lock when a process ends,
+// however it ends, so a lock left by a killed run is simply taken over. The
+// lock is held until the object is destroyed.
+class OutDirLock {
+ public:
+  OutDirLock() = default;
+  ~OutDirLock();
+  OutDirLock(const OutDirLock&) = delete;
+  OutDirLock& operator=(const OutDirLock&) = delete;
+  bool acquire(const std::string& out);
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace pistonopt::cli

@@ -155,6 +155,8 @@ int run_optimise_command(const OptimiseArgs& args) {
   if (!args.out.empty()) run.history = dir / "history.csv";
   run.resume = args.resume;
   if (args.resume && !resumable(run.history, config)) return kExitBadInput;
+  OutDirLock lock;  // one run per --out directory
+  if (!lock.acquire(args.out)) return kExitBadInput;
 
   if (!args.json) {
     std::cerr << "optimise " << args.config << ": " << config.variables.size()

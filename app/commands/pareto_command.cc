@@ -68,6 +68,8 @@ int run_pareto_command(const ParetoArgs& args) {
   if (!args.out.empty()) run.history = dir / "evaluations.csv";
   run.resume = args.resume;
   if (args.resume && !resumable(run.history, config)) return kExitBadInput;
+  OutDirLock lock;  // one run per --out directory
+  if (!lock.acquire(args.out)) return kExitBadInput;
 
   const auto start = std::chrono::steady_clock::now();
   std::atomic<int> simulations{0};

@@ -36,6 +36,20 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
   return simulate;
 }
 
+namespace {
+
+// The pressure fields of an earlier run into the same directory, so that the
+// folder holds only this run's.
+void remove_pressure_fields(const std::string& out) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(out, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("pressure_") && name.ends_with("deg.csv")) fs::remove(entry.path(), ec);
+  }
+}
+
+}  // namespace
+
 int run_simulate_command(const SimulateArgs& args) {
   if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
   if (!args.pressure_at_deg.empty() && args.out.empty()) {
@@ -57,6 +71,9 @@ int run_simulate_command(const SimulateArgs& args) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  OutDirLock lock;  // one run per --out directory
+  if (!lock.acquire(args.out)) return kExitBadInput;
+  if (!args.out.empty()) remove_pressure_fields(args.out);
 
   pistonopt::SimulationRequest request;
   request.snapshot_crank_deg = args.pressure_at_deg;

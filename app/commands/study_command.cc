@@ -46,6 +46,8 @@ int run_study_command(const StudyArgs& args) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  OutDirLock lock;  // one run per --out directory
+  if (!lock.acquire(args.out)) return kExitBadInput;
 
   pistonopt::StudyProgressCallback progress;
   if (!args.json) {
