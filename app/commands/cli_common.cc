@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -46,29 +47,47 @@ InterruptGuard::~InterruptGuard() {
 bool interrupted() { return g_interrupted.load(); }
 
 OutDirLock::~OutDirLock() {
-  if (fd_ >= 0) ::close(fd_);  // releases the lock
+  if (fd_ < 0) return;
+  // Unlinked while still locked: a run waiting on this file sees below that it
+  // is no longer the file at the path and opens the new one.
+  ::unlink(path_.c_str());
+  ::close(fd_);
 }
 
 bool OutDirLock::acquire(const std::string& out) {
   if (out.empty()) return true;
   std::error_code ec;
   fs::create_directories(out, ec);
-  const fs::path path = fs::path(out) / ".pistonopt.lock";
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) {
-    std::cerr << "error: --out " << out << ": cannot open " << path.string() << ": "
-              << std::strerror(errno) << "\n";
-    return false;
-  }
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    char text[32] = {};
-    const ssize_t n = ::pread(fd_, text, sizeof text - 1, 0);
-    const std::string holder = n > 0 ? std::string(text, static_cast<std::size_t>(n)) : "?";
-    std::cerr << "error: --out " << out << " is in use by another pistonopt run (process "
-              << holder.substr(0, holder.find('\n'))
-              << "); wait for it to end or choose another --out\n";
-    ::close(fd_);
+  path_ = fs::path(out) / ".pistonopt.lock";
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      std::cerr << "error: --out " << out << ": cannot open " << path_.string() << ": "
+                << std::strerror(errno) << "\n";
+      return false;
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char text[32] = {};
+      const ssize_t n = ::pread(fd_, text, sizeof text - 1, 0);
+      const std::string holder = n > 0 ? std::string(text, static_cast<std::size_t>(n)) : "?";
+      std::cerr << "error: --out " << out << " is in use by another pistonopt run (process "
+                << holder.substr(0, holder.find('\n'))
+                << "); wait for it to end or choose another --out\n";
+      ::close(fd_);
+      fd_ = -1;
+      return false;
+    }
+    struct stat held {
+    }, at_path{};
+    if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &at_path) == 0 &&
+        held.st_ino == at_path.st_ino && held.st_dev == at_path.st_dev) {
+      break;  // the lock of the file at the path
+    }
+    ::close(fd_);  // the previous run removed it as it ended: take the new one
     fd_ = -1;
+  }
+  if (fd_ < 0) {
+    std::cerr << "error: --out " << out << ": " << path_.string() << " keeps changing\n";
     return false;
   }
   const std::string pid = std::to_string(::getpid()) + "\n";

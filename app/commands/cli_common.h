@@ -51,7 +51,7 @@ bool interrupted();
 // when another live run holds it, prints the error naming that process and
 // returns false (exit code 2). The kernel drops the lock when a process ends,
 // however it ends, so a lock left by a killed run is simply taken over. The
-// lock is held until the object is destroyed.
+// lock is held until the object is destroyed, which removes the file.
 class OutDirLock {
  public:
   OutDirLock() = default;
@@ -62,6 +62,7 @@ class OutDirLock {
 
  private:
   int fd_ = -1;
+  std::filesystem::path path_;
 };
 
 }  // namespace pistonopt::cli
