@@ -38,7 +38,7 @@ void fill_best(const DesignProblem& problem, const Tracker& tracker, OptimiserRe
     result.active_constraints.push_back(i < figures
                                             ? problem.figure_constraints()[i].figure
                                             : problem.linear_constraints()[i - figures].name);
-    // The drivers give no multipliers: limit_sensitivities (optim/sensitivity.h).
+    // The drivers give no multipliers: optimum_sensitivity (optim/sensitivity.h).
     result.sensitivities.push_back(std::numeric_limits<double>::quiet_NaN());
   }
 }

@@ -27,15 +27,14 @@ std::vector<std::size_t> active_constraints(const Evaluation& e, double toleranc
   return active;
 }
 
-std::vector<double> limit_sensitivities(DesignProblem& problem, const Evaluation& optimum,
-                                        const std::vector<std::size_t>& active,
-                                        const SensitivityOptions& options) {
+OptimumSensitivity optimum_sensitivity(DesignProblem& problem, const Evaluation& optimum,
+                                       const std::vector<std::size_t>& active,
+                                       const SensitivityOptions& options) {
   const std::size_t n = problem.dimension();
   const std::vector<double> lower = problem.lower(), upper = problem.upper();
-  std::vector<double> nan(active.size(), std::numeric_limits<double>::quiet_NaN());
-  if (active.empty()) return {};
+  OptimumSensitivity out;
 
-  // Gradients of the objective (row 0) and of the active constraints.
+  // Gradients of the objective (row 0) and of the active constraints' values c.
   Eigen::MatrixXd gradient(active.size() + 1, n);
   std::vector<int> bound_sign(n, 0);  // +1 at an upper bound, -1 at a lower one
   for (std::size_t j = 0; j < n; ++j) {
@@ -49,7 +48,7 @@ std::vector<double> limit_sensitivities(DesignProblem& problem, const Evaluation
     backward[j] = std::max(x - h, lower[j]);
     const Evaluation f = problem.evaluate(forward);
     const Evaluation b = problem.evaluate(backward);
-    if (!f.result.ok || !b.result.ok || !(forward[j] > backward[j])) return nan;
+    if (!f.result.ok || !b.result.ok || !(forward[j] > backward[j])) return out;
     const double step = forward[j] - backward[j];
     gradient(0, static_cast<Eigen::Index>(j)) = (f.objective - b.objective) / step;
     for (std::size_t k = 0; k < active.size(); ++k) {
@@ -74,15 +73,36 @@ std::vector<double> limit_sensitivities(DesignProblem& problem, const Evaluation
     ++column;
   }
   const Eigen::VectorXd multipliers =
-      system.colPivHouseholderQr().solve(-gradient.row(0).transpose());
-  std::vector<double> sensitivities;
-  for (std::size_t k = 0; k < active.size(); ++k) {
-    const double lambda = multipliers(static_cast<Eigen::Index>(k));
-    sensitivities.push_back(std::isfinite(lambda)
-                                ? lambda * constraint_per_limit(problem, active[k])
-                                : std::numeric_limits<double>::quiet_NaN());
+      system.cols() > 0
+          ? Eigen::VectorXd(system.colPivHouseholderQr().solve(-gradient.row(0).transpose()))
+          : Eigen::VectorXd();
+
+  out.ok = true;
+  for (std::size_t j = 0; j < n; ++j) {
+    out.objective_gradient.push_back(gradient(0, static_cast<Eigen::Index>(j)));
   }
-  return sensitivities;
+  for (std::size_t k = 0; k < active.size(); ++k) {
+    // c moves by constraint_per_limit per unit of the limit and by its
+    // negative per unit of the constrained quantity.
+    const double per_limit = constraint_per_limit(problem, active[k]);
+    std::vector<double> g;
+    for (std::size_t j = 0; j < n; ++j) {
+      g.push_back(-gradient(static_cast<Eigen::Index>(k + 1), static_cast<Eigen::Index>(j)) /
+                  per_limit);
+    }
+    out.constraint_gradients.push_back(std::move(g));
+    const double lambda = multipliers(static_cast<Eigen::Index>(k));
+    out.d_objective_d_limit.push_back(
+        std::isfinite(lambda) ? lambda * per_limit : std::numeric_limits<double>::quiet_NaN());
+  }
+  column = active.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    out.bound_side.push_back(bound_sign[j]);
+    double d = std::numeric_limits<double>::quiet_NaN();
+    if (bound_sign[j] != 0) d = -multipliers(static_cast<Eigen::Index>(column++)) * bound_sign[j];
+    out.d_objective_d_bound.push_back(d);
+  }
+  return out;
 }
 
 }  // namespace pistonopt

@@ -179,7 +179,7 @@ TEST_P(Drivers, ActiveFigureConstraint) {
   ASSERT_EQ(r.active_constraints.size(), 1u);
   EXPECT_EQ(r.active_constraints[0], "s");
   ASSERT_EQ(r.sensitivities.size(), 1u);
-  EXPECT_TRUE(std::isnan(r.sensitivities[0]));  // limit_sensitivities fills them in
+  EXPECT_TRUE(std::isnan(r.sensitivities[0]));  // optimum_sensitivity fills them in
 }
 
 // f = x^2 + y^2 with x + y >= L has f* = L^2 / 2: d f* / d L = L = 1 at L = 1.
@@ -193,9 +193,18 @@ TEST(LimitSensitivities, FigureConstraintMultiplierIsTheSlopeOfTheOptimum) {
   const Evaluation optimum = problem.evaluate({0.5, 0.5});
   const auto active = active_constraints(optimum);
   ASSERT_EQ(active, std::vector<std::size_t>{0});
-  const auto s = limit_sensitivities(problem, optimum, active);
+  const OptimumSensitivity sensitivity = optimum_sensitivity(problem, optimum, active);
+  ASSERT_TRUE(sensitivity.ok);
+  const auto& s = sensitivity.d_objective_d_limit;
   ASSERT_EQ(s.size(), 1u);
   EXPECT_NEAR(s[0], 1.0, 1e-9);
+  // The gradients at (0.5, 0.5): of f = x^2 + y^2 and of the figure s = x + y.
+  EXPECT_NEAR(sensitivity.objective_gradient[0], 1.0, 1e-9);
+  EXPECT_NEAR(sensitivity.objective_gradient[1], 1.0, 1e-9);
+  ASSERT_EQ(sensitivity.constraint_gradients.size(), 1u);
+  EXPECT_NEAR(sensitivity.constraint_gradients[0][0], 1.0, 1e-9);
+  EXPECT_NEAR(sensitivity.constraint_gradients[0][1], 1.0, 1e-9);
+  EXPECT_EQ(sensitivity.bound_side, (std::vector<int>{0, 0}));
   // The same with the limit as an upper bound of -s: -(x + y) <= -1, slope -L = -1 per unit of b.
   LinearConstraint l;
   l.name = "sum";
@@ -203,7 +212,8 @@ TEST(LimitSensitivities, FigureConstraintMultiplierIsTheSlopeOfTheOptimum) {
   l.b = -1.0;
   DesignProblem linear(square(1.2, 1.6), "f", {}, {l}, analytic(disc));
   const Evaluation at = linear.evaluate({0.5, 0.5});
-  EXPECT_NEAR(limit_sensitivities(linear, at, active_constraints(at))[0], -1.0, 1e-9);
+  EXPECT_NEAR(optimum_sensitivity(linear, at, active_constraints(at)).d_objective_d_limit[0], -1.0,
+              1e-9);
 }
 
 // An active bound takes its own multiplier: f = (x - 3)^2 + y^2 with x <= 2
@@ -221,9 +231,35 @@ TEST(LimitSensitivities, ActiveBoundsDoNotLeakIntoTheConstraints) {
   c.scale = 2.0;  // the scale of the constraint value must not change d f* / d limit
   DesignProblem problem(square(1.0, 1.0), "f", {c}, {}, analytic(shifted));
   const Evaluation optimum = problem.evaluate({2.0, 0.5});
-  const auto s = limit_sensitivities(problem, optimum, active_constraints(optimum));
+  const OptimumSensitivity sensitivity =
+      optimum_sensitivity(problem, optimum, active_constraints(optimum));
+  ASSERT_TRUE(sensitivity.ok);
+  const auto& s = sensitivity.d_objective_d_limit;
   ASSERT_EQ(s.size(), 1u);
   EXPECT_NEAR(s[0], 1.0, 1e-9);
+  // The bound x <= 2 has its own slope: f* = (u - 3)^2 + L^2, d f* / d u = 2 (u - 3)
+  // = -2, from the one-sided difference at the bound (error h = 4e-3 of it).
+  EXPECT_EQ(sensitivity.bound_side, (std::vector<int>{1, 0}));
+  EXPECT_NEAR(sensitivity.d_objective_d_bound[0], -2.0, 5e-3);
+  EXPECT_TRUE(std::isnan(sensitivity.d_objective_d_bound[1]));
+}
+
+// With only a bound active (no constraint), the bound's slope is the
+// objective's: f = (x - 3)^2 + (y + 1)^2 on the box has its optimum at (2, -1),
+// x on its upper bound, y free: d f* / d u_x = d f / d x = -2, d f / d y = 0.
+TEST(LimitSensitivities, ABoundAloneHasTheObjectivesSlope) {
+  const auto corner = [](const std::vector<double>& x) -> Figures {
+    return {{"f", (x[0] - 3.0) * (x[0] - 3.0) + (x[1] + 1.0) * (x[1] + 1.0)}};
+  };
+  DesignProblem problem(square(1.0, 1.0), "f", {}, {}, analytic(corner));
+  const Evaluation optimum = problem.evaluate({2.0, -1.0});
+  const OptimumSensitivity s = optimum_sensitivity(problem, optimum, {});
+  ASSERT_TRUE(s.ok);
+  EXPECT_TRUE(s.d_objective_d_limit.empty());
+  EXPECT_NEAR(s.objective_gradient[1], 0.0, 1e-9);
+  EXPECT_EQ(s.bound_side, (std::vector<int>{1, 0}));
+  EXPECT_NEAR(s.d_objective_d_bound[0], -2.0, 5e-3);
+  EXPECT_NEAR(s.d_objective_d_bound[0], s.objective_gradient[0], 1e-12);
 }
 
 TEST_P(Drivers, ActiveLinearConstraint) {

@@ -115,12 +115,17 @@ TEST_F(OptimiseRunSlow, AResumedRunEndsWhereAnUninterruptedOneDoesWithoutResimul
   const auto expected = rows(options.history, full);
   ASSERT_GT(static_cast<int>(expected.size()), k + 5);
 
-  // Stopped after k evaluations (its budget), then resumed with the full budget.
-  const OptimiseConfig first_part = coarse("LN_COBYLA", k);
+  // Stopped after k evaluations (as Ctrl-C stops it: no slopes at the point it
+  // reached), then resumed.
   OptimiseRunOptions part;
   part.history = dir_ / "part" / "history.csv";
-  (void)run_optimise(first_part, part);
-  ASSERT_EQ(rows(part.history, first_part).size(), static_cast<std::size_t>(k));
+  int seen = 0;
+  part.progress = [&seen](const Evaluation&) { ++seen; };
+  part.stop = [&seen] { return seen >= k; };
+  (void)run_optimise(full, part);
+  ASSERT_EQ(rows(part.history, full).size(), static_cast<std::size_t>(k));
+  part.progress = nullptr;
+  part.stop = nullptr;
 
   CountingEvaluator counter{full, {}, {}};
   part.resume = true;
@@ -214,7 +219,12 @@ TEST_P(PistonOptimumSlow, IsFeasibleAndBeatsTheBaseline) {
     EXPECT_LE(best.x[i], config.variables[i].upper);
   }
   EXPECT_EQ(o.simulations, static_cast<int>(o.evaluations.size()));
-  EXPECT_LE(o.simulations, 41);  // the budget and the baseline
+  // The budget, the baseline and 2 per variable around the optimum for its slopes.
+  EXPECT_LE(o.simulations, 41 + 2 * static_cast<int>(config.variables.size()));
+  // The width's upper bound is active: one more millimetre lowers the power.
+  ASSERT_TRUE(o.sensitivity && o.sensitivity->ok);
+  EXPECT_EQ(o.sensitivity->bound_side[1], 1);
+  EXPECT_LT(o.sensitivity->d_objective_d_bound[1], 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Drivers, PistonOptimumSlow, ::testing::Values("LN_COBYLA", "ceres"));
@@ -244,8 +254,11 @@ TEST_F(OptimiseCliSlow, WritesTheResultsAndBestTomlRunsAsIs) {
   for (const char* key : {"baseline", "best", "evaluations", "status", "message"}) {
     EXPECT_TRUE(doc.contains(key)) << key;
   }
-  // The baseline is the driver's first design: at most the budget.
-  EXPECT_LE(doc.at("evaluations").get<int>(), 15);
+  // The baseline is the driver's first design: at most the budget, and 2 per
+  // variable around the optimum for its slopes.
+  const int variables = static_cast<int>(doc.at("best").at("design").size());
+  EXPECT_LE(doc.at("evaluations").get<int>(), 15 + 2 * variables);
+  EXPECT_EQ(doc.at("gradient").size(), static_cast<std::size_t>(variables));
   EXPECT_GE(doc.at("evaluations").get<int>(), 8);
   EXPECT_TRUE(doc.at("best").at("feasible").get<bool>());
   EXPECT_TRUE(doc.at("baseline").contains("design"));

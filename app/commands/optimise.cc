@@ -71,13 +71,14 @@ OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOpti
   const Evaluation baseline = problem.evaluate(problem.initial());
   OptimiseOutcome outcome;
   outcome.result = run_multistart(problem, config.driver, options.stop);
-  // How the optimum moves with each active constraint's limit (a few
-  // evaluations around it; none when only bounds are active).
+  // The slopes at the optimum and what each active limit and bound costs
+  // (2 evaluations per variable around it).
   OptimiserResult& result = outcome.result;
   const bool stopped = options.stop && options.stop();
-  if (result.best && !result.active_constraints.empty() && !stopped) {
-    result.sensitivities =
-        limit_sensitivities(problem, *result.best, active_constraints(*result.best));
+  if (result.best && !stopped) {
+    outcome.sensitivity =
+        optimum_sensitivity(problem, *result.best, active_constraints(*result.best));
+    if (outcome.sensitivity->ok) result.sensitivities = outcome.sensitivity->d_objective_d_limit;
   }
   outcome.evaluations = problem.evaluations();
   if (result.best) {

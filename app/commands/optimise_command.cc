@@ -196,6 +196,9 @@ int run_optimise_command(const OptimiseArgs& args) {
         std::cout << (i == 0 ? "" : "; ") << limits[i];
       }
       std::cout << "\n";
+      for (const std::string& line : pistonopt::sensitivity_lines(config, outcome)) {
+        std::cout << line << "\n";
+      }
       std::cout << "near-optimal: " << pistonopt::near_optimal_text(config, outcome) << "\n";
     }
     std::cout << outcome.simulations << " simulations (" << outcome.evaluations.size()

@@ -243,6 +243,28 @@ std::string near_optimal_text(const OptimiseConfig& config, const OptimiseOutcom
   return text;
 }
 
+std::vector<std::string> sensitivity_lines(const OptimiseConfig& config,
+                                           const OptimiseOutcome& outcome) {
+  std::vector<std::string> lines;
+  if (!outcome.sensitivity || !outcome.sensitivity->ok) return lines;
+  const OptimumSensitivity& s = *outcome.sensitivity;
+  std::string gradient = "gradient of " + config.objective + " at the optimum:";
+  for (std::size_t j = 0; j < s.objective_gradient.size() && j < config.variables.size(); ++j) {
+    gradient += (j == 0 ? " d/d " : "; d/d ") + config.variables[j].key + " = " +
+                number6(s.objective_gradient[j]);
+  }
+  lines.push_back(gradient);
+  for (std::size_t j = 0; j < s.bound_side.size() && j < config.variables.size(); ++j) {
+    if (s.bound_side[j] == 0) continue;
+    const bool upper = s.bound_side[j] > 0;
+    lines.push_back(std::string(upper ? "raising " : "lowering ") + config.variables[j].key +
+                    "'s " + (upper ? "upper" : "lower") + " bound by 1 changes " +
+                    config.objective + "* by " +
+                    number6(upper ? s.d_objective_d_bound[j] : -s.d_objective_d_bound[j]));
+  }
+  return lines;
+}
+
 std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
   const OptimiserResult& r = outcome.result;
   OrderedJson document = OrderedJson::object();
@@ -258,6 +280,22 @@ std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& o
   document["active_constraints"] = r.active_constraints;
   document["sensitivities"] = OrderedJson::array();
   for (const double d : r.sensitivities) document["sensitivities"].push_back(json_number_value(d));
+  document["gradient"] = OrderedJson(nullptr);
+  document["bound_slopes"] = OrderedJson::object();
+  if (outcome.sensitivity && outcome.sensitivity->ok) {
+    const OptimumSensitivity& sens = *outcome.sensitivity;
+    OrderedJson gradient = OrderedJson::object();
+    for (std::size_t j = 0; j < sens.objective_gradient.size() && j < config.variables.size();
+         ++j) {
+      gradient[config.variables[j].key] = json_number_value(sens.objective_gradient[j]);
+      if (sens.bound_side[j] != 0) {
+        document["bound_slopes"][config.variables[j].key] = {
+            {"bound", sens.bound_side[j] > 0 ? "upper" : "lower"},
+            {"d_objective_d_bound", json_number_value(sens.d_objective_d_bound[j])}};
+      }
+    }
+    document["gradient"] = gradient;
+  }
   document["near_optimal"] = OrderedJson(nullptr);
   if (outcome.near_optimal) {
     const NearOptimalSet& set = *outcome.near_optimal;
@@ -361,6 +399,7 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
     }
     md << "\n";
   }
+  for (const std::string& line : sensitivity_lines(config, outcome)) md << "- " << line << "\n";
   if (const std::string near = near_optimal_text(config, outcome); !near.empty()) {
     md << "- near-optimal designs: " << near << "\n";
   }

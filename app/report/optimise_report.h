@@ -27,6 +27,7 @@
 #include "optim/design_problem.h"
 #include "optim/near_optimal.h"
 #include "optim/piston_evaluator.h"
+#include "optim/sensitivity.h"
 
 namespace pistonopt {
 
@@ -44,6 +45,8 @@ struct OptimiseOutcome {
   double wall_time_s = 0.0;             // of the whole run
   // The evaluated designs within config.near_optimal_fraction of the optimum.
   std::optional<NearOptimalSet> near_optimal;
+  // The gradients and limit slopes at the optimum (optim/sensitivity.h).
+  std::optional<OptimumSensitivity> sensitivity;
 
   bool found_feasible() const { return result.best.has_value(); }
 };
@@ -64,6 +67,12 @@ std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& o
 // 23 feasible designs, groove.edge_from_skirt_mm 2.01 to 6.1, ..."; empty
 // without an optimum.
 std::string near_optimal_text(const OptimiseConfig& config, const OptimiseOutcome& outcome);
+// The slopes at the optimum, one line each: the objective's gradient, and what
+// one unit more of each active bound would change the optimum by ("raising
+// groove.width_mm's upper bound by 1 changes power_total_W* by -0.0612"); empty
+// without them.
+std::vector<std::string> sensitivity_lines(const OptimiseConfig& config,
+                                           const OptimiseOutcome& outcome);
 // Small formatting helpers shared with the Pareto report: a printf-formatted
 // number ("–" for NaN, "inf" / "-inf"); a figure of an evaluation (NaN when it
 // has none); "name [unit]" (name alone for an empty unit).
