@@ -78,6 +78,7 @@ OptimumSensitivity optimum_sensitivity(DesignProblem& problem, const Evaluation&
           : Eigen::VectorXd();
 
   out.ok = true;
+  out.active = active;
   for (std::size_t j = 0; j < n; ++j) {
     out.objective_gradient.push_back(gradient(0, static_cast<Eigen::Index>(j)));
   }

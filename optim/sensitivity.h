@@ -37,6 +37,7 @@ struct OptimumSensitivity {
   // Per active constraint, in `active` order: the gradient of the constrained
   // quantity (the figure, or a.x of a linear constraint) in its unit, and
   // d f* / d limit in the objective's unit per the limit's unit.
+  std::vector<std::size_t> active;  // the constraints' indices in the problem
   std::vector<std::vector<double>> constraint_gradients;
   std::vector<double> d_objective_d_limit;
   // Per design variable: +1 at its upper bound, -1 at its lower bound, 0 free;

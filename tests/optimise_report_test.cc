@@ -190,6 +190,33 @@ TEST_F(OptimiseReport, JsonHasTheBaselineTheBestAndTheCounts) {
   EXPECT_NE(report_markdown(c, flat).find("- near-optimal designs: within 50 % of the optimum"),
             std::string::npos);
 
+  // The slopes at the optimum, by key and by constraint name (made-up numbers).
+  OptimiseOutcome sloped = o;
+  OptimumSensitivity sens;
+  sens.ok = true;
+  sens.objective_gradient = {0.5, -0.25};
+  sens.active = {0};  // min_film_um >= 1.5
+  sens.constraint_gradients = {{0.125, 2.0}};
+  sens.d_objective_d_limit = {0.75};
+  sens.bound_side = {0, 1};
+  sens.d_objective_d_bound = {NAN, -0.25};
+  sloped.sensitivity = sens;
+  const nlohmann::json slopes = nlohmann::json::parse(optimise_json(c, sloped));
+  EXPECT_EQ(slopes.at("gradient").at("groove.width_mm").get<double>(), -0.25);
+  EXPECT_EQ(slopes.at("bound_slopes").at("groove.width_mm").at("bound").get<std::string>(),
+            "upper");
+  const auto& film = slopes.at("active_constraint_slopes").at("min_film_um ≥ 1.5 µm");
+  EXPECT_EQ(film.at("gradient").at("groove.edge_from_skirt_mm").get<double>(), 0.125);
+  EXPECT_EQ(film.at("d_objective_d_limit").get<double>(), 0.75);
+  const std::vector<std::string> lines = sensitivity_lines(c, sloped);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_NE(lines[1].find("gradient of the active min_film_um ≥ 1.5 µm: d/d "
+                          "groove.edge_from_skirt_mm = 0.125; d/d groove.width_mm = 2; "
+                          "d power_total_W* / d limit = 0.75"),
+            std::string::npos)
+      << lines[1];
+  EXPECT_EQ(lines[2], "raising groove.width_mm's upper bound by 1 changes power_total_W* by -0.25");
+
   OptimiseOutcome none = o;
   none.result.best.reset();
   none.result.status = OptimiserStatus::no_feasible_point;

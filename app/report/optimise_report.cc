@@ -254,6 +254,17 @@ std::vector<std::string> sensitivity_lines(const OptimiseConfig& config,
                 number6(s.objective_gradient[j]);
   }
   lines.push_back(gradient);
+  const std::vector<std::string> names = constraint_names(config);
+  for (std::size_t k = 0; k < s.active.size() && s.active[k] < names.size(); ++k) {
+    std::string line = "gradient of the active " + names[s.active[k]] + ":";
+    for (std::size_t j = 0; j < s.constraint_gradients[k].size() && j < config.variables.size();
+         ++j) {
+      line += (j == 0 ? " d/d " : "; d/d ") + config.variables[j].key + " = " +
+              number6(s.constraint_gradients[k][j]);
+    }
+    lines.push_back(line + "; d " + config.objective +
+                    "* / d limit = " + number6(s.d_objective_d_limit[k]));
+  }
   for (std::size_t j = 0; j < s.bound_side.size() && j < config.variables.size(); ++j) {
     if (s.bound_side[j] == 0) continue;
     const bool upper = s.bound_side[j] > 0;
@@ -295,6 +306,18 @@ std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& o
       }
     }
     document["gradient"] = gradient;
+    const std::vector<std::string> names = constraint_names(config);
+    OrderedJson active = OrderedJson::object();
+    for (std::size_t k = 0; k < sens.active.size() && sens.active[k] < names.size(); ++k) {
+      OrderedJson g = OrderedJson::object();
+      for (std::size_t j = 0;
+           j < sens.constraint_gradients[k].size() && j < config.variables.size(); ++j) {
+        g[config.variables[j].key] = json_number_value(sens.constraint_gradients[k][j]);
+      }
+      active[names[sens.active[k]]] = {
+          {"gradient", g}, {"d_objective_d_limit", json_number_value(sens.d_objective_d_limit[k])}};
+    }
+    document["active_constraint_slopes"] = active;
   }
   document["near_optimal"] = OrderedJson(nullptr);
   if (outcome.near_optimal) {
