@@ -266,11 +266,12 @@ std::vector<SummaryField> summary_fields(const SimulationSummary& s) {
   return fields;
 }
 
-std::string summary_json(const SimulationSummary& s) {
+std::string summary_json(const SimulationSummary& s, const std::vector<std::string>& warnings) {
   OrderedJson document = OrderedJson::object();
   for (const SummaryField& field : summary_fields(s)) {
     document[field.key] = json_field_value(field.value);
   }
+  document["warnings"] = warnings;
   return json_document(document);
 }
 
@@ -373,11 +374,12 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
   }
 }
 
-std::vector<fs::path> write_results(const fs::path& dir, const SimulationResult& result) {
+std::vector<fs::path> write_results(const fs::path& dir, const SimulationResult& result,
+                                    const std::vector<std::string>& warnings) {
   fs::create_directories(dir);
   const fs::path summary = dir / "summary.json";
   const fs::path cycle = dir / "cycle.csv";
-  write_file_atomic(summary, summary_json(result.summary));
+  write_file_atomic(summary, summary_json(result.summary, warnings));
   write_file_atomic(cycle, cycle_csv(result.steps));
   return {summary, cycle};
 }

@@ -25,10 +25,12 @@ namespace pistonopt {
 // min_film_crank_deg, min_film_xi_mm, min_film_theta_deg, contact_fraction,
 // head_land_flow_mm3_per_s, cycles, shooting_iterations, newton_iterations,
 // steps_per_cycle, converged, status, message, periodic_residual, wall_time_s.
-// Numbers round-trip exactly; non-finite values are written as null.
-std::string summary_json(const SimulationSummary& summary);
+// Numbers round-trip exactly; non-finite values are written as null. Last, the
+// run's `warnings` (optim/plausibility.h), an array, empty when there are none.
+std::string summary_json(const SimulationSummary& summary,
+                         const std::vector<std::string>& warnings = {});
 
-// The same summary as ordered fields: summary_json's keys, in its order, each
+// The same summary as ordered fields: summary_json's keys but warnings, in its order, each
 // value in the unit its key names. For tables of many runs (optim/study_output.h).
 struct SummaryField {
   using Value = std::variant<double, int, bool, std::string>;
@@ -66,8 +68,10 @@ std::string pressure_field_csv(const PressureSnapshot& snapshot);
 std::filesystem::path write_pressure_field(const std::filesystem::path& dir,
                                            const PressureSnapshot& snapshot);
 
+// summary.json (with the warnings) and cycle.csv.
 std::vector<std::filesystem::path> write_results(const std::filesystem::path& dir,
-                                                 const SimulationResult& result);
+                                                 const SimulationResult& result,
+                                                 const std::vector<std::string>& warnings = {});
 
 struct PlotReport {
   bool ok = false;                           // all PNGs were drawn

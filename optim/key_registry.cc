@@ -139,6 +139,14 @@ KeySpec split_roughness(KeySpec k, bool piston) {
   return k;
 }
 
+// The values hermetic-compressor pistons use (a wide band, in the key's unit):
+// outside it a value is accepted with a warning that asks whether its unit is
+// the key's.
+KeySpec typical(KeySpec k, double lower, double upper) {
+  k.typical = {lower, upper};
+  return k;
+}
+
 KeySpec with_default(KeySpec k, std::string default_text) {
   k.default_text = std::move(default_text);
   return k;
@@ -151,11 +159,15 @@ std::vector<KeySpec> make_registry() {
   using O = PistonModelOptions;
   (void)sizeof(O);
   return {
-      real("piston.diameter_mm", "mm", kMm, positive(), kAlways, "piston diameter 2R",
-           FIELD(piston.diameter_m)),
-      real("piston.length_mm", "mm", kMm, positive(), kAlways, "piston axial length L",
-           FIELD(piston.length_m)),
-      real("piston.mass_kg", "kg", 1.0, positive(), kAlways, "piston mass", FIELD(piston.mass_kg)),
+      typical(real("piston.diameter_mm", "mm", kMm, positive(), kAlways, "piston diameter 2R",
+                   FIELD(piston.diameter_m)),
+              10, 60),
+      typical(real("piston.length_mm", "mm", kMm, positive(), kAlways, "piston axial length L",
+                   FIELD(piston.length_m)),
+              8, 80),
+      typical(real("piston.mass_kg", "kg", 1.0, positive(), kAlways, "piston mass",
+                   FIELD(piston.mass_kg)),
+              0.005, 1),
       with_default(real("piston.inertia_kg_m2", "kg_m2", 1.0, positive(), "",
                         "moment of inertia about a transverse axis through the centre of mass",
                         FIELD(piston.inertia_kg_m2)),
@@ -164,8 +176,9 @@ std::vector<KeySpec> make_registry() {
            "centre of mass from the skirt end", FIELD(piston.cm_from_skirt_m)),
       real("piston.wristpin_from_skirt_mm", "mm", kMm, depends("in (0, piston.length_mm)"), kAlways,
            "wristpin axis from the skirt end", FIELD(piston.wristpin_from_skirt_m)),
-      real("piston.clearance_um", "um", kUm, depends("> 0 and < the piston radius"), kAlways,
-           "radial clearance c", FIELD(piston.clearance_m)),
+      typical(real("piston.clearance_um", "um", kUm, depends("> 0 and < the piston radius"),
+                   kAlways, "radial clearance c", FIELD(piston.clearance_m)),
+              1, 50),
       boolean("groove.enabled", "the piston has an oil groove", FIELD(groove.enabled)),
       real("groove.edge_from_skirt_mm", "mm", kMm, depends("in (0, piston.length_mm)"),
            "when groove.enabled = true", "skirt-side edge of the groove from the skirt end",
@@ -174,8 +187,9 @@ std::vector<KeySpec> make_registry() {
            "when groove.enabled = true", "groove width", FIELD(groove.width_m)),
       real("groove.depth_mm", "mm", kMm, positive(), "", "groove depth (for its shear only)",
            FIELD(groove.depth_m)),
-      real("crank.speed_rpm", "rpm", kRpm, positive(), kAlways, "crank speed",
-           FIELD(crank.speed_rad_s)),
+      typical(real("crank.speed_rpm", "rpm", kRpm, positive(), kAlways, "crank speed",
+                   FIELD(crank.speed_rad_s)),
+              500, 10000),
       real("crank.radius_mm", "mm", kMm, positive(), kAlways, "crank radius r",
            FIELD(crank.crank_radius_m)),
       real("crank.rod_length_mm", "mm", kMm,
@@ -189,10 +203,12 @@ std::vector<KeySpec> make_registry() {
           real("crank.rod_cm_from_big_end_mm", "mm", kMm, depends("in [0, crank.rod_length_mm]"),
                "", "rod centre of mass from the big end", FIELD(crank.rod_cm_from_big_end_m)),
           "l / 3"),
-      real("lubricant.viscosity_Pa_s", "Pa_s", 1.0, positive(), kAlways, "dynamic viscosity",
-           FIELD(lubricant.viscosity_Pa_s)),
-      real("surface.roughness_um", "um", kUm, positive(), "",
-           "combined rms roughness sigma of piston and bore", FIELD(surface.roughness_m)),
+      typical(real("lubricant.viscosity_Pa_s", "Pa_s", 1.0, positive(), kAlways,
+                   "dynamic viscosity", FIELD(lubricant.viscosity_Pa_s)),
+              0.0001, 0.1),
+      typical(real("surface.roughness_um", "um", kUm, positive(), "",
+                   "combined rms roughness sigma of piston and bore", FIELD(surface.roughness_m)),
+              0.02, 3),
       split_roughness(
           real("surface.piston_roughness_um", "um", kUm, non_negative(), "",
                "rms roughness of the piston; give it with surface.bore_roughness_um: then sigma "
@@ -476,7 +492,11 @@ std::string registry_markdown() {
                                   : std::string("-");
     md << "| `" << spec.name << "` | " << to_string(spec.type) << " | " << spec.unit << " | "
        << to_si << " | " << cell(spec.allowed()) << " | " << cell(spec.when_not_given()) << " | "
-       << cell(spec.doc) << " |\n";
+       << cell(spec.doc + (spec.typical ? " (typical of hermetic-compressor pistons: " +
+                                              shortest(spec.typical->first) + " to " +
+                                              shortest(spec.typical->second) + ")"
+                                        : std::string()))
+       << " |\n";
   }
   return md.str();
 }

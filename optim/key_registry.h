@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -70,6 +71,9 @@ struct KeySpec {
   std::string required;              // empty: optional; "always"; or "when <condition>"
   std::string default_text;          // the default when it is derived from other keys
   std::string doc;                   // one line: what the value means
+  // The band of values hermetic-compressor pistons use, in the key's unit, if
+  // stated: a value outside it is accepted with a warning (plausibility.h).
+  std::optional<std::pair<double, double>> typical;
   // Writes a value (type and range checked) into the options, in SI.
   std::function<void(PistonModelOptions&, const KeyValue&)> write;
   // The options' value in the key's unit.

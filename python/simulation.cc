@@ -12,6 +12,7 @@
 #include "model/number_format.h"
 #include "model/piston_simulation.h"
 #include "optim/model_config.h"
+#include "optim/plausibility.h"
 #include "python/config_object.h"
 #include "python/conversions.h"
 
@@ -101,8 +102,10 @@ std::vector<double> angles_of(const py::object& maps_at) {
   return angles;
 }
 
-void fill(Result& result, const std::vector<double>& requested) {
+void fill(Result& result, const PistonModelOptions& options, const std::vector<double>& requested) {
   const SimulationSummary& summary = result.simulation.summary;
+  // The CLI's warnings first (stderr and the JSON's `warnings`), then the module's own.
+  for (const std::string& w : plausibility_warnings(options, summary)) result.warnings.append(w);
   for (const SummaryField& field : summary_fields(summary)) {
     result.summary[py::str(field.key)] = to_python(field.value);
   }
@@ -142,7 +145,7 @@ py::object simulate(const py::object& config, const py::object& set, const py::o
       throw ConfigError(e.what());
     }
   }
-  fill(*result, request.snapshot_crank_deg);
+  fill(*result, options, request.snapshot_crank_deg);
   const SimulationSummary& summary = result->simulation.summary;
   const bool converged = summary.converged();
   const std::string brief = summary.brief();

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -103,6 +104,25 @@ TEST_F(CliTest, UnconvergedRunExitsWithCode3AndStillWritesItsSummary) {
   EXPECT_NE(stdout_.find("periodic state not reached"), std::string::npos) << stdout_;
   EXPECT_EQ(read(out / "summary.json"), stdout_);
   EXPECT_TRUE(fs::exists(out / "cycle.csv"));
+}
+
+// A unit slip is a warning on stderr and in the JSON; the exit code and the
+// figures are what they would be without it.
+TEST_F(CliTest, AnImplausibleInputIsAWarningNotAnError) {
+  const std::string simulate =
+      "simulate " + quote((kSourceDir / "configs/base.toml").string()) +
+      " --set numerics.axial_nodes=9 --set numerics.circumferential_nodes=5"
+      " --set numerics.step_deg=2 --json";
+  ASSERT_EQ(run(simulate), 0) << stderr_;
+  EXPECT_TRUE(nlohmann::json::parse(stdout_).at("warnings").empty());
+  ASSERT_EQ(run(simulate + " --set lubricant.viscosity_Pa_s=5"), 0) << stderr_;
+  EXPECT_NE(stderr_.find("warning: lubricant.viscosity_Pa_s = 5 lies far outside"),
+            std::string::npos)
+      << stderr_;
+  const nlohmann::json doc = nlohmann::json::parse(stdout_);
+  ASSERT_EQ(doc.at("warnings").size(), 1u);
+  EXPECT_NE(doc.at("warnings")[0].get<std::string>().find("is the value in Pa_s?"),
+            std::string::npos);
 }
 
 // One run per --out directory: a live run's lock is exit 2 naming its process;

@@ -9,6 +9,7 @@
 #include "app/config.h"
 #include "app/output.h"
 #include "model/piston_simulation.h"
+#include "optim/plausibility.h"
 
 namespace pistonopt::cli {
 namespace fs = std::filesystem;
@@ -86,15 +87,17 @@ int run_simulate_command(const SimulateArgs& args) {
   const pistonopt::SimulationResult result = pistonopt::simulate(options, request);
   const pistonopt::SimulationSummary& summary = result.summary;
 
+  const std::vector<std::string> warnings = pistonopt::plausibility_warnings(options, summary);
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
   if (args.json) {
-    std::cout << pistonopt::summary_json(summary) << std::flush;
+    std::cout << pistonopt::summary_json(summary, warnings) << std::flush;
   } else {
     std::cout << pistonopt::summary_text(summary) << std::flush;
   }
 
   if (!args.out.empty()) {
     const fs::path dir(args.out);
-    for (const auto& file : pistonopt::write_results(dir, result)) {
+    for (const auto& file : pistonopt::write_results(dir, result, warnings)) {
       if (!args.json) std::cerr << "wrote " << file.string() << "\n";
     }
     for (const auto& snap : result.snapshots) {

@@ -14,6 +14,7 @@
 
 #include "app/config.h"
 #include "app/report/json_output.h"
+#include "optim/plausibility.h"
 
 namespace pistonopt {
 namespace {
@@ -333,6 +334,7 @@ std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& o
                                 {"ranges", ranges}};
   }
   document["wall_time_s"] = json_number_value(outcome.wall_time_s);
+  document["warnings"] = input_warnings(config.base_options);
   return json_document(document);
 }
 

@@ -9,6 +9,7 @@
 #include "app/history.h"
 #include "app/report/json_output.h"
 #include "app/report/optimise_report.h"
+#include "optim/plausibility.h"
 
 namespace pistonopt {
 namespace {
@@ -194,7 +195,9 @@ std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outco
   document["generations"] = f.generations;
   document["stopped"] = f.stopped;
   document["note"] = f.note;
-  document["warnings"] = f.warnings;
+  std::vector<std::string> warnings = input_warnings(config.base_options);
+  warnings.insert(warnings.end(), f.warnings.begin(), f.warnings.end());
+  document["warnings"] = warnings;
   document["solves"] = OrderedJson::array();
   for (const EpsilonSolve& s : f.solves) {
     document["solves"].push_back({

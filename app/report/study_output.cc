@@ -8,6 +8,8 @@
 
 #include "app/report/json_output.h"
 #include "optim/figures.h"
+#include "optim/model_config.h"
+#include "optim/plausibility.h"
 
 namespace pistonopt {
 namespace {
@@ -272,6 +274,15 @@ std::string study_json(const Study& study, const StudyResult& result) {
   OrderedJson document = OrderedJson::object();
   document["base"] = study.base_config;
   document["set"] = study.overrides;
+  // The base config's implausible inputs (a case's own come with its figures
+  // from simulate, not here).
+  std::vector<std::string> warnings;
+  try {
+    warnings = input_warnings(build_options(study.base));
+  } catch (const std::exception&) {
+    // A base config that does not build has been reported by load_study.
+  }
+  document["warnings"] = warnings;
   document["cases"] = OrderedJson::array();
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
     document["cases"].push_back(case_object(study, result, i));

@@ -32,8 +32,11 @@ def cli_run(request, base_config, tmp_path_factory):
 def test_summary_equals_cli_json(cli_run, base_config):
     overrides, cli_summary, _ = cli_run
     result = pistonopt.simulate(base_config, set=overrides)
+    cli_summary = dict(cli_summary)
+    cli_warnings = cli_summary.pop("warnings")
     assert list(result.summary) == list(cli_summary)
     assert without_time(result.summary) == without_time(cli_summary)
+    assert result.warnings[: len(cli_warnings)] == cli_warnings
     assert isinstance(result.summary["cycles"], int)
     assert result.status == "converged" and result.converged
     assert result.warnings == []
