@@ -105,6 +105,13 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
   SimulationResult result;
   SimulationSummary& sum = result.summary;
   sum.steps_per_cycle = N;
+  if (request.step_progress) {
+    dyn.set_step_observer(
+        [&request, &sum](int step, int steps) {
+          request.step_progress({sum.cycles + 1, step, steps});
+        },
+        std::max(1, N / 100));
+  }
   const DynamicsState scale = state_scale(options);
   const double tol = options.numerics.periodic_tolerance;
   auto report = [&](const char* phase, double res) {

@@ -114,9 +114,21 @@ struct SimulationProgress {
 };
 using ProgressCallback = std::function<void(const SimulationProgress&)>;
 
+// Progress inside a cycle: before crank step `step` of `steps_per_cycle`, in the
+// `cycle`-th cycle integrated (1-based).
+struct StepProgress {
+  int cycle = 0;
+  int step = 0;
+  int steps_per_cycle = 0;
+};
+using StepProgressCallback = std::function<void(const StepProgress&)>;
+
 struct SimulationRequest {
   std::vector<double> snapshot_crank_deg;  // crank angles for pressure snapshots
   ProgressCallback progress;               // may be empty
+  // Every 1 % of each cycle (may be empty): for cycles long enough that the
+  // per-cycle progress leaves minutes without a line.
+  StepProgressCallback step_progress;
   // Initial state (x_cm [m], phi [rad], rates); default: centred at rest.
   double initial_x_cm_m = 0.0;
   double initial_tilt_rad = 0.0;

@@ -200,6 +200,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   const bool clipped_loads = options_.model.cavitation == CavitationModel::half_sommerfeld &&
                              !options_.model.poiseuille_shear;
   for (int k = 1; k <= steps_; ++k) {
+    if (step_observer_ && k % observe_every_ == 0) step_observer_(k, steps_);
     const StepInput& in = inputs_[static_cast<size_t>(k - 1)];
     const bool from_rest = first_from_rest && k == 1;
     const bool euler = from_rest || options_.numerics.integrator == IntegratorKind::backward_euler;

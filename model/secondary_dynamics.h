@@ -21,6 +21,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,13 @@ class SecondaryDynamics {
 
   // Steps (1..N) at which recording cycles keep the pressure field.
   void set_snapshot_steps(std::vector<int> steps) { snapshot_steps_ = std::move(steps); }
+  // Called before step k of every cycle integrated, for each k divisible by
+  // `every` (1 .. steps per cycle): progress of long cycles. Changes nothing
+  // the integrator computes.
+  void set_step_observer(std::function<void(int step, int steps)> observer, int every) {
+    step_observer_ = std::move(observer);
+    observe_every_ = every > 0 ? every : 1;
+  }
 
  private:
   struct StepInput {
@@ -134,6 +142,8 @@ class SecondaryDynamics {
   Eigen::Matrix2d mass_ = Eigen::Matrix2d::Zero();
   StepNewtonOptions newton_;
   std::vector<int> snapshot_steps_;
+  std::function<void(int, int)> step_observer_;
+  int observe_every_ = 1;
   double force_floor_N_ = 0.0;
   Eigen::VectorXd margin_previous_;  // cavitation margins of the previous step's last evaluation
   Eigen::VectorXd margin_iterate_;   // and of the previous Newton iterate of this step

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "app/config.h"
+#include "model/piston_simulation.h"
 
 namespace pistonopt {
 namespace {
@@ -120,6 +121,34 @@ TEST(MultistepStateAtFinerStep, ExactForCubicsAndFourthOrderInThePose) {
   }
   EXPECT_NEAR(std::log2(eq[0] / eq[1]), 4.0, 0.3);
   EXPECT_NEAR(std::log2(ev[0] / ev[1]), 3.0, 0.3);
+}
+
+// The step progress of long cycles: before every 1 % of each cycle's steps, in
+// order within a cycle, the cycle counted from 1; watching changes no figure.
+TEST(StepProgress, ReportsEveryHundredthOfEachCycleAndChangesNothing) {
+  const PistonModelOptions o =
+      load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml",
+                  {"numerics.axial_nodes=9", "numerics.circumferential_nodes=5",
+                   "numerics.step_deg=1", "numerics.max_cycles=3"});
+  const SimulationResult plain = simulate(o);
+  std::vector<StepProgress> seen;
+  SimulationRequest request;
+  request.step_progress = [&seen](const StepProgress& p) { seen.push_back(p); };
+  const SimulationResult watched = simulate(o, request);
+  EXPECT_EQ(watched.summary.power_total_W, plain.summary.power_total_W);
+  EXPECT_EQ(watched.summary.min_film_m, plain.summary.min_film_m);
+  ASSERT_FALSE(seen.empty());
+  const int n = seen.front().steps_per_cycle;
+  ASSERT_EQ(n, 360);
+  EXPECT_EQ(seen.front().cycle, 1);
+  EXPECT_EQ(seen.front().step, 3);  // every 360 / 100 = 3 steps
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].step % 3, 0);
+    EXPECT_LE(seen[i].step, n);
+    if (seen[i].step > seen[i - 1].step) continue;  // within a cycle
+    EXPECT_EQ(seen[i].step, 3) << "a new cycle starts at its first report";
+  }
+  EXPECT_GE(seen.back().cycle, 2);
 }
 
 }  // namespace

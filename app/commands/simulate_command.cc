@@ -1,5 +1,6 @@
 #include "app/commands/simulate_command.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -78,6 +79,19 @@ int run_simulate_command(const SimulateArgs& args) {
 
   pistonopt::SimulationRequest request;
   request.snapshot_crank_deg = args.pressure_at_deg;
+  // Inside long cycles, a line at most every 10 s.
+  const auto started = std::chrono::steady_clock::now();
+  auto last_line = started;
+  if (!args.json) {
+    request.step_progress = [&started, &last_line](const pistonopt::StepProgress& p) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_line < std::chrono::seconds(10)) return;
+      last_line = now;
+      std::fprintf(stderr, "cycle %3d  %3d %% of its %d steps  (%s)\n", p.cycle,
+                   100 * p.step / p.steps_per_cycle, p.steps_per_cycle,
+                   seconds_text(std::chrono::duration<double>(now - started).count()).c_str());
+    };
+  }
   if (!args.json) {
     request.progress = [](const pistonopt::SimulationProgress& p) {
       std::fprintf(stderr, "cycle %3d  %-8s  periodic residual %.3e\n", p.cycle, p.phase.c_str(),
