@@ -80,6 +80,17 @@ constexpr double kUnverifiedBelow = 10.0;
 // measured for 1e-9, 1e-7 and 1e-6).
 constexpr double kCoarseStepTolerance = 1e-6;
 
+}  // namespace
+
+int snapshot_step(double crank_deg, int steps_per_cycle) {
+  double wrapped = std::fmod(crank_deg, 360.0);
+  if (wrapped <= 0.0) wrapped += 360.0;
+  const int step = static_cast<int>(std::lround(wrapped / 360.0 * steps_per_cycle));
+  return step == 0 ? steps_per_cycle : step;
+}
+
+namespace {
+
 SimulationResult simulate_level(const PistonModelOptions& options, const SimulationRequest& request,
                                 const Level& level) {
   options.validate();
@@ -93,12 +104,7 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
   const int N = dyn.steps_per_cycle();
   {
     std::vector<int> snaps;
-    for (double a : request.snapshot_crank_deg) {
-      double w = std::fmod(a, 360.0);
-      if (w <= 0.0) w += 360.0;
-      const int step = static_cast<int>(std::lround(w / 360.0 * N));
-      snaps.push_back(step == 0 ? N : step);
-    }
+    for (const double a : request.snapshot_crank_deg) snaps.push_back(snapshot_step(a, N));
     dyn.set_snapshot_steps(snaps);
   }
 

@@ -123,6 +123,10 @@ struct StepProgress {
 };
 using StepProgressCallback = std::function<void(const StepProgress&)>;
 
+// The crank step (1 .. steps_per_cycle) a snapshot asked for at crank_deg is
+// taken at: the nearest step, 0 and 360 deg being the last (top dead centre).
+int snapshot_step(double crank_deg, int steps_per_cycle);
+
 struct SimulationRequest {
   std::vector<double> snapshot_crank_deg;  // crank angles for pressure snapshots
   ProgressCallback progress;               // may be empty

@@ -33,15 +33,6 @@ struct FieldMap {
   py::array_t<double> theta_deg, axial_mm, values;  // values[theta][axial]
 };
 
-// The crank step a requested angle is captured at, as the model rounds it
-// (model/piston_simulation.cc): 1 .. steps_per_cycle.
-int step_of(double crank_deg, int steps_per_cycle) {
-  double wrapped = std::fmod(crank_deg, 360.0);
-  if (wrapped <= 0.0) wrapped += 360.0;
-  const int step = static_cast<int>(std::lround(wrapped / 360.0 * steps_per_cycle));
-  return step == 0 ? steps_per_cycle : step;
-}
-
 double step_angle(int step, int steps_per_cycle) { return 360.0 * step / steps_per_cycle; }
 
 std::string captured_angles(const Result& result) {
@@ -55,7 +46,7 @@ std::string captured_angles(const Result& result) {
 const PressureSnapshot& snapshot_at(const Result& result, double crank_deg) {
   const int steps = result.simulation.summary.steps_per_cycle;
   if (steps > 0) {
-    const double angle = step_angle(step_of(crank_deg, steps), steps);
+    const double angle = step_angle(snapshot_step(crank_deg, steps), steps);
     for (const auto& snapshot : result.simulation.snapshots) {
       if (snapshot.crank_deg == angle) return snapshot;
     }
@@ -123,7 +114,7 @@ void fill(Result& result, const PistonModelOptions& options, const std::vector<d
   const int steps = summary.steps_per_cycle;
   for (const double angle : requested) {
     if (steps <= 0) break;
-    const double captured = step_angle(step_of(angle, steps), steps);
+    const double captured = step_angle(snapshot_step(angle, steps), steps);
     if (captured != angle) {
       result.warnings.append("the map at " + shortest(angle) +
                              " deg is the nearest crank step's, " + shortest(captured) + " deg");

@@ -31,6 +31,27 @@ extern "C" void on_interrupt(int signal_number) {
   std::signal(signal_number, SIG_DFL);
 }
 
+// --resume: the history must exist, parse, belong to the file's design
+// variables and to its problem. Prints the error.
+bool resumable(const fs::path& history, const OptimiseConfig& config) {
+  std::error_code ec;
+  if (!fs::is_regular_file(history, ec)) {
+    std::cerr << "error: --resume: no " << history.string()
+              << " to continue (run without --resume first)\n";
+    return false;
+  }
+  std::vector<std::string> keys;
+  for (const auto& v : config.variables) keys.push_back(v.key);
+  try {
+    (void)pistonopt::read_history(history, keys);
+    pistonopt::check_fingerprint(history, pistonopt::run_fingerprint(config));
+  } catch (const pistonopt::HistoryError& e) {
+    std::cerr << "error: --resume: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 InterruptGuard::InterruptGuard() {
@@ -91,9 +112,9 @@ bool OutDirLock::acquire(const std::string& out) {
     return false;
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
-    // The lock holds without the process id; only the message of a second run loses it.
-  }
+  // Without the process id the lock still holds; only a second run's message loses it.
+  const bool written = ::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, pid.data(), pid.size(), 0) >= 0;
+  (void)written;
   return true;
 }
 
@@ -152,25 +173,6 @@ std::string seconds_text(double seconds) {
   return buffer;
 }
 
-bool resumable(const fs::path& history, const OptimiseConfig& config) {
-  std::error_code ec;
-  if (!fs::is_regular_file(history, ec)) {
-    std::cerr << "error: --resume: no " << history.string()
-              << " to continue (run without --resume first)\n";
-    return false;
-  }
-  std::vector<std::string> keys;
-  for (const auto& v : config.variables) keys.push_back(v.key);
-  try {
-    (void)pistonopt::read_history(history, keys);
-    pistonopt::check_fingerprint(history, pistonopt::run_fingerprint(config));
-  } catch (const pistonopt::HistoryError& e) {
-    std::cerr << "error: --resume: " << e.what() << "\n";
-    return false;
-  }
-  return true;
-}
-
 std::optional<OptimiseConfig> load_run_file(const std::string& path,
                                             const std::vector<std::string>& sets,
                                             const std::string& out, bool plot, bool resume,
@@ -186,6 +188,14 @@ std::optional<OptimiseConfig> load_run_file(const std::string& path,
     std::cerr << "error: " << e.what() << "\n";
     return std::nullopt;
   }
+}
+
+bool start_recorded_run(const OptimiseConfig& config, const std::string& out, bool resume,
+                        const char* history_name, OptimiseRunOptions& run, OutDirLock& lock) {
+  if (!out.empty()) run.history = fs::path(out) / history_name;
+  run.resume = resume;
+  if (resume && !resumable(run.history, config)) return false;
+  return lock.acquire(out);  // one run per --out directory
 }
 
 }  // namespace pistonopt::cli

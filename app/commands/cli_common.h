@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/commands/optimise.h"
 #include "app/optimise_config.h"
 
 namespace pistonopt::cli {
@@ -21,11 +22,6 @@ bool check_out_dir(const std::string& out, bool plot);
 
 // "42 s" or "3 min 05 s".
 std::string seconds_text(double seconds);
-
-// --resume: the history must exist and belong to the file's design variables.
-// Checked before anything runs so that a history that does not fit is bad
-// input (exit 2, nothing written); the run reads it again. Prints the error.
-bool resumable(const std::filesystem::path& history, const OptimiseConfig& config);
 
 // Checks --out, --plot and --resume (which continues DIR/history_name) and
 // loads the optimisation file; prints the error and returns nullopt when bad.
@@ -64,5 +60,13 @@ class OutDirLock {
   int fd_ = -1;
   std::filesystem::path path_;
 };
+
+// The start of a command that records its designs in DIR/history_name
+// (optimise, pareto): the history and --resume into `run`, the lock of DIR into
+// `lock`. False, with the error printed (exit 2, nothing written), when
+// --resume's history does not exist, does not parse, belongs to other design
+// variables or to another problem (its fingerprint), or another run holds DIR.
+bool start_recorded_run(const OptimiseConfig& config, const std::string& out, bool resume,
+                        const char* history_name, OptimiseRunOptions& run, OutDirLock& lock);
 
 }  // namespace pistonopt::cli

@@ -152,11 +152,10 @@ int run_optimise_command(const OptimiseArgs& args) {
 
   const fs::path dir(args.out);
   pistonopt::OptimiseRunOptions run;
-  if (!args.out.empty()) run.history = dir / "history.csv";
-  run.resume = args.resume;
-  if (args.resume && !resumable(run.history, config)) return kExitBadInput;
-  OutDirLock lock;  // one run per --out directory
-  if (!lock.acquire(args.out)) return kExitBadInput;
+  OutDirLock lock;
+  if (!start_recorded_run(config, args.out, args.resume, "history.csv", run, lock)) {
+    return kExitBadInput;
+  }
 
   if (!args.json) {
     std::cerr << "optimise " << args.config << ": " << config.variables.size()

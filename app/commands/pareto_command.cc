@@ -65,11 +65,10 @@ int run_pareto_command(const ParetoArgs& args) {
 
   const fs::path dir(args.out);
   pistonopt::OptimiseRunOptions run;
-  if (!args.out.empty()) run.history = dir / "evaluations.csv";
-  run.resume = args.resume;
-  if (args.resume && !resumable(run.history, config)) return kExitBadInput;
-  OutDirLock lock;  // one run per --out directory
-  if (!lock.acquire(args.out)) return kExitBadInput;
+  OutDirLock lock;
+  if (!start_recorded_run(config, args.out, args.resume, "evaluations.csv", run, lock)) {
+    return kExitBadInput;
+  }
 
   const auto start = std::chrono::steady_clock::now();
   std::atomic<int> simulations{0};

@@ -98,11 +98,16 @@ int run_simulate_command(const SimulateArgs& args) {
                    p.periodic_residual);
     };
   }
+  // An implausible input is said before a long run, its result's warnings after.
+  std::vector<std::string> warnings = pistonopt::input_warnings(options);
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
   const pistonopt::SimulationResult result = pistonopt::simulate(options, request);
   const pistonopt::SimulationSummary& summary = result.summary;
 
-  const std::vector<std::string> warnings = pistonopt::plausibility_warnings(options, summary);
-  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  for (const std::string& w : pistonopt::result_warnings(summary)) {
+    std::cerr << "warning: " << w << "\n";
+    warnings.push_back(w);
+  }
   if (args.json) {
     std::cout << pistonopt::summary_json(summary, warnings) << std::flush;
   } else {
