@@ -2,7 +2,10 @@
 # Mesh-refinement and time-step studies of the base case (configs/base.toml),
 # run through the CLI (`pistonopt simulate ... --json`); prints markdown tables.
 #
-#   bench/studies.sh [BUILD_DIR]        (default: build)
+#   bench/studies.sh [BUILD_DIR [--set KEY=VALUE]...]   (default: build)
+#
+# Every --set after BUILD_DIR applies to every run: the studies of another design
+# (e.g. --set groove.width_mm=8); the grid and step keys are the study's own.
 #
 # Mesh study: axial x circumferential nodes (per patch) 9x6 ... 65x41 at the
 # step of base.toml, and 97x61 unless it exceeds STUDY_FINEST_TIMEOUT seconds
@@ -19,6 +22,8 @@ set -u -o pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-build}
+shift $(($# > 0 ? 1 : 0))
+design=("$@")
 # A relative BUILD_DIR is taken from the current directory, else from the repository root.
 [[ "$build" != /* && ! -d "$build" && -d "$here/$build" ]] && build="$here/$build"
 bin="$build/pistonopt"
@@ -42,9 +47,9 @@ run() {
   shift 2
   local rc=0
   if [[ "$limit" -gt 0 ]]; then
-    timeout "$limit" "$bin" simulate "$config" --json "$@" >"$work/$name.json" 2>"$work/$name.err" || rc=$?
+    timeout "$limit" "$bin" simulate "$config" --json "${design[@]}" "$@" >"$work/$name.json" 2>"$work/$name.err" || rc=$?
   else
-    "$bin" simulate "$config" --json "$@" >"$work/$name.json" 2>"$work/$name.err" || rc=$?
+    "$bin" simulate "$config" --json "${design[@]}" "$@" >"$work/$name.json" 2>"$work/$name.err" || rc=$?
   fi
   echo "$rc" >"$work/$name.rc"
   echo "  $name: exit $rc" >&2
@@ -65,10 +70,10 @@ for s in $steps; do
   run "step_$s" 0 --set "numerics.step_deg=$s" --set "numerics.periodic_tolerance=$step_tolerance"
 done
 
-python3 - "$work" "$config" "$mesh_grids" "$steps" "$finest_timeout" "$step_tolerance" <<'EOF'
+python3 - "$work" "$config" "$mesh_grids" "$steps" "$finest_timeout" "$step_tolerance" "${design[*]}" <<'EOF'
 import json, os, sys
 
-work, config, grids, steps, finest_timeout, step_tolerance = sys.argv[1:7]
+work, config, grids, steps, finest_timeout, step_tolerance, design = sys.argv[1:8]
 grids, steps = grids.split(), steps.split()
 failed = False
 
@@ -110,7 +115,8 @@ def cells(d):
 
 cols = "P_hyd [W] | P_bdy [W] | P_total [W] | h_min [µm] | at crank [deg] | cycles | wall [s]"
 
-print(f"Config: `{os.path.relpath(config)}`; `numerics.step_deg` as in the config for the mesh study,\n"
+shown = f" with `{design}`" if design else ""
+print(f"Config: `{os.path.relpath(config)}`{shown}; `numerics.step_deg` as in the config for the mesh study,\n"
       "the config's grid for the time-step study.\n")
 print("**Mesh refinement** (axial nodes x circumferential nodes per patch); deviation from the finest grid")
 mesh = [(g, *load("mesh_" + g)) for g in grids]

@@ -17,6 +17,8 @@ void add_uniform(std::vector<double>& xi, double a, double b, int intervals) {
 
 }  // namespace
 
+int default_skirt_land_intervals(int land_intervals) { return (land_intervals + 1) / 2; }
+
 PistonMesh::PistonMesh(const PistonGeometry& piston, const GrooveGeometry& groove,
                        const ModelOptions& model, const MeshOptions& mesh)
     : radius_(0.5 * piston.diameter_m), length_(piston.length_m), groove_depth_(groove.depth_m) {
@@ -38,12 +40,16 @@ PistonMesh::PistonMesh(const PistonGeometry& piston, const GrooveGeometry& groov
       throw std::invalid_argument("mesh: axial_nodes = " + std::to_string(mesh.axial_nodes) +
                                   ", need >= 4 with a groove (both ends and both groove edges)");
     }
-    int n_skirt = mesh.skirt_land_intervals;
-    if (n_skirt <= 0) {
-      const double share = g0 / (g0 + (L - g1));
-      n_skirt = static_cast<int>(std::lround(share * land_intervals));
+    // The split depends on the grid keys only, never on the design, so every
+    // figure is continuous in every geometric key.
+    const int n_skirt = mesh.skirt_land_intervals > 0
+                            ? mesh.skirt_land_intervals
+                            : default_skirt_land_intervals(land_intervals);
+    if (n_skirt > land_intervals - 1) {
+      throw std::invalid_argument("mesh: skirt_land_intervals = " + std::to_string(n_skirt) +
+                                  ", need <= " + std::to_string(land_intervals - 1) +
+                                  " (axial_nodes - 3) to leave the head land an interval");
     }
-    n_skirt = std::clamp(n_skirt, 1, land_intervals - 1);
     add_uniform(xi_, 0.0, g0, n_skirt);
     groove_lo_ = static_cast<int>(xi_.size()) - 1;
     xi_.push_back(g1);

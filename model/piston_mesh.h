@@ -6,8 +6,10 @@
 // whole piston are twice the half-domain sums.
 //
 // Axial grid: nodes exactly on xi = 0, on both groove edges and on xi = L, uniform
-// spacing inside each land (so results vary continuously when the groove moves
-// by less than a cell). The groove itself is one interval: its nodes are
+// spacing inside each land. How many intervals each land gets depends on the
+// grid only (MeshOptions), never on the geometry: a design change stretches the
+// intervals and never moves a node from one land to the other, so every result
+// is continuous in every geometric input. The groove itself is one interval: its nodes are
 // Dirichlet p = 0 and it carries neither load nor contact; its shear is
 // integrated with the film plus the groove depth over its area.
 //
@@ -34,10 +36,14 @@ namespace pistonopt {
 struct MeshOptions {
   int axial_nodes = 33;            // whole length, groove edges included
   int circumferential_nodes = 21;  // per patch
-  // Number of axial intervals on the skirt-side land; 0 = proportional to the
-  // land lengths. An optimiser fixes it so the node count per land never switches.
+  // Number of axial intervals on the skirt-side land; 0 = half of the land
+  // intervals (default_skirt_land_intervals), whatever the land lengths.
   int skirt_land_intervals = 0;
 };
+
+// The skirt land's share of `land_intervals` (axial intervals minus the groove's)
+// when MeshOptions::skirt_land_intervals = 0: half, the odd one to the skirt land.
+int default_skirt_land_intervals(int land_intervals);
 
 class PistonMesh {
  public:

@@ -93,7 +93,7 @@ struct NumericsOptions {
   int max_cycles = 60;                // cycles integrated before giving up
   int max_shooting_iterations = 30;   // Newton iterations on the periodicity map
   double film_floor_fraction = 0.01;  // smooth floor of the film in Reynolds and shear, x c [-]
-  int skirt_land_intervals = 0;       // axial intervals on the skirt land; 0 = proportional
+  int skirt_land_intervals = 0;       // axial intervals on the skirt land; 0 = half of them
   LinearSolverKind linear_solver = LinearSolverKind::banded_ldlt;  // Reynolds system
   // Two-level start: the periodic orbit at this multiple of step_rad first
   // (start-up and shooting, the last Newton update unverified), moved to the

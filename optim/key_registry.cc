@@ -279,7 +279,8 @@ std::vector<KeySpec> make_registry() {
               "nodes per patch (half domain)", FIELD(numerics.circumferential_nodes)),
       integer("numerics.skirt_land_intervals",
               depends("in [0, numerics.axial_nodes - 3] with a groove, >= 0 without"),
-              "axial intervals on the skirt land; 0: proportional to the land lengths",
+              "axial intervals on the skirt land; 0: half of the land intervals, whatever the land "
+              "lengths",
               FIELD(numerics.skirt_land_intervals)),
       real("numerics.step_deg", "deg", kDeg,
            closed(ModelLimits::kMinStepDeg, ModelLimits::kMaxStepDeg), "",
