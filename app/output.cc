@@ -293,7 +293,9 @@ std::string summary_text(const SimulationSummary& s) {
   }
   out << "hydrodynamic power   " << fixed("%.4g", s.power_hydrodynamic_W) << " W\n"
       << "boundary power       " << fixed("%.4g", s.power_boundary_W) << " W\n"
-      << "total power          " << fixed("%.4g", s.power_total_W) << " W\n"
+      << "total power          " << fixed("%.4g", s.power_total_W) << " W ("
+      << fixed("%.2g", 100.0 * s.power_total_W / s.indicated_power_W)
+      << " % of the indicated power, " << fixed("%.4g", s.indicated_power_W) << " W)\n"
       << "wear rate            " << fixed("%.4g", s.wear_rate_m3_per_s) << " m^3/s\n"
       << "minimum film         " << fixed("%.4g", s.min_film_m * 1e6) << " um at crank "
       << fixed("%.1f", s.min_film_crank_deg)

@@ -23,7 +23,7 @@ namespace pistonopt {
 // The summary as one JSON object. Keys carry their unit: power_hydrodynamic_W,
 // power_boundary_W, power_total_W, wear_rate_m3_per_s, min_film_um,
 // min_film_crank_deg, min_film_xi_mm, min_film_theta_deg, contact_fraction,
-// head_land_flow_mm3_per_s, cycles, shooting_iterations, newton_iterations,
+// head_land_flow_mm3_per_s, indicated_power_W, cycles, shooting_iterations, newton_iterations,
 // steps_per_cycle, converged, status, message, periodic_residual, wall_time_s.
 // Numbers round-trip exactly; non-finite values are written as null. Last, the
 // run's `warnings` (optim/plausibility.h), an array, empty when there are none.

@@ -274,4 +274,23 @@ double CylinderPressure::min_Pa() const {
   return *std::min_element(value_Pa_.begin(), value_Pa_.end());
 }
 
+double indicated_power_W(const CylinderPressure& pressure, const SliderCrank& crank,
+                         double bore_area_m2, double speed_rad_s, int intervals) {
+  if (intervals < 3) throw std::invalid_argument("indicated_power_W: intervals must be >= 3");
+  const double da = 2.0 * std::numbers::pi / intervals;
+  double work = 0.0;  // A * closed integral of p dz [J]
+  double p0 = pressure.absolute_Pa(0.0), z0 = crank.evaluate(0.0).z_m;
+  const double p_first = p0, z_first = z0;
+  for (int k = 1; k <= intervals; ++k) {
+    // The last interval closes on the first point itself (the same p and z).
+    const double a = k * da;
+    const double p1 = k < intervals ? pressure.absolute_Pa(a) : p_first;
+    const double z1 = k < intervals ? crank.evaluate(a).z_m : z_first;
+    work += 0.5 * (p0 + p1) * (z1 - z0);
+    p0 = p1;
+    z0 = z1;
+  }
+  return bore_area_m2 * work * speed_rad_s / (2.0 * std::numbers::pi);
+}
+
 }  // namespace pistonopt

@@ -75,4 +75,12 @@ class CylinderPressure {
   PressureInterpolation interpolation_ = PressureInterpolation::linear;
 };
 
+// Indicated power of the cycle [W]: the work the piston does on the gas in one
+// revolution, W = -closed integral of p dV = A * closed integral of p dz (z the
+// wristpin position, V = V_c + A (z_top - z)), times the revolutions per second.
+// Trapezoidal in z over `intervals` equal crank intervals: exactly 0 for a
+// constant pressure, second order in the interval otherwise.
+double indicated_power_W(const CylinderPressure& pressure, const SliderCrank& crank,
+                         double bore_area_m2, double speed_rad_s, int intervals = 1440);
+
 }  // namespace pistonopt

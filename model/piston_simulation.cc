@@ -111,6 +111,13 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
   SimulationResult result;
   SimulationSummary& sum = result.summary;
   sum.steps_per_cycle = N;
+  {
+    const SliderCrank crank(options.crank);
+    const double radius = 0.5 * options.piston.diameter_m;
+    sum.indicated_power_W =
+        indicated_power_W(make_cylinder_pressure(options, crank), crank,
+                          std::numbers::pi * radius * radius, options.crank.speed_rad_s);
+  }
   if (request.step_progress) {
     dyn.set_step_observer(
         [&request, &sum](int step, int steps) {

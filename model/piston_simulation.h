@@ -62,10 +62,13 @@ struct SimulationSummary {
   double min_film_theta_deg = 0.0;
   double contact_fraction = 0.0;         // fraction of the cycle with h_min < 3 sigma
   double head_land_flow_m3_per_s = 0.0;  // cycle mean, towards the groove positive
-  int cycles = 0;                        // cycles integrated (shooting and plain)
-  int coarse_cycles = 0;                 // of which at coarser steps (two-level start)
-  int coarse_steps_per_cycle = 0;        // at the coarsest step; 0: no coarse start
-  long steps_integrated = 0;             // crank steps over all cycles and levels
+  // Of the cylinder pressure cycle (indicated_power_W), the power the piston
+  // gives the gas; known before the run, set whatever its status.
+  double indicated_power_W = 0.0;
+  int cycles = 0;                  // cycles integrated (shooting and plain)
+  int coarse_cycles = 0;           // of which at coarser steps (two-level start)
+  int coarse_steps_per_cycle = 0;  // at the coarsest step; 0: no coarse start
+  long steps_integrated = 0;       // crank steps over all cycles and levels
   int shooting_iterations = 0;
   double periodic_residual = 0.0;  // max(|dx|/c, |dphi| L/c) over one cycle [-]
   double wall_time_s = 0.0;

@@ -27,6 +27,7 @@ enum class Figure {
   min_film_theta,
   contact_fraction,
   head_land_flow,
+  indicated_power,
   cycles,
   shooting_iterations,
   newton_iterations,

@@ -12,6 +12,11 @@ namespace pistonopt {
 // The share of the cycle in boundary lubrication beyond which a result is
 // reported as implausible for a lubricated compressor piston.
 constexpr double kContactShareWarning = 0.5;
+// The share of the indicated power lost in the piston's friction beyond which a
+// result is reported as implausible: in a hermetic compressor all mechanical
+// losses together are of the order of 10 % of the shaft power, the piston's
+// part a few percent.
+constexpr double kFrictionShareWarning = 0.2;
 
 std::vector<std::string> input_warnings(const PistonModelOptions& options) {
   std::vector<std::string> warnings;
@@ -40,6 +45,17 @@ std::vector<std::string> result_warnings(const SimulationSummary& summary) {
                        shortest(std::round(1e3 * summary.min_film_m * 1e6) / 1e3) +
                        " um): the piston runs in boundary lubrication; check the clearance, "
                        "roughness and viscosity units");
+  }
+  if (summary.indicated_power_W > 0.0 &&
+      summary.power_total_W > kFrictionShareWarning * summary.indicated_power_W) {
+    warnings.push_back(
+        "the friction power (" + shortest(std::round(1e3 * summary.power_total_W) / 1e3) +
+        " W) is " +
+        shortest(std::round(1000.0 * summary.power_total_W / summary.indicated_power_W) / 10.0) +
+        " % of the indicated power of the pressure cycle (" +
+        shortest(std::round(1e3 * summary.indicated_power_W) / 1e3) +
+        " W), where a compressor piston loses a few percent: check the viscosity, clearance and "
+        "speed units");
   }
   return warnings;
 }

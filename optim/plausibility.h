@@ -3,7 +3,8 @@
 // Pa_s key, a clearance in mm under the um key). Inputs: every key whose
 // registry entry states a typical band (KeySpec::typical) and lies outside it.
 // Results: a minimum film below 3 sigma of the roughness for most of the cycle
-// (the piston runs in boundary lubrication). A warning never changes a figure
+// (the piston runs in boundary lubrication), a friction power above 20 % of the
+// indicated power of the pressure cycle. A warning never changes a figure
 // or an exit code; the commands print them on stderr and list them in their
 // JSON (`warnings`).
 #pragma once

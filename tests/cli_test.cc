@@ -119,10 +119,15 @@ TEST_F(CliTest, AnImplausibleInputIsAWarningNotAnError) {
   EXPECT_NE(stderr_.find("warning: lubricant.viscosity_Pa_s = 5 lies far outside"),
             std::string::npos)
       << stderr_;
+  // The input, then the result: friction at thousands of percent of the
+  // indicated power.
   const nlohmann::json doc = nlohmann::json::parse(stdout_);
-  ASSERT_EQ(doc.at("warnings").size(), 1u);
+  ASSERT_EQ(doc.at("warnings").size(), 2u) << doc.at("warnings");
   EXPECT_NE(doc.at("warnings")[0].get<std::string>().find("is the value in Pa_s?"),
             std::string::npos);
+  EXPECT_NE(doc.at("warnings")[1].get<std::string>().find("% of the indicated power"),
+            std::string::npos);
+  EXPECT_GT(doc.at("power_total_W").get<double>(), doc.at("indicated_power_W").get<double>());
 }
 
 // One run per --out directory: a live run's lock is exit 2 naming its process;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <ostream>
 #include <stdexcept>
@@ -280,6 +281,66 @@ TEST(IdealCycleOptions, RejectsACycleWithoutSuction) {
   EXPECT_THROW(CylinderPressure::ideal_cycle(o, crank, 5e-4), std::invalid_argument);
   EXPECT_THROW(CylinderPressure::ideal_cycle(IdealCycleOptions{}, crank, 0.0),
                std::invalid_argument);
+}
+
+// The indicated work of the ideal cycle in closed form: -closed integral of p dV
+// over re-expansion (p V^n = p_high V_c^n down to V_4), suction at p_low,
+// compression (p V^n = p_low V_bdc^n up to V_2) and discharge at p_high.
+double ideal_indicated_work_J(const IdealCycleOptions& o, double v_c, double v_bdc) {
+  const double p_high = o.discharge_Pa + o.discharge_valve_overpressure_Pa;
+  const double p_low = o.suction_Pa - o.suction_valve_drop_Pa;
+  const double n = o.polytropic_exponent;
+  const double v_4 = v_c * std::pow(p_high / p_low, 1.0 / n);
+  const double v_2 = v_bdc * std::pow(p_low / p_high, 1.0 / n);
+  const double expansion = (p_high * v_c - p_low * v_4) / (n - 1.0);
+  const double suction = p_low * (v_bdc - v_4);
+  const double compression = (p_low * v_bdc - p_high * v_2) / (n - 1.0);
+  const double discharge = p_high * (v_c - v_2);
+  return -(expansion + suction + compression + discharge);
+}
+
+TEST(IndicatedPower, IsTheClosedFormWorkOfTheIdealCycleAtSecondOrder) {
+  const SliderCrank crank(SliderCrankOptions{});
+  IdealCycleOptions o;
+  o.suction_valve_drop_Pa = 0.05e5;
+  o.discharge_valve_overpressure_Pa = 0.4e5;
+  const double area = kPi * 0.25 * 25.4e-3 * 25.4e-3;
+  const double omega = SliderCrankOptions{}.speed_rad_s;
+  const CylinderPressure p = CylinderPressure::ideal_cycle(o, crank, area);
+  const double stroke = crank.z_top_m() - crank.z_bottom_m();
+  const double v_c = o.clearance_volume_fraction * area * stroke;
+  const double exact = ideal_indicated_work_J(o, v_c, v_c + area * stroke) * omega / (2.0 * kPi);
+  ASSERT_GT(exact, 0.0);
+  // The default resolution: within the 1e-5 of the table's own interpolation.
+  EXPECT_NEAR(indicated_power_W(p, crank, area, omega), exact, 1e-5 * exact);
+  // At least second order: with the valve events' kinks falling anywhere in
+  // an interval the error does not fall smoothly, but it stays below the
+  // coarsest one's times (45 / intervals)^2 (with a factor 2 of margin) and
+  // the coarsest one is not already tiny.
+  const double coarsest = std::abs(indicated_power_W(p, crank, area, omega, 45) - exact);
+  EXPECT_GT(coarsest, 1e-4 * exact);
+  for (const int intervals : {90, 180, 360, 720}) {
+    const double error = std::abs(indicated_power_W(p, crank, area, omega, intervals) - exact);
+    const double ratio = 45.0 / intervals;
+    std::printf("%5d intervals: error %.2e (coarsest x ratio^2: %.2e)\n", intervals, error / exact,
+                coarsest * ratio * ratio / exact);
+    EXPECT_LT(error, 2.0 * coarsest * ratio * ratio) << intervals << " intervals";
+  }
+}
+
+TEST(IndicatedPower, IsZeroForAConstantPressureAndScalesWithSpeedAndArea) {
+  const SliderCrank crank(SliderCrankOptions{});
+  const CylinderPressure flat = CylinderPressure::from_table({0.0, 120.0, 240.0}, {5e5, 5e5, 5e5});
+  const double area = 5e-4, omega = 300.0;
+  // p A stroke omega / (2 pi): the scale of the work of one stroke.
+  const double scale = 5e5 * area * (crank.z_top_m() - crank.z_bottom_m()) * omega / (2.0 * kPi);
+  EXPECT_LT(std::abs(indicated_power_W(flat, crank, area, omega)), 1e-13 * scale);
+
+  const CylinderPressure p = CylinderPressure::ideal_cycle(IdealCycleOptions{}, crank, area);
+  const double base = indicated_power_W(p, crank, area, omega);
+  EXPECT_NEAR(indicated_power_W(p, crank, area, 2.0 * omega), 2.0 * base, 1e-12 * base);
+  EXPECT_NEAR(indicated_power_W(p, crank, 3.0 * area, omega), 3.0 * base, 1e-12 * base);
+  EXPECT_THROW((void)indicated_power_W(p, crank, area, omega, 2), std::invalid_argument);
 }
 
 }  // namespace

@@ -35,7 +35,8 @@ std::vector<SummaryField> case_fields(const StudyCaseResult& r) {
          {&summary.power_hydrodynamic_W, &summary.power_boundary_W, &summary.power_total_W,
           &summary.wear_rate_m3_per_s, &summary.min_film_m, &summary.min_film_crank_deg,
           &summary.min_film_xi_m, &summary.min_film_theta_deg, &summary.contact_fraction,
-          &summary.head_land_flow_m3_per_s, &summary.periodic_residual, &summary.wall_time_s}) {
+          &summary.head_land_flow_m3_per_s, &summary.indicated_power_W, &summary.periodic_residual,
+          &summary.wall_time_s}) {
       *x = nan;
     }
   }
