@@ -48,7 +48,8 @@ endfunction()
 # --- end fuzzing ---
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-# Boost.Math (header-only): the Gauss-Kronrod quadrature of model/greenwood_tripp.cc.
+# Boost (header-only): Boost.Math's Gauss-Kronrod quadrature (model/greenwood_tripp.cc),
+# Boost.Random's Sobol sequence (optim/design_sampling.cc).
 find_package(Boost 1.74 REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
@@ -83,13 +84,15 @@ target_compile_features(pistonopt_model PUBLIC cxx_std_20)
 target_link_libraries(pistonopt_model PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
 pistonopt_warnings(pistonopt_model)
 
-# pistonopt_optim: key registry, figures, design problem, drivers, Pareto; the
+# pistonopt_optim: key registry, figures, design problem, drivers, Pareto,
+# designs of experiments and sensitivity indices (Boost.Random's Sobol); the
 # optimisation libraries are private, no file format is read or written here.
 file(GLOB PISTONOPT_OPTIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/optim/*.cc)
 add_library(pistonopt_optim ${PISTONOPT_OPTIM_SOURCES})
 add_library(pistonopt::optim ALIAS pistonopt_optim)
 target_link_libraries(pistonopt_optim PUBLIC pistonopt::model
-                                      PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres Pagmo::pagmo)
+                                      PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres Pagmo::pagmo
+                                              Boost::headers)
 pistonopt_warnings(pistonopt_optim)
 pistonopt_fuzz_coverage(pistonopt_optim)
 
