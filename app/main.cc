@@ -7,13 +7,15 @@
 //                             [--plot]
 //   pistonopt pareto CONFIG [--set KEY=VALUE]... [--out DIR] [--method epsilon|nsga2]
 //                           [--jobs N] [--resume] [--plot] [--json]
+//   pistonopt sample CONFIG [--set KEY=VALUE]... [--out DIR] [--jobs N] [--resume] [--plot]
+//                           [--json]
 //
 // Exit codes: 0 converged (every case of a study; optimise: a feasible optimum was
 // found); 1 unexpected error; 2 bad command line, configuration, study or
 // optimisation file (nothing written); 3 the run (or a case of the study) did not
 // reach the periodic steady state (results are still printed and written);
 // optimise: no feasible design was found (the report is still written); pareto:
-// the front is empty.
+// the front is empty; sample: stopped before its last design.
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
@@ -22,6 +24,7 @@
 #include "app/commands/keys.h"
 #include "app/commands/optimise_command.h"
 #include "app/commands/pareto_command.h"
+#include "app/commands/sample_command.h"
 #include "app/commands/simulate_command.h"
 #include "app/commands/study_command.h"
 
@@ -47,6 +50,8 @@ int main(int argc, char** argv) {
   CLI::App* optimise = add_optimise_command(app, optimise_args);
   ParetoArgs pareto_args;
   CLI::App* pareto = add_pareto_command(app, pareto_args);
+  SampleArgs sample_args;
+  CLI::App* sample = add_sample_command(app, sample_args);
 
   try {
     app.parse(argc, argv);
@@ -61,6 +66,7 @@ int main(int argc, char** argv) {
     if (study->parsed()) return run_study_command(study_args);
     if (optimise->parsed()) return run_optimise_command(optimise_args);
     if (pareto->parsed()) return run_pareto_command(pareto_args);
+    if (sample->parsed()) return run_sample_command(sample_args);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitError;

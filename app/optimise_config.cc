@@ -19,6 +19,7 @@
 #include <variant>
 
 #include "app/config.h"
+#include "app/optimise_table.h"
 #include "app/output.h"
 #include "app/study.h"
 #include "app/text_file.h"
@@ -29,131 +30,6 @@ namespace pistonopt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& item : items) {
-    if (!out.empty()) out += ", ";
-    out += item;
-  }
-  return out;
-}
-
-// The names of an enum's values, as to_string writes them (for messages).
-template <typename Enum>
-std::vector<std::string> names_of(const std::vector<Enum>& values) {
-  std::vector<std::string> names;
-  for (const Enum value : values) names.emplace_back(to_string(value));
-  return names;
-}
-
-// Throws for any key of table not in allowed, naming it and the allowed ones.
-// Typed access to the keys of one table; `at` locates the table for messages
-// about a missing key.
-class TableReader {
- public:
-  TableReader(const toml::table& table, std::string source, std::string at, std::string context)
-      : table_(table),
-        source_(std::move(source)),
-        at_(std::move(at)),
-        context_(std::move(context)) {}
-
-  const toml::node* node(std::string_view key) const { return table_.get(key); }
-
-  std::optional<std::string> text(std::string_view key, bool required = false) const {
-    const toml::node* n = present(key, required);
-    if (n == nullptr) return std::nullopt;
-    const auto* value = n->as_string();
-    if (value == nullptr) fail(*n, std::string(key) + " must be a string");
-    return value->get();
-  }
-
-  // A float; an integer is accepted.
-  std::optional<double> real(std::string_view key, bool required = false) const {
-    const toml::node* n = present(key, required);
-    if (n == nullptr) return std::nullopt;
-    double value = 0.0;
-    if (const auto* f = n->as_floating_point()) {
-      value = f->get();
-    } else if (const auto* i = n->as_integer()) {
-      value = static_cast<double>(i->get());
-    } else {
-      fail(*n, std::string(key) + " must be a number");
-    }
-    if (!std::isfinite(value)) fail(*n, std::string(key) + " must be a finite number");
-    return value;
-  }
-
-  std::optional<std::int64_t> integer(std::string_view key) const {
-    const toml::node* n = present(key, false);
-    if (n == nullptr) return std::nullopt;
-    const auto* i = n->as_integer();
-    if (i == nullptr) fail(*n, std::string(key) + " must be an integer");
-    return i->get();
-  }
-
-  // An integer in [lower, upper].
-  std::optional<std::int64_t> integer_in(std::string_view key, std::int64_t lower,
-                                         std::int64_t upper) const {
-    const auto v = integer(key);
-    if (v && (*v < lower || *v > upper)) {
-      fail(key, std::string(key) + " = " + std::to_string(*v) + " must be in [" +
-                    std::to_string(lower) + ", " + std::to_string(upper) + "]");
-    }
-    return v;
-  }
-
-  [[noreturn]] void fail(const toml::node& n, const std::string& what) const {
-    throw OptimiseConfigError(toml_where(source_, n) + ": " + context_ + ": " + what);
-  }
-  [[noreturn]] void fail(std::string_view key, const std::string& what) const {
-    const toml::node* n = node(key);
-    if (n != nullptr) fail(*n, what);
-    throw OptimiseConfigError(at_ + ": " + context_ + ": " + what);
-  }
-
- private:
-  const toml::node* present(std::string_view key, bool required) const {
-    const toml::node* n = table_.get(key);
-    if (n == nullptr && required) {
-      throw OptimiseConfigError(at_ + ": " + context_ + " has no " + std::string(key));
-    }
-    return n;
-  }
-
-  const toml::table& table_;
-  std::string source_;
-  std::string at_;
-  std::string context_;
-};
-
-// A table of the root (or nullptr when absent); throws if it is not a table.
-const toml::table* sub_table(const toml::table& root, std::string_view key,
-                             const std::string& source) {
-  const toml::node* node = root.get(key);
-  if (node == nullptr) return nullptr;
-  const toml::table* table = node->as_table();
-  if (table == nullptr) {
-    throw OptimiseConfigError(toml_where(source, *node) + ": " + std::string(key) +
-                              " must be a table ([" + std::string(key) + "])");
-  }
-  return table;
-}
-
-// An array of tables of the root ([[key]]); empty when absent.
-std::vector<const toml::table*> table_array(const toml::table& root, std::string_view key,
-                                            const std::string& source) {
-  std::vector<const toml::table*> out;
-  const toml::node* node = root.get(key);
-  if (node == nullptr) return out;
-  const toml::array* array = node->as_array();
-  if (array == nullptr || !array->is_array_of_tables()) {
-    throw OptimiseConfigError(toml_where(source, *node) + ": " + std::string(key) +
-                              " must be an array of tables ([[" + std::string(key) + "]])");
-  }
-  for (const toml::node& element : *array) out.push_back(element.as_table());
-  return out;
-}
 
 std::vector<std::string> set_entries(const toml::table& root, const std::string& source,
                                      const fs::path& base_dir) {
@@ -176,19 +52,6 @@ std::vector<std::string> set_entries(const toml::table& root, const std::string&
     entries.push_back(resolve_table_override(text->get(), base_dir));
   }
   return entries;
-}
-
-std::string check_figure(const TableReader& reader, std::string_view key,
-                         const std::string& figure) {
-  const std::vector<std::string> names = physical_figure_names();
-  if (std::find(names.begin(), names.end(), figure) == names.end()) {
-    const auto known = find_figure(figure);
-    const std::string what = known
-                                 ? " is a solver counter, not a physical figure of the design"
-                                 : " is not a figure of the simulation" + suggestion(figure, names);
-    reader.fail(key, "figure \"" + figure + "\"" + what + "; one of: " + join(names));
-  }
-  return figure;
 }
 
 }  // namespace
@@ -248,7 +111,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
                               ": TOML syntax error: " + std::string(e.description()));
   }
   check_known_keys<OptimiseConfigError>(
-      root, {"base", "set", "variable", "objective", "constraint", "lands", "driver", "pareto"},
+      root,
+      {"base", "set", "variable", "objective", "constraint", "lands", "driver", "pareto", "sample"},
       src, "the optimisation file");
   const TableReader top(root, src, src, "the optimisation file");
 
@@ -456,8 +320,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     if (const auto v = r.text("algorithm")) {
       const std::optional<Algorithm> algorithm = parse_algorithm(*v);
       if (!algorithm) {
-        r.fail("algorithm", "algorithm \"" + *v +
-                                "\" is not known; one of: " + join(names_of(driver_algorithms())));
+        r.fail("algorithm", "algorithm \"" + *v + "\" is not known; one of: " +
+                                join_names(names_of(driver_algorithms())));
       }
       d.algorithm = *algorithm;
     }
@@ -519,8 +383,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     if (const auto v = r.text("method")) {
       const std::optional<ParetoMethod> method = parse_pareto_method(*v);
       if (!method) {
-        r.fail("method",
-               "method = \"" + *v + "\" is not known; one of: " + join(names_of(pareto_methods())));
+        r.fail("method", "method = \"" + *v +
+                             "\" is not known; one of: " + join_names(names_of(pareto_methods())));
       }
       p.method = *method;
     }
@@ -558,6 +422,8 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
       throw OptimiseConfigError(toml_where(src, *pareto) + ": [pareto]: " + e.what());
     }
   }
+
+  read_sample_table(root, src, config);
 
   // The initial design is the baseline: it must be a valid config.
   std::vector<double> initial;

@@ -40,6 +40,13 @@
 //   jobs = 1                              # parallel solves / evaluations
 //   reference = [3.0, 1e-18]              # hypervolume reference (first, second figure)
 //
+//   [sample]                              # optional; read by `pistonopt sample` only
+//   method = "sobol"                      # or "lhs", "grid", "saltelli", "morris"
+//   designs = 256                         # saltelli: base rows N; morris: trajectories
+//   levels = 5                            # grid: values per variable (or one per variable)
+//   morris_levels = 4   seed = 1   jobs = 1   bootstrap = 1000   confidence = 0.95
+//   figures = ["power_total_W"]           # default: the objective and constraint figures
+//
 // The land lengths use the base config's piston length and, for the groove edge or
 // width when it is not a variable, the base config's value. Errors throw
 // OptimiseConfigError naming the file and line before anything runs: TOML syntax,
@@ -56,6 +63,7 @@
 
 #include "model/piston_options.h"
 #include "optim/design_problem.h"
+#include "optim/design_sample.h"
 #include "optim/drivers.h"
 #include "optim/model_config.h"
 #include "optim/pareto_front.h"
@@ -92,8 +100,12 @@ struct OptimiseConfig {
   // [driver] warm_start: every design but the baseline starts from the
   // baseline's periodic orbit (PistonEvaluator::set_warm_start_anchor).
   bool warm_start = true;
-  ParetoOptions pareto;             // [pareto] (defaults when absent)
-  bool has_pareto = false;          // the file has a [pareto] table
+  ParetoOptions pareto;     // [pareto] (defaults when absent)
+  bool has_pareto = false;  // the file has a [pareto] table
+  SampleOptions sample;     // [sample] (defaults when absent)
+  bool has_sample = false;  // the file has a [sample] table
+  // [sample] figures: whose sensitivity a saltelli or morris sample reports.
+  std::vector<std::string> sample_figures;
   ModelConfig base_model;           // the base config with the overrides, as typed values
   PistonModelOptions base_options;  // build_options(base_model)
 };

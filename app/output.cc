@@ -23,12 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fixed(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
-
 struct Column {
   const char* name;  // with its unit
   double StepRecord::*field;
@@ -92,6 +86,13 @@ double cycle_mean(const std::vector<StepRecord>& steps, double StepRecord::*fiel
 }
 
 }  // namespace
+
+std::string fixed(const char* format, double value) {
+  if (!std::isfinite(value)) return "nan";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
 
 std::string gnuplot_quote(const std::string& text) {
   std::string out = "'";

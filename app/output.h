@@ -134,7 +134,9 @@ bool gnuplot_available();
 PlotReport run_gnuplot(const std::filesystem::path& dir, const std::string& redraw_name,
                        const std::vector<GnuplotCall>& calls);
 
-// Small text helpers shared by the reports (simulate, study, optimise).
+// Small text helpers shared by the reports (simulate, study, optimise, sample).
+// One number through a printf format ("%.4g"); "nan" when it is not finite.
+std::string fixed(const char* format, double value);
 std::string one_line(const std::string& text);       // newlines and tabs to spaces
 std::string markdown_cell(const std::string& text);  // one line, '|' escaped
 // Rows as aligned text columns two spaces apart: the first left_columns columns

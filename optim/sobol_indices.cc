@@ -55,7 +55,7 @@ Estimate estimate(const SaltelliValues& v, const std::vector<std::size_t>& rows)
   for (const auto& ab : v.ab) {
     double first = 0.0, total = 0.0;
     for (const std::size_t j : rows) {
-      first += v.b[j] * (ab[j] - v.a[j]);
+      first += (v.b[j] - e.mean) * (ab[j] - v.a[j]);
       total += (v.a[j] - ab[j]) * (v.a[j] - ab[j]);
     }
     e.first.push_back(variance > 0.0 ? first / n / variance : 0.0);

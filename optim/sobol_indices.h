@@ -3,8 +3,11 @@
 // Sobol indices from Saltelli's design (design_sampling.h, saltelli_points):
 // with f_A, f_B and f_ABi the figure on the rows of A, B and AB_i (N rows
 // each) and V the variance of the 2N values of f_A and f_B,
-//   first order  S_i  = (1/N) sum_j f_B,j (f_ABi,j - f_A,j) / V   (Saltelli et al. 2010)
-//   total        ST_i = (1/2N) sum_j (f_A,j - f_ABi,j)^2 / V     (Jansen 1999)
+//   first order  S_i  = (1/N) sum_j (f_B,j - f0) (f_ABi,j - f_A,j) / V   (Saltelli et al. 2010)
+//   total        ST_i = (1/2N) sum_j (f_A,j - f_ABi,j)^2 / V            (Jansen 1999)
+// with f0 the mean of the f_A and f_B values: centring leaves the estimator's
+// expectation unchanged (the mean of f_ABi - f_A is 0) and cuts its variance
+// when the figure's mean is large against its spread (a friction power).
 // S_i is the share of the variance variable i explains alone, ST_i the share
 // it takes part in, interactions included. Confidence intervals: percentile
 // bootstrap over the N base rows (the same resampled rows in every matrix),

@@ -16,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fixed(const char* format, double value) {
-  if (!std::isfinite(value)) return "nan";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
-
 // The summary fields of case i: those of its simulation, or of a run that never
 // happened (every number NaN) when it was not simulated, with the case's status
 // and message.

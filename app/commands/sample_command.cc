@@ -1,0 +1,141 @@
+#include "app/commands/sample_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+
+#include "app/commands/cli_common.h"
+#include "app/optimise_config.h"
+#include "app/report/sample_report.h"
+#include "optim/design_sample.h"
+
+namespace pistonopt::cli {
+namespace fs = std::filesystem;
+
+CLI::App* add_sample_command(CLI::App& app, SampleArgs& args) {
+  CLI::App* sample = app.add_subcommand(
+      "sample", "evaluate a design of experiments and the sensitivity of its figures ([sample])");
+  sample
+      ->add_option("config", args.config,
+                   "TOML optimisation file with a [sample] table (see configs/sample.toml)")
+      ->required();
+  sample
+      ->add_option("--set", args.sets,
+                   "override a config key in every evaluation, after the file's own set "
+                   "(repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  sample->add_option(
+      "--out", args.out,
+      "write evaluations.csv (as it goes), sample.json and sensitivity.csv into DIR");
+  sample->add_option("--jobs", args.jobs, "designs at the same time (default: [sample] jobs)")
+      ->check(CLI::Range(1, 4096))
+      ->type_name("N");
+  sample->add_flag("--resume", args.resume,
+                   "continue from DIR/evaluations.csv (needs --out): its designs are not "
+                   "simulated again");
+  sample->add_flag("--plot", args.plot,
+                   "draw the sensitivity bars (sensitivity.png) with gnuplot into the --out DIR");
+  sample->add_flag("--json", args.json,
+                   "print the result as one JSON object on stdout (and no progress on stderr)");
+  return sample;
+}
+
+namespace {
+
+// A line on stderr at most every 5 s and at the end: designs done, elapsed
+// and, from the rate so far, the time left.
+class SampleProgress {
+ public:
+  explicit SampleProgress(bool quiet) : quiet_(quiet) {}
+  void operator()(int done, int total) {
+    if (quiet_) return;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (done < total && std::chrono::duration<double>(now - last_).count() < 5.0) return;
+    last_ = now;
+    const double left = elapsed / done * (total - done);
+    std::fprintf(stderr, "[%*d/%d] %s, ~%s left\n", digits(total), done, total,
+                 seconds_text(elapsed).c_str(), seconds_text(left).c_str());
+  }
+
+ private:
+  static int digits(int n) { return static_cast<int>(std::to_string(n).size()); }
+  bool quiet_;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_ = start_;
+};
+
+}  // namespace
+
+int run_sample_command(const SampleArgs& args) {
+  std::optional<pistonopt::OptimiseConfig> loaded =
+      load_run_file(args.config, args.sets, args.out, args.plot, args.resume, "evaluations.csv");
+  if (!loaded) return kExitBadInput;
+  pistonopt::OptimiseConfig& config = *loaded;
+  if (!config.has_sample) {
+    std::cerr << "error: " << args.config
+              << ": no [sample] table (it names the method and the number of designs; see "
+                 "configs/sample.toml)\n";
+    return kExitBadInput;
+  }
+  if (args.jobs > 0) config.sample.jobs = args.jobs;
+
+  pistonopt::OptimiseRunOptions run;
+  OutDirLock lock;
+  if (!start_recorded_run(config, args.out, args.resume, "evaluations.csv", run, lock)) {
+    return kExitBadInput;
+  }
+  const long total =
+      pistonopt::sample_size(config.sample, static_cast<int>(config.variables.size()));
+  if (!args.json) {
+    std::cerr << "sample " << args.config << ": " << config.variables.size() << " variables, "
+              << pistonopt::to_string(config.sample.method) << ", " << total << " designs, "
+              << config.sample.jobs << " job" << (config.sample.jobs > 1 ? "s" : "") << "\n";
+  }
+  run.note = [&args](const std::string& text) {
+    if (!args.json) std::cerr << "note: " << text << "\n";
+  };
+  SampleProgress progress(args.json);
+  pistonopt::SampleHooks hooks;
+  hooks.stop = [] { return interrupted(); };
+  hooks.done = [&progress](int done, int of) { progress(done, of); };
+
+  pistonopt::SampleOutcome outcome;
+  {
+    const InterruptGuard guard;
+    pistonopt::RecordedProblem recorded(config, run);
+    outcome =
+        pistonopt::run_sample(recorded.problem(), config.sample, config.sample_figures, hooks);
+  }
+  if (args.json) {
+    std::cout << pistonopt::sample_json(config, outcome) << std::flush;
+  } else {
+    std::cout << pistonopt::sample_text(config, outcome) << std::flush;
+  }
+  if (!args.out.empty()) {
+    const fs::path dir(args.out);
+    for (const auto& file : pistonopt::write_sample_results(dir, config, outcome)) {
+      if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+    }
+    if (!args.json) std::cerr << "wrote " << run.history.string() << "\n";
+    if (args.plot) {
+      const pistonopt::PlotReport plot = pistonopt::write_sample_plot(dir, config, outcome);
+      if (!plot.ok) std::cerr << "warning: " << plot.message << "\n";
+      for (const auto& file : plot.files) {
+        if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+      }
+    }
+  }
+  if (outcome.stopped) {
+    std::cerr << "pistonopt: the sample was stopped before its last design\n";
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace pistonopt::cli
