@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "model/field_relations.h"
 #include "model/number_format.h"
 
 namespace pistonopt {
@@ -29,6 +30,22 @@ constexpr double kIdealCycleStepDeg = 0.1;
   throw std::invalid_argument("IdealCycleOptions." + std::string(field) + " = " + shortest(value) +
                               " is invalid: must be " + allowed);
 }
+
+using IdealRelation = RelationOf<IdealCycleOptions>;
+#define F(member) PISTONOPT_FIELD(IdealCycleOptions, member)
+
+// The relations between the fields, in the order validate() checks them.
+const std::vector<IdealRelation>& ideal_relations() {
+  static const std::vector<IdealRelation> table = [] {
+    std::vector<IdealRelation> t;
+    t.push_back(IdealRelation(F(discharge_Pa)).above(F(suction_Pa)));
+    t.push_back(IdealRelation(F(suction_valve_drop_Pa)).at_least(0.0).below(F(suction_Pa)));
+    return t;
+  }();
+  return table;
+}
+
+#undef F
 
 // Periodic wrap of alpha into [a0, a0 + 2 pi).
 double wrap_from(double alpha_rad, double a0_rad) {
@@ -75,14 +92,17 @@ bool is_closing_point(double first_deg, double first_Pa, double deg, double pres
          std::abs(pressure_Pa - first_Pa) <= kEndpointRelTol * std::abs(first_Pa);
 }
 
+std::vector<FieldRelation> ideal_cycle_relations() {
+  std::vector<FieldRelation> statements;
+  for (const auto& relation : ideal_relations()) statements.push_back(relation.statement());
+  return statements;
+}
+
 void IdealCycleOptions::validate() const {
   if (!std::isfinite(suction_Pa) || !(suction_Pa > 0.0)) {
     throw_ideal_field("suction_Pa", suction_Pa, "finite and > 0");
   }
-  if (!std::isfinite(discharge_Pa) || !(discharge_Pa > suction_Pa)) {
-    throw_ideal_field("discharge_Pa", discharge_Pa,
-                      "finite and > suction_Pa = " + shortest(suction_Pa));
-  }
+  if (!std::isfinite(discharge_Pa)) throw_ideal_field("discharge_Pa", discharge_Pa, "finite");
   // Between isothermal (n = 1) and the isentropic exponent of a monatomic gas (5/3).
   if (!std::isfinite(polytropic_exponent) || !(polytropic_exponent >= kMinPolytropicExponent) ||
       !(polytropic_exponent <= kMaxPolytropicExponent)) {
@@ -92,16 +112,12 @@ void IdealCycleOptions::validate() const {
       !(clearance_volume_fraction < 1.0)) {
     throw_ideal_field("clearance_volume_fraction", clearance_volume_fraction, "in (0, 1)");
   }
-  if (!std::isfinite(suction_valve_drop_Pa) || !(suction_valve_drop_Pa >= 0.0) ||
-      !(suction_valve_drop_Pa < suction_Pa)) {
-    throw_ideal_field("suction_valve_drop_Pa", suction_valve_drop_Pa,
-                      "finite, >= 0 and < suction_Pa = " + shortest(suction_Pa));
-  }
   if (!std::isfinite(discharge_valve_overpressure_Pa) ||
       !(discharge_valve_overpressure_Pa >= 0.0)) {
     throw_ideal_field("discharge_valve_overpressure_Pa", discharge_valve_overpressure_Pa,
                       "finite and >= 0");
   }
+  check_relations(ideal_relations(), *this, "IdealCycleOptions");
 }
 
 CylinderPressure CylinderPressure::from_table(const std::vector<double>& angle_deg,

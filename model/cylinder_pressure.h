@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "model/field_relations.h"
 #include "model/kinematics.h"
 
 namespace pistonopt {
@@ -32,9 +33,14 @@ struct IdealCycleOptions {
   double suction_valve_drop_Pa = 0.0;       // pressure below suction while the valve is open [Pa]
   double discharge_valve_overpressure_Pa = 0.0;  // pressure above discharge while open [Pa]
 
-  // Throws std::invalid_argument naming the offending field.
+  // Throws std::invalid_argument naming the offending field; a violated
+  // relation between fields (ideal_cycle_relations) as FieldRelationError.
   void validate() const;
 };
+
+// The relations between the fields of IdealCycleOptions, paths relative to it
+// ("discharge_Pa"), in the order validate() checks them.
+std::vector<FieldRelation> ideal_cycle_relations();
 
 // A measured (or computed) pressure trace: crank angles [deg] and absolute
 // pressures [Pa], the input of CylinderPressure::from_table.

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/field_relations.h"
 #include "model/number_format.h"
 
 namespace pistonopt {
@@ -23,30 +24,47 @@ double wrap_to_two_pi(double angle_rad) {
   return wrapped;
 }
 
+using CrankRelation = RelationOf<SliderCrankOptions>;
+#define F(member) PISTONOPT_FIELD(SliderCrankOptions, member)
+
+// The relations between the fields, in the order validate() checks them.
+const std::vector<CrankRelation>& relations() {
+  static const std::vector<CrankRelation> table = [] {
+    using Sum = SumOf<SliderCrankOptions>;
+    std::vector<CrankRelation> t;
+    // l > r + |s| keeps |sin(beta)| = |s + r sin(alpha)| / l < 1 at every crank angle.
+    t.push_back(CrankRelation(F(rod_length_m))
+                    .above(Sum(F(crank_radius_m)) + Sum::magnitude(F(offset_m)))
+                    .because("(the crank must turn through 360 deg)"));
+    t.push_back(CrankRelation(F(rod_cm_from_big_end_m)).at_least(0.0).at_most(F(rod_length_m)));
+    return t;
+  }();
+  return table;
+}
+
+#undef F
+
 }  // namespace
 
+std::vector<FieldRelation> slider_crank_relations() {
+  std::vector<FieldRelation> statements;
+  for (const auto& relation : relations()) statements.push_back(relation.statement());
+  return statements;
+}
+
 void SliderCrankOptions::validate() const {
-  const double r = crank_radius_m;
-  const double l = rod_length_m;
-  const double s = offset_m;
-  if (!std::isfinite(r) || !(r > 0.0)) throw_field("crank_radius_m", r, "finite and > 0");
-  if (!std::isfinite(s)) throw_field("offset_m", s, "finite");
-  // l > r + |s| keeps |sin(beta)| = |s + r sin(alpha)| / l < 1 at every crank angle.
-  if (!std::isfinite(l) || !(l > r + std::abs(s))) {
-    throw_field("rod_length_m", l,
-                "finite and > crank_radius_m + |offset_m| = " + shortest(r + std::abs(s)));
+  if (!std::isfinite(crank_radius_m) || !(crank_radius_m > 0.0)) {
+    throw_field("crank_radius_m", crank_radius_m, "finite and > 0");
   }
+  if (!std::isfinite(offset_m)) throw_field("offset_m", offset_m, "finite");
+  if (!std::isfinite(rod_length_m)) throw_field("rod_length_m", rod_length_m, "finite");
   if (!std::isfinite(speed_rad_s) || !(speed_rad_s > 0.0)) {
     throw_field("speed_rad_s", speed_rad_s, "finite and > 0");
   }
   if (!std::isfinite(rod_mass_kg) || !(rod_mass_kg >= 0.0)) {
     throw_field("rod_mass_kg", rod_mass_kg, "finite and >= 0");
   }
-  if (!std::isfinite(rod_cm_from_big_end_m) || !(rod_cm_from_big_end_m >= 0.0) ||
-      !(rod_cm_from_big_end_m <= l)) {
-    throw_field("rod_cm_from_big_end_m", rod_cm_from_big_end_m,
-                "in [0, rod_length_m = " + shortest(l) + "]");
-  }
+  check_relations(relations(), *this, "SliderCrankOptions");
 }
 
 SliderCrank::SliderCrank(const SliderCrankOptions& options) : options_(options) {

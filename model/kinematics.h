@@ -11,6 +11,10 @@
 //   z''       = -r omega^2 cos(alpha) - l (beta'^2 cos(beta) + beta'' sin(beta))
 #pragma once
 
+#include <vector>
+
+#include "model/field_relations.h"
+
 namespace pistonopt {
 
 struct SliderCrankOptions {
@@ -21,9 +25,14 @@ struct SliderCrankOptions {
   double rod_mass_kg = 0.027;                                         // connecting-rod mass [kg]
   double rod_cm_from_big_end_m = 47.00e-3 / 3.0;  // l_A, rod centre of mass from big end [m]
 
-  // Throws std::invalid_argument naming the offending field.
+  // Throws std::invalid_argument naming the offending field; a violated
+  // relation between fields (slider_crank_relations) as FieldRelationError.
   void validate() const;
 };
+
+// The relations between the fields of SliderCrankOptions, paths relative to it
+// ("rod_length_m"), in the order validate() checks them.
+std::vector<FieldRelation> slider_crank_relations();
 
 // State of the mechanism at one crank angle.
 struct CrankState {

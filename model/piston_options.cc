@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/field_relations.h"
 #include "model/number_format.h"
 
 namespace pistonopt {
@@ -25,14 +26,6 @@ void require_non_negative(const std::string& field, double value) {
   if (!std::isfinite(value) || !(value >= 0.0)) throw_field(field, value, "finite and >= 0");
 }
 
-// Strictly inside (0, upper); upper_name names the bound in the message.
-void require_inside(const std::string& field, double value, double upper,
-                    const std::string& upper_name) {
-  if (!std::isfinite(value) || !(value > 0.0) || !(value < upper)) {
-    throw_field(field, value, "strictly inside (0, " + upper_name + " = " + shortest(upper) + ")");
-  }
-}
-
 void require_int_range(const std::string& field, int value, int lower, int upper) {
   if (value < lower || value > upper) {
     throw std::invalid_argument("PistonModelOptions." + field + " = " + std::to_string(value) +
@@ -40,6 +33,91 @@ void require_int_range(const std::string& field, int value, int lower, int upper
                                 std::to_string(upper) + "]");
   }
 }
+
+using Relation = RelationOf<PistonModelOptions>;
+#define F(member) PISTONOPT_FIELD(PistonModelOptions, member)
+
+// The relations between the fields, in the order validate() checks them (those
+// of SliderCrankOptions and IdealCycleOptions are beside their own validate()).
+const std::vector<Relation>& relations() {
+  static const std::vector<Relation> table = [] {
+    using Sum = SumOf<PistonModelOptions>;
+    using O = PistonModelOptions;
+    const Relation::Test groove = [](const O& o) { return o.groove.enabled; };
+    std::vector<Relation> t;
+    // The piston's own geometry.
+    t.push_back(Relation(F(piston.cm_from_skirt_m)).above(0.0).below(F(piston.length_m)));
+    t.push_back(Relation(F(piston.wristpin_from_skirt_m)).above(0.0).below(F(piston.length_m)));
+    t.push_back(Relation(F(piston.clearance_m))
+                    .above(0.0)
+                    .below(Sum::half(F(piston.diameter_m)))
+                    .because("(less than the piston radius)"));
+    // Groove: both lands must have positive length, so the groove touches neither end.
+    t.push_back(Relation(F(groove.edge_from_skirt_m))
+                    .above(0.0)
+                    .below(F(piston.length_m))
+                    .when("", groove)
+                    .because("(the skirt land must have a positive length)"));
+    t.push_back(Relation(F(groove.width_m)).above(0.0).when("", groove));
+    t.push_back(Relation(F(groove.width_m))
+                    .compared(Sum(F(groove.edge_from_skirt_m)) + F(groove.width_m))
+                    .below(F(piston.length_m))
+                    .when("", groove)
+                    .because("(the groove must not reach the head end)"));
+    // Surface: sigma = sqrt(piston^2 + bore^2) when those are given.
+    t.push_back(
+        Relation(F(surface.roughness_m))
+            .near(Sum::root_sum_square(F(surface.piston_roughness_m), F(surface.bore_roughness_m)),
+                  1e-3)
+            .when("when {surface.piston_roughness_m} and {surface.bore_roughness_m} are given",
+                  [](const O& o) {
+                    return o.surface.piston_roughness_m > 0.0 || o.surface.bore_roughness_m > 0.0;
+                  }));
+    // Numerics: both ends and, with a groove, both groove edges are nodes.
+    t.push_back(Relation(F(numerics.axial_nodes)).at_least(3.0).at_most(ModelLimits::kMaxNodes));
+    t.push_back(Relation(F(numerics.axial_nodes))
+                    .at_least(4.0)
+                    .at_most(ModelLimits::kMaxNodes)
+                    .when("with a groove", groove)
+                    .because("(both piston ends and both groove edges are nodes)"));
+    // Intervals on the skirt land: 0 (proportional to the land lengths) or leaving at
+    // least one interval for the head land.
+    t.push_back(Relation(F(numerics.skirt_land_intervals))
+                    .at_least(0.0)
+                    .at_most(Sum(F(numerics.axial_nodes)) - 3.0)
+                    .when("with a groove", groove));
+    t.push_back(Relation(F(numerics.skirt_land_intervals)).at_least(0.0));
+    // The memory of the grid, estimated before anything is allocated.
+    t.push_back(Relation::predicate(
+        F(numerics.axial_nodes), {F(numerics.circumferential_nodes)},
+        [](const O& o) { return simulation_memory_bytes(o) <= ModelLimits::kMaxSimulationBytes; },
+        [](const O& o) {
+          constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+          return "small enough for the grid to need at most " +
+                 shortest(ModelLimits::kMaxSimulationBytes / kGiB) + " GiB (" +
+                 std::to_string(o.numerics.axial_nodes) + " x " +
+                 std::to_string(o.numerics.circumferential_nodes) + " nodes need about " +
+                 shortest(std::round(10 * simulation_memory_bytes(o) / kGiB) / 10) +
+                 " GiB; e.g. 513 x 321 nodes need about 2 GiB)";
+        }));
+    // A whole number of crank steps per cycle.
+    t.push_back(Relation::predicate(
+        F(numerics.step_rad), {},
+        [](const O& o) {
+          const double steps = 2.0 * std::numbers::pi / o.numerics.step_rad;
+          return std::abs(steps - std::round(steps)) <= 1e-9 * steps;
+        },
+        [](const O& o) {
+          return "a divisor of 360 deg (360 deg / step = " +
+                 ten_digits(2.0 * std::numbers::pi / o.numerics.step_rad) +
+                 " is not an integer; e.g. 0.25, 0.5, 1 or 2 deg)";
+        }));
+    return t;
+  }();
+  return table;
+}
+
+#undef F
 
 }  // namespace
 
@@ -51,40 +129,34 @@ double simulation_memory_bytes(const PistonModelOptions& options) {
   return unknowns * (3400.0 + 8.0 * (half_bandwidth + 1.0));
 }
 
+std::vector<FieldRelation> piston_model_relations() {
+  std::vector<FieldRelation> statements;
+  for (const auto& relation : relations()) statements.push_back(relation.statement());
+  for (const auto& relation : slider_crank_relations()) {
+    statements.push_back(relation.within("crank."));
+  }
+  for (const auto& relation : ideal_cycle_relations()) {
+    statements.push_back(relation.within("pressure.ideal."));
+  }
+  return statements;
+}
+
 void PistonModelOptions::validate() const {
   constexpr double deg = std::numbers::pi / 180.0;
-  constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+  constexpr const char* kOwner = "PistonModelOptions";
 
   // Piston.
   require_positive("piston.diameter_m", piston.diameter_m);
   require_positive("piston.length_m", piston.length_m);
   require_positive("piston.mass_kg", piston.mass_kg);
   require_positive("piston.inertia_kg_m2", piston.inertia_kg_m2);
-  const double length = piston.length_m;
-  require_inside("piston.cm_from_skirt_m", piston.cm_from_skirt_m, length, "piston.length_m");
-  require_inside("piston.wristpin_from_skirt_m", piston.wristpin_from_skirt_m, length,
-                 "piston.length_m");
-  require_positive("piston.clearance_m", piston.clearance_m);
-  if (!(piston.clearance_m < 0.5 * piston.diameter_m)) {
-    throw_field("piston.clearance_m", piston.clearance_m,
-                "< piston radius = " + shortest(0.5 * piston.diameter_m));
-  }
+  if (groove.enabled) require_positive("groove.depth_m", groove.depth_m);
 
-  // Groove: both lands must have positive length, so the groove touches neither end.
-  if (groove.enabled) {
-    require_inside("groove.edge_from_skirt_m", groove.edge_from_skirt_m, length, "piston.length_m");
-    require_positive("groove.width_m", groove.width_m);
-    const double head_edge = groove.edge_from_skirt_m + groove.width_m;
-    if (!(head_edge < length)) {
-      throw std::invalid_argument(
-          "PistonModelOptions.groove.edge_from_skirt_m + groove.width_m = " + shortest(head_edge) +
-          " is invalid: must be < piston.length_m = " + shortest(length) +
-          " (the groove must not reach the head end)");
-    }
-    require_positive("groove.depth_m", groove.depth_m);
+  try {
+    crank.validate();
+  } catch (const FieldRelationError& e) {
+    throw e.within(kOwner, "crank.");
   }
-
-  crank.validate();
 
   require_positive("lubricant.viscosity_Pa_s", lubricant.viscosity_Pa_s);
 
@@ -92,14 +164,6 @@ void PistonModelOptions::validate() const {
   require_positive("surface.roughness_m", surface.roughness_m);
   require_non_negative("surface.piston_roughness_m", surface.piston_roughness_m);
   require_non_negative("surface.bore_roughness_m", surface.bore_roughness_m);
-  if (surface.piston_roughness_m > 0.0 || surface.bore_roughness_m > 0.0) {
-    const double combined = std::hypot(surface.piston_roughness_m, surface.bore_roughness_m);
-    if (std::abs(combined - surface.roughness_m) > 1e-3 * combined) {
-      throw_field("surface.roughness_m", surface.roughness_m,
-                  "sqrt(piston_roughness_m^2 + bore_roughness_m^2) = " + std::to_string(combined) +
-                      " when those are given");
-    }
-  }
   if (!std::isfinite(surface.pattern_ratio) ||
       !(surface.pattern_ratio >= ModelLimits::kMinPatternRatio) ||
       !(surface.pattern_ratio <= ModelLimits::kMaxPatternRatio)) {
@@ -121,9 +185,6 @@ void PistonModelOptions::validate() const {
   }
 
   // Numerics.
-  // Both ends and, with a groove, both groove edges are nodes.
-  require_int_range("numerics.axial_nodes", numerics.axial_nodes, groove.enabled ? 4 : 3,
-                    ModelLimits::kMaxNodes);
   require_int_range("numerics.circumferential_nodes", numerics.circumferential_nodes,
                     ModelLimits::kMinCircumferentialNodes, ModelLimits::kMaxNodes);
   const double step = numerics.step_rad;
@@ -138,27 +199,6 @@ void PistonModelOptions::validate() const {
     throw_field("numerics.step_rad", step,
                 ">= " + shortest(ModelLimits::kMinStepDeg) + " deg (at most " +
                     std::to_string(ModelLimits::kMaxStepsPerCycle) + " steps per cycle)");
-  }
-  if (std::abs(steps_per_cycle - std::round(steps_per_cycle)) > 1e-9 * steps_per_cycle) {
-    throw_field(
-        "numerics.step_rad", step,
-        "a divisor of 2 pi (360 deg / step = " + shortest(steps_per_cycle) + " is not an integer)");
-  }
-  // Intervals on the skirt land: 0 (proportional to the land lengths) or leaving at
-  // least one interval for the head land.
-  if (groove.enabled) {
-    require_int_range("numerics.skirt_land_intervals", numerics.skirt_land_intervals, 0,
-                      numerics.axial_nodes - 3);
-  } else if (numerics.skirt_land_intervals < 0) {
-    require_int_range("numerics.skirt_land_intervals", numerics.skirt_land_intervals, 0,
-                      ModelLimits::kMaxNodes);
-  }
-  if (!(simulation_memory_bytes(*this) <= ModelLimits::kMaxSimulationBytes)) {
-    throw std::invalid_argument(
-        "PistonModelOptions.numerics: a grid of " + std::to_string(numerics.axial_nodes) + " x " +
-        std::to_string(numerics.circumferential_nodes) + " nodes needs about " +
-        shortest(simulation_memory_bytes(*this) / kGiB) + " GiB, more than the " +
-        shortest(ModelLimits::kMaxSimulationBytes / kGiB) + " GiB allowed");
   }
   require_positive("numerics.periodic_tolerance", numerics.periodic_tolerance);
   if (numerics.max_cycles < 1) {
@@ -194,8 +234,14 @@ void PistonModelOptions::validate() const {
           "table");
     }
   } else {
-    pressure.ideal.validate();
+    try {
+      pressure.ideal.validate();
+    } catch (const FieldRelationError& e) {
+      throw e.within(kOwner, "pressure.ideal.");
+    }
   }
+
+  check_relations(relations(), *this, kOwner);
 }
 
 }  // namespace pistonopt

@@ -5,8 +5,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "model/cylinder_pressure.h"
+#include "model/field_relations.h"
 #include "model/greenwood_tripp.h"
 #include "model/kinematics.h"
 
@@ -123,8 +125,9 @@ struct PressureOptions {
 };
 
 // The limits of the fields whose range the model's numerics set; the key
-// registry (optim/key_registry.h) states the same ranges with these constants
-// (and with IdealCycleOptions' limits of the polytropic exponent).
+// registry (optim/key_registry.h) states the same single-key ranges with these
+// constants (and with IdealCycleOptions' limits of the polytropic exponent),
+// the relations between fields (piston_model_relations) use them directly.
 struct ModelLimits {
   static constexpr int kMaxNodes = 2001;                 // axial or circumferential
   static constexpr int kMinCircumferentialNodes = 3;     // per patch
@@ -161,13 +164,19 @@ struct PistonModelOptions {
   NumericsOptions numerics;
   PressureOptions pressure;
 
-  // The preconditions of the model on every field (finite, signs, the piston's
-  // own geometry, grid sizes, a step dividing the cycle, ModelLimits), for
-  // callers that fill the struct directly; throws std::invalid_argument with
-  // the field name, the value and what is allowed. A config is checked before,
-  // key by key in its own units, by the key registry and ModelConfig
-  // (optim/model_config.h), against the same limits.
+  // The preconditions of the model on every field (finite, signs, grid sizes,
+  // ModelLimits) and the relations between fields (piston_model_relations:
+  // the piston's own geometry, a step dividing the cycle, ...), for callers
+  // that fill the struct directly and as the config's checks across keys.
+  // Throws std::invalid_argument with the field name, the value and what is
+  // allowed; a violated relation as FieldRelationError, which the config layer
+  // words in its keys and units (optim/model_config.h).
   void validate() const;
 };
+
+// Every relation between fields of PistonModelOptions, paths as member paths
+// ("piston.cm_from_skirt_m", "crank.rod_length_m"), those of crank and
+// pressure.ideal included (the latter checked when pressure.source = ideal).
+std::vector<FieldRelation> piston_model_relations();
 
 }  // namespace pistonopt

@@ -18,7 +18,7 @@ constexpr double kRpm = 2.0 * std::numbers::pi / 60;  // rpm -> rad/s
 constexpr const char* kAlways = "always";
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-KeyRange positive() { return {0.0, kInf, true, false, "> 0"}; }
+KeyRange positive(std::string text = "> 0") { return {0.0, kInf, true, false, std::move(text)}; }
 KeyRange non_negative() { return {0.0, kInf, false, false, ">= 0"}; }
 KeyRange closed(double lower, double upper, std::string text = {}) {
   return {lower, upper, false, false, std::move(text)};
@@ -26,7 +26,8 @@ KeyRange closed(double lower, double upper, std::string text = {}) {
 KeyRange open_closed(double lower, double upper) { return {lower, upper, true, false, {}}; }
 KeyRange open(double lower, double upper) { return {lower, upper, true, true, {}}; }
 KeyRange any_number() { return {}; }
-// A range that depends on other keys: described here, checked in build_options.
+// A range that depends on other keys: described here, checked by the relations
+// of the model's options (piston_model_relations) in build_options.
 KeyRange depends(std::string text) {
   KeyRange range;
   range.text = std::move(text);
@@ -39,9 +40,10 @@ using IntField = int& (*)(PistonModelOptions&);
 using BoolField = bool& (*)(PistonModelOptions&);
 
 KeySpec real(const char* name, const char* unit, double scale, KeyRange range, const char* required,
-             const char* doc, RealField field) {
+             const char* doc, const char* path, RealField field) {
   KeySpec k;
   k.name = name;
+  k.fields = {path};
   k.type = KeyType::real;
   k.unit = unit;
   k.si_scale = scale;
@@ -57,9 +59,11 @@ KeySpec real(const char* name, const char* unit, double scale, KeyRange range, c
   return k;
 }
 
-KeySpec integer(const char* name, KeyRange range, const char* doc, IntField field) {
+KeySpec integer(const char* name, KeyRange range, const char* doc, const char* path,
+                IntField field) {
   KeySpec k;
   k.name = name;
+  k.fields = {path};
   k.type = KeyType::integer;
   k.unit = "-";
   k.range = std::move(range);
@@ -73,9 +77,10 @@ KeySpec integer(const char* name, KeyRange range, const char* doc, IntField fiel
   return k;
 }
 
-KeySpec boolean(const char* name, const char* doc, BoolField field) {
+KeySpec boolean(const char* name, const char* doc, const char* path, BoolField field) {
   KeySpec k;
   k.name = name;
+  k.fields = {path};
   k.type = KeyType::boolean;
   k.unit = "-";
   k.doc = doc;
@@ -88,9 +93,10 @@ KeySpec boolean(const char* name, const char* doc, BoolField field) {
 
 template <typename Enum>
 KeySpec choice(const char* name, std::vector<std::pair<std::string, Enum>> options, const char* doc,
-               Enum& (*field)(PistonModelOptions&)) {
+               const char* path, Enum& (*field)(PistonModelOptions&)) {
   KeySpec k;
   k.name = name;
+  k.fields = {path};
   k.type = KeyType::text;
   k.unit = "-";
   for (const auto& option : options) k.choices.push_back(option.first);
@@ -147,13 +153,26 @@ KeySpec typical(KeySpec k, double lower, double upper) {
   return k;
 }
 
+// A real key that also writes a second field with the same value.
+KeySpec also_writes(KeySpec k, const char* path, RealField field) {
+  const double scale = k.si_scale;
+  k.write = [write = k.write, field, scale](PistonModelOptions& o, const KeyValue& v) {
+    write(o, v);
+    field(o) = std::get<double>(v) * scale;
+  };
+  k.fields.push_back(path);
+  return k;
+}
+
 KeySpec with_default(KeySpec k, std::string default_text) {
   k.default_text = std::move(default_text);
   return k;
 }
 
-#define FIELD(path) \
-  [](PistonModelOptions & o) -> auto& { return o.path; }
+// The member path of a field as text and a reference to it: two arguments.
+// clang-format off
+#define FIELD(path) #path, [](PistonModelOptions& o) -> auto& { return o.path; }
+// clang-format on
 
 std::vector<KeySpec> make_registry() {
   using O = PistonModelOptions;
@@ -326,8 +345,10 @@ std::vector<KeySpec> make_registry() {
               "accept a crank step's first Newton update without another film evaluation when "
               "it is provably small",
               FIELD(numerics.accept_small_newton_update)),
-      real("pressure.shell_bar", "bar", kBar, depends("> 0 (absolute pressure)"), kAlways,
-           "shell (= suction) pressure, absolute", FIELD(pressure.shell_Pa)),
+      // The shell pressure is the ideal cycle's suction pressure.
+      also_writes(real("pressure.shell_bar", "bar", kBar, positive("> 0 (absolute pressure)"),
+                       kAlways, "shell (= suction) pressure, absolute", FIELD(pressure.shell_Pa)),
+                  FIELD(pressure.ideal.suction_Pa)),
       choice<PressureSource>(
           "pressure.source", {{"ideal", PressureSource::ideal}, {"table", PressureSource::table}},
           "cylinder pressure: an ideal compressor cycle or a table", FIELD(pressure.source)),
@@ -447,6 +468,15 @@ const std::vector<KeySpec>& key_registry() {
 const KeySpec* find_key(std::string_view name) {
   for (const auto& spec : key_registry()) {
     if (spec.name == name) return &spec;
+  }
+  return nullptr;
+}
+
+const KeySpec* find_key_of_field(std::string_view path) {
+  for (const auto& spec : key_registry()) {
+    for (const auto& field : spec.fields) {
+      if (field == path) return &spec;
+    }
   }
   return nullptr;
 }

@@ -4,8 +4,11 @@
 // The TOML loader, --set, design variables, best.toml, the "did you mean"
 // hints and docs/configuration.md (`pistonopt keys --markdown`) all come from
 // this table; a single-key range is checked here and nowhere else in the
-// config layer. Engineering units exist only in the keys (`clearance_um`);
-// `write` converts to SI, `read` back to the key's unit.
+// config layer, a range set by other keys is a relation of the model's options
+// (piston_model_relations, model/field_relations.h) that build_options words
+// in the keys' units by the fields each key writes. Engineering units exist
+// only in the keys (`clearance_um`); `write` converts to SI, `read` back to
+// the key's unit.
 #pragma once
 
 #include <cstdint>
@@ -54,7 +57,8 @@ struct KeyRange {
   // How the range reads ("> 0", "in (0, 10]"); empty: generated from the bounds.
   std::string text;
   // false: the range depends on other keys and is checked with the whole
-  // config (build_options); the bounds above are then not used.
+  // config, by the relations of the fields (build_options); the bounds above
+  // are then not used.
   bool alone = true;
 
   bool contains(double value) const;
@@ -78,6 +82,9 @@ struct KeySpec {
   std::function<void(PistonModelOptions&, const KeyValue&)> write;
   // The options' value in the key's unit.
   std::function<KeyValue(const PistonModelOptions&)> read;
+  // The member paths of the fields `write` sets ("piston.clearance_m"); empty
+  // for a key build_options interprets (a preset, a path).
+  std::vector<std::string> fields;
 
   std::string section() const { return name.substr(0, name.find('.')); }
   std::string allowed() const;  // the range or the choices as text
@@ -95,6 +102,8 @@ KeyType type_of(const KeyValue& value);
 // Every key, in documentation order (section by section).
 const std::vector<KeySpec>& key_registry();
 const KeySpec* find_key(std::string_view name);  // nullptr if unknown
+// The key that writes the field at this member path; nullptr if none.
+const KeySpec* find_key_of_field(std::string_view path);
 std::vector<std::string> key_names();
 std::vector<std::string> section_names();
 

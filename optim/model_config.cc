@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "model/cylinder_pressure.h"
+#include "model/field_relations.h"
 #include "model/kinematics.h"
 #include "model/number_format.h"
 #include "optim/names.h"
@@ -54,6 +55,7 @@ class Reader {
     if (v == nullptr) return std::nullopt;
     return std::get<std::string>(v->value);
   }
+  bool given(const std::string& key) const { return config_.find(key) != nullptr; }
   bool from_override(const std::string& key) const {
     const GivenValue* v = config_.find(key);
     return v != nullptr && v->from_override;
@@ -102,19 +104,11 @@ class Reader {
 };
 
 void check_piston(const Reader& r, PistonModelOptions& o) {
-  for (const char* key : {"piston.diameter_mm", "piston.length_mm", "piston.mass_kg"}) {
+  for (const char* key :
+       {"piston.diameter_mm", "piston.length_mm", "piston.mass_kg", "piston.cm_from_skirt_mm",
+        "piston.wristpin_from_skirt_mm", "piston.clearance_um"}) {
     (void)r.required_real(key);
   }
-  const double diameter = r.required_real("piston.diameter_mm");
-  const double length = r.required_real("piston.length_mm");
-  const std::string inside_piston = "inside (0, piston.length_mm = " + shortest(length) + ")";
-  const double cm = r.required_real("piston.cm_from_skirt_mm");
-  r.check("piston.cm_from_skirt_mm", cm > 0 && cm < length, inside_piston);
-  const double pin = r.required_real("piston.wristpin_from_skirt_mm");
-  r.check("piston.wristpin_from_skirt_mm", pin > 0 && pin < length, inside_piston);
-  const double clearance = r.required_real("piston.clearance_um");
-  r.check("piston.clearance_um", clearance > 0 && clearance < 500.0 * diameter,
-          "> 0 and < the piston radius (" + ten_digits(500.0 * diameter) + " um)");
   if (!r.real("piston.inertia_kg_m2")) {
     // Solid cylinder about a transverse axis through its centre: m (3 R^2 + L^2) / 12.
     const double radius_m = 0.5 * o.piston.diameter_m;
@@ -123,35 +117,17 @@ void check_piston(const Reader& r, PistonModelOptions& o) {
                              12.0;
   }
   if (!o.groove.enabled) return;
-  const std::string when = "when groove.enabled = true";
-  const double edge = r.required_real("groove.edge_from_skirt_mm", when);
-  const double width = r.required_real("groove.width_mm", when);
-  r.check("groove.edge_from_skirt_mm", edge > 0 && edge < length,
-          inside_piston + " (the skirt land must have a positive length)");
-  r.check("groove.width_mm", width > 0, "> 0");
-  if (!(edge + width < length)) {
-    r.fail("groove.width_mm",
-           "puts the head-side edge of the groove at groove.edge_from_skirt_mm + "
-           "groove.width_mm = " +
-               ten_digits(edge + width) + ", which must be < piston.length_mm = " +
-               shortest(length) + " (the groove must not reach the head end)");
+  for (const char* key : {"groove.edge_from_skirt_mm", "groove.width_mm"}) {
+    (void)r.required_real(key, "when groove.enabled = true");
   }
 }
 
 void check_crank(const Reader& r, PistonModelOptions& o) {
-  for (const char* key : {"crank.speed_rpm", "crank.radius_mm", "crank.rod_mass_kg"}) {
+  for (const char* key : {"crank.speed_rpm", "crank.radius_mm", "crank.rod_mass_kg",
+                          "crank.offset_mm", "crank.rod_length_mm"}) {
     (void)r.required_real(key);
   }
-  const double radius = r.required_real("crank.radius_mm");
-  const double offset = r.required_real("crank.offset_mm");
-  const double rod_length = r.required_real("crank.rod_length_mm");
-  r.check("crank.rod_length_mm", rod_length > radius + std::abs(offset),
-          "> crank.radius_mm + |crank.offset_mm| = " + ten_digits(radius + std::abs(offset)) +
-              " (the crank must turn through 360 deg)");
-  if (const auto rod_cm = r.real("crank.rod_cm_from_big_end_mm")) {
-    r.check("crank.rod_cm_from_big_end_mm", *rod_cm >= 0 && *rod_cm <= rod_length,
-            "in [0, crank.rod_length_mm = " + shortest(rod_length) + "]");
-  } else {
+  if (!r.real("crank.rod_cm_from_big_end_mm")) {
     o.crank.rod_cm_from_big_end_m = o.crank.rod_length_m / 3.0;
   }
   (void)r.required_real("lubricant.viscosity_Pa_s");
@@ -169,13 +145,9 @@ void check_surface(const Reader& r, PistonModelOptions& o) {
   const double combined = std::sqrt(*sp * *sp + *sb * *sb);
   r.check("surface.bore_roughness_um", combined > 0,
           "> 0 when surface.piston_roughness_um = 0 (the combined roughness must be > 0)");
+  // The combined value: surface.roughness_um when given (the relations check
+  // that it agrees), else from the two.
   const auto given = r.real("surface.roughness_um");
-  if (given) {
-    r.check("surface.roughness_um", std::abs(*given - combined) <= 1e-3 * combined,
-            "sqrt(piston_roughness_um^2 + bore_roughness_um^2) = " + shortest(combined) +
-                " within 0.1 % (or leave it out)");
-  }
-  // The combined value: surface.roughness_um when given (it agrees), else from the two.
   o.surface.roughness_m = (given ? *given : combined) * 1e-6;
 }
 
@@ -198,47 +170,10 @@ void check_numerics(const Reader& r, PistonModelOptions& o) {
     o.numerics.axial_nodes = 17;
     o.numerics.circumferential_nodes = 11;
   }
-  if (const auto v = use_preset ? std::nullopt : r.integer("numerics.axial_nodes")) {
-    const std::string most = std::to_string(ModelLimits::kMaxNodes);
-    if (o.groove.enabled && *v == 3) {
-      r.fail("numerics.axial_nodes", "is out of range: must be in [4, " + most +
-                                         "] with a groove (both piston ends and both groove "
-                                         "edges are nodes)");
-    }
-    r.check("numerics.axial_nodes", *v >= 3 && *v <= ModelLimits::kMaxNodes,
-            "in [3, " + most + "]");
-  }
-  if (const auto v = r.integer("numerics.skirt_land_intervals")) {
-    // With a groove: 1 axial interval spans it, at least one is left for the head land.
-    const std::int64_t upper =
-        o.groove.enabled ? o.numerics.axial_nodes - 3 : std::int64_t{ModelLimits::kMaxNodes};
-    r.check("numerics.skirt_land_intervals", *v >= 0 && *v <= upper,
-            "in [0, " + std::to_string(upper) + "]");
-  }
-  // The memory of the grid, estimated before anything is allocated.
-  constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
-  const double bytes = simulation_memory_bytes(o);
-  if (!(bytes <= ModelLimits::kMaxSimulationBytes)) {
-    const std::string key = r.integer("numerics.axial_nodes") ? "numerics.axial_nodes"
-                                                              : "numerics.circumferential_nodes";
-    r.fail(key, "gives a grid of " + std::to_string(o.numerics.axial_nodes) + " x " +
-                    std::to_string(o.numerics.circumferential_nodes) + " nodes that needs about " +
-                    shortest(std::round(10 * bytes / kGiB) / 10) + " GiB: at most " +
-                    shortest(ModelLimits::kMaxSimulationBytes / kGiB) +
-                    " GiB are allowed (e.g. 513 x 321 nodes need about 2 GiB)");
-  }
-  if (const auto v = r.real("numerics.step_deg")) {
-    const double steps = 360.0 / *v;
-    r.check("numerics.step_deg", std::abs(steps - std::round(steps)) <= 1e-9 * steps,
-            "a divisor of 360 (360 / step_deg = " + shortest(steps) +
-                " is not an integer; e.g. 0.25, 0.5, 1, 2)");
-  }
 }
 
 void check_pressure(const Reader& r, const ModelConfig& config, PistonModelOptions& o) {
-  const double shell = r.required_real("pressure.shell_bar");
-  r.check("pressure.shell_bar", shell > 0, "> 0 (absolute pressure)");
-  o.pressure.ideal.suction_Pa = o.pressure.shell_Pa;
+  (void)r.required_real("pressure.shell_bar");
   if (o.pressure.source == PressureSource::table) {
     const std::string table = r.required_text("pressure.table", "when pressure.source = \"table\"");
     r.check("pressure.table", !table.empty(), "a non-empty path");
@@ -259,15 +194,14 @@ void check_pressure(const Reader& r, const ModelConfig& config, PistonModelOptio
     o.pressure.table_path = shown;
     return;
   }
-  const double discharge =
-      r.required_real("pressure.discharge_bar", "when pressure.source = \"ideal\"");
-  r.check("pressure.discharge_bar", discharge > shell, "> pressure.shell_bar = " + shortest(shell));
-  if (const auto v = r.real("pressure.suction_valve_drop_bar")) {
-    r.check("pressure.suction_valve_drop_bar", *v >= 0 && *v < shell,
-            "in [0, pressure.shell_bar = " + shortest(shell) + ")");
-  }
-  // The cycle itself must exist (e.g. the clearance volume must not re-expand past
-  // bottom dead centre): build it once now rather than fail inside the run.
+  (void)r.required_real("pressure.discharge_bar", "when pressure.source = \"ideal\"");
+}
+
+// The ideal cycle itself must exist (e.g. the clearance volume must not
+// re-expand past bottom dead centre): build it once now rather than fail
+// inside the run.
+void check_ideal_cycle(const Reader& r, const PistonModelOptions& o) {
+  if (o.pressure.source != PressureSource::ideal) return;
   try {
     const SliderCrank crank(o.crank);
     const double bore_area_m2 = std::numbers::pi * 0.25 * o.piston.diameter_m * o.piston.diameter_m;
@@ -280,6 +214,42 @@ void check_pressure(const Reader& r, const ModelConfig& config, PistonModelOptio
                           e.what(),
                       "pressure.discharge_bar");
   }
+}
+
+// A violated relation of the options (model/field_relations.h) in the config's
+// terms: each field named by the key that writes it, the values in the unit of
+// the key of the constrained field (with that unit when a bound comes from a
+// key of another unit), reported against that key, or against the key of
+// another field of the relation when only that one was given.
+[[noreturn]] void fail_relation(const Reader& r, const FieldRelationError& e) {
+  const KeySpec* own = find_key_of_field(e.field());
+  std::string key = own != nullptr ? own->name : e.field();
+  if (!r.given(key)) {
+    for (const std::string& path : e.relation().paths()) {
+      const KeySpec* spec = find_key_of_field(path);
+      if (spec != nullptr && r.given(spec->name)) {
+        key = spec->name;
+        break;
+      }
+    }
+  }
+  const double scale = own != nullptr ? own->si_scale : 1.0;
+  RelationWording wording;
+  wording.name = [](const std::string& path) {
+    const KeySpec* spec = find_key_of_field(path);
+    return spec != nullptr ? spec->name : path;
+  };
+  wording.number = [own, scale](const FieldSum& quantity, double value) {
+    std::string text = ten_digits(value / scale);
+    for (const std::string& path : quantity.paths()) {
+      const KeySpec* spec = find_key_of_field(path);
+      if (own != nullptr && spec != nullptr && spec->unit != own->unit) {
+        return text + " " + own->unit;
+      }
+    }
+    return text;
+  };
+  r.fail(key, "is out of range: " + e.compared(wording) + "must be " + e.allowed(wording));
 }
 
 }  // namespace
@@ -353,13 +323,17 @@ PistonModelOptions build_options(const ModelConfig& config) {
   check_surface(r, o);
   check_numerics(r, o);
   check_pressure(r, config, o);
-  // The model's own checks (field names, SI) as a last line: anything they catch
-  // that the checks above did not is reported against the config as a whole.
+  // The model's checks: a violated relation between fields is worded in the
+  // keys; anything else they catch that the checks above did not is reported
+  // against the config as a whole.
   try {
     o.validate();
+  } catch (const FieldRelationError& e) {
+    fail_relation(r, e);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(r.source() + ": " + e.what());
   }
+  check_ideal_cycle(r, o);
   return o;
 }
 

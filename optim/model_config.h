@@ -3,7 +3,9 @@
 // The app's loader fills it once from the TOML file and --set; a design is a
 // copy with the design variables set. build_options turns it into the model's
 // SI options: defaults for the keys not given, the defaults derived from other
-// keys, and the checks that involve several keys.
+// keys, the checks of the config as such (required keys, partners, the grid
+// preset, the pressure table) and the model's relations between fields,
+// worded in the keys.
 #pragma once
 
 #include <map>
@@ -53,9 +55,11 @@ class ModelConfig {
 
 // The options of a config: defaults of PistonModelOptions for the keys not
 // given, piston.inertia_kg_m2 and crank.rod_cm_from_big_end_mm derived when not
-// given, the ideal cycle's suction pressure = pressure.shell_bar, and every
-// check that involves several keys (in config units, naming the key). Throws
-// ConfigError.
+// given, the config's own checks, then PistonModelOptions::validate(): a
+// violated relation between fields (piston_model_relations) is reported
+// against the key of the field, in the key's unit, with the keys of the other
+// fields, from the origin (file:line or --set) of the key; then the ideal
+// cycle's feasibility. Throws ConfigError.
 PistonModelOptions build_options(const ModelConfig& config);
 
 }  // namespace pistonopt

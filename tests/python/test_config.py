@@ -59,7 +59,11 @@ def test_a_bad_value_names_the_key_and_what_is_allowed(base_config):
         pistonopt.simulate(base_config, set={"groove.width_mm": -1.0})
     assert caught.value.key == "groove.width_mm"
     cfg = pistonopt.load_config(base_config)
-    with pytest.raises(pistonopt.ConfigError, match="groove.width_mm = 30 puts the head-side edge"):
+    with pytest.raises(
+        pistonopt.ConfigError,
+        match=r"groove\.width_mm = 30 is out of range: groove\.edge_from_skirt_mm \+ groove\.width_mm = "
+        r"37\.04 must be < piston\.length_mm = 16\.57",
+    ):
         cfg["groove.width_mm"] = 30.0
     assert cfg["groove.width_mm"] == 2.82  # a rejected value changes nothing
     cfg.update({"groove.edge_from_skirt_mm": 4.0, "groove.width_mm": 8.0})
