@@ -69,21 +69,22 @@ std::string compared_text(const FieldRelation& relation, double value,
   return operand(relation.value, value, wording) + " ";
 }
 
-std::string allowed_text(const FieldRelation& relation, const std::vector<double>& bound_values,
-                         const std::string& predicate_text, const RelationWording& wording) {
+// What a relation allows: its bounds, each as side(i) ("inside (a, b)" when
+// both are open and inside_word, else "in (a, b)"), or a predicate's text, then
+// the condition and the note.
+std::string allowed_text(const FieldRelation& relation,
+                         const std::function<std::string(std::size_t)>& side,
+                         const std::string& predicate_text, const Name& name, bool inside_word) {
   std::string text;
   const auto& bounds = relation.bounds;
-  const auto side = [&](std::size_t i) {
-    return operand(bounds[i].quantity, bound_values[i], wording);
-  };
   if (relation.is_predicate()) {
-    text = substitute(predicate_text, wording.name);
+    text = substitute(predicate_text, name);
   } else if (bounds.size() == 2 && is_lower(bounds[0].comparison) &&
              is_upper(bounds[1].comparison)) {
     const bool open_lower = bounds[0].comparison == Comparison::greater;
     const bool open_upper = bounds[1].comparison == Comparison::less;
-    text = std::string(open_lower && open_upper ? "inside " : "in ") + (open_lower ? "(" : "[") +
-           side(0) + ", " + side(1) + (open_upper ? ")" : "]");
+    text = std::string(open_lower && open_upper && inside_word ? "inside " : "in ") +
+           (open_lower ? "(" : "[") + side(0) + ", " + side(1) + (open_upper ? ")" : "]");
   } else {
     for (std::size_t i = 0; i < bounds.size(); ++i) {
       if (i > 0) text += " and ";
@@ -97,9 +98,18 @@ std::string allowed_text(const FieldRelation& relation, const std::vector<double
   for (const std::string* extra : {&relation.condition, &relation.note}) {
     if (extra->empty()) continue;
     text += ' ';
-    text += substitute(*extra, wording.name);
+    text += substitute(*extra, name);
   }
   return text;
+}
+
+// The same with the values of a violation: "inside (0, piston.length_m = 0.01657)".
+std::string allowed_text(const FieldRelation& relation, const std::vector<double>& bound_values,
+                         const std::string& predicate_text, const RelationWording& wording) {
+  const auto side = [&](std::size_t i) {
+    return operand(relation.bounds[i].quantity, bound_values[i], wording);
+  };
+  return allowed_text(relation, side, predicate_text, wording.name, true);
 }
 
 std::string si_message(const std::string& owner, const FieldRelation& relation, double field_value,
@@ -145,6 +155,7 @@ std::vector<std::string> FieldRelation::paths() const {
   add(value.paths());
   for (const auto& bound : bounds) add(bound.quantity.paths());
   add(reads);
+  add(braced_paths(rule));
   add(braced_paths(condition));
   add(braced_paths(note));
   return out;
@@ -159,9 +170,17 @@ FieldRelation FieldRelation::within(const std::string& prefix) const {
     for (auto& term : bound.quantity.terms) term.path = prefix + term.path;
   }
   for (auto& read : r.reads) read = prefix + read;
+  r.rule = substitute(rule, prefixed);
   r.condition = substitute(condition, prefixed);
   r.note = substitute(note, prefixed);
   return r;
+}
+
+std::string FieldRelation::text(const Name& name,
+                                const std::function<std::string(double)>& number) const {
+  const auto side = [&](std::size_t i) { return bounds[i].quantity.text(name, number); };
+  const std::string compared = is_field_alone(value, field) ? "" : value.text(name, number) + " ";
+  return compared + allowed_text(*this, side, rule, name, false);
 }
 
 FieldRelationError::FieldRelationError(std::string owner, FieldRelation relation,

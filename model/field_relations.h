@@ -4,7 +4,9 @@
 // Each relation is stated once, as data, beside the validate() that evaluates
 // it (model/piston_options.cc, kinematics.cc, cylinder_pressure.cc); a field is
 // named by its dotted member path, so the config layer finds the key that
-// writes it and words a violation in that key's unit (optim/model_config.cc).
+// writes it, states the relation in the key's allowed text without values
+// (optim/key_registry.cc) and words a violation in that key's unit
+// (optim/model_config.cc).
 #pragma once
 
 #include <cmath>
@@ -49,8 +51,10 @@ struct FieldRelation {
   // One bound, or a lower and an upper one; empty for a predicate.
   std::vector<Bound> bounds;
   double tolerance = 0.0;  // relative, of Comparison::near
-  // A predicate: the fields it reads besides `field`.
+  // A predicate: the fields it reads besides `field`, and what it allows
+  // without values ("a divisor of 360 deg"; may name a field as {path}).
   std::vector<std::string> reads;
+  std::string rule;
   // When it applies ("with a groove"; empty: always or not worth saying) and
   // why it holds, appended to the message. Either may name a field as {path}.
   std::string condition;
@@ -61,6 +65,12 @@ struct FieldRelation {
   std::vector<std::string> paths() const;
   // The same statement with every path prefixed ("crank." + path).
   FieldRelation within(const std::string& prefix) const;
+  // The statement without values: "in (0, piston.length_m)", "groove.
+  // edge_from_skirt_m + groove.width_m < piston.length_m (the groove must not
+  // reach the head end)", "in [4, 2001] with a groove (...)": each path as
+  // name(path), each constant (in the SI unit of `field`) as number(constant).
+  std::string text(const std::function<std::string(const std::string&)>& name,
+                   const std::function<std::string(double)>& number) const;
 };
 
 // How a violation reads: the name of a field and a value of a quantity (in the
@@ -181,12 +191,14 @@ class RelationOf {
     statement_.field = field.path;
     statement_.value = value_.statement();
   }
-  // A predicate on field and the fields it reads: holds(o), else allowed(o)
-  // says what is allowed (in no particular unit; it may name {path}s).
+  // A predicate on field and the fields it reads: rule says what is allowed
+  // without values, holds(o) tests it, else allowed(o) says what is allowed
+  // with the values of o (both in no particular unit; either may name {path}s).
   static RelationOf predicate(FieldOf<Options> field, std::vector<FieldOf<Options>> reads,
-                              Test holds, Text allowed) {
+                              std::string rule, Test holds, Text allowed) {
     RelationOf r(std::move(field));
     for (const auto& read : reads) r.statement_.reads.push_back(read.path);
+    r.statement_.rule = std::move(rule);
     r.holds_ = std::move(holds);
     r.allowed_ = std::move(allowed);
     return r;

@@ -80,21 +80,22 @@ const std::vector<Relation>& relations() {
                     .at_most(ModelLimits::kMaxNodes)
                     .when("with a groove", groove)
                     .because("(both piston ends and both groove edges are nodes)"));
-    // Intervals on the skirt land: 0 (proportional to the land lengths) or leaving at
-    // least one interval for the head land.
+    // Intervals on the skirt land: 0 (half of the land intervals) or leaving at least
+    // one interval for the head land.
     t.push_back(Relation(F(numerics.skirt_land_intervals))
                     .at_least(0.0)
                     .at_most(Sum(F(numerics.axial_nodes)) - 3.0)
                     .when("with a groove", groove));
     t.push_back(Relation(F(numerics.skirt_land_intervals)).at_least(0.0));
     // The memory of the grid, estimated before anything is allocated.
+    constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+    const std::string memory = shortest(ModelLimits::kMaxSimulationBytes / kGiB) + " GiB";
     t.push_back(Relation::predicate(
         F(numerics.axial_nodes), {F(numerics.circumferential_nodes)},
+        "small enough with {numerics.circumferential_nodes} for the grid to need at most " + memory,
         [](const O& o) { return simulation_memory_bytes(o) <= ModelLimits::kMaxSimulationBytes; },
-        [](const O& o) {
-          constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
-          return "small enough for the grid to need at most " +
-                 shortest(ModelLimits::kMaxSimulationBytes / kGiB) + " GiB (" +
+        [memory](const O& o) {
+          return "small enough for the grid to need at most " + memory + " (" +
                  std::to_string(o.numerics.axial_nodes) + " x " +
                  std::to_string(o.numerics.circumferential_nodes) + " nodes need about " +
                  shortest(std::round(10 * simulation_memory_bytes(o) / kGiB) / 10) +
@@ -102,7 +103,7 @@ const std::vector<Relation>& relations() {
         }));
     // A whole number of crank steps per cycle.
     t.push_back(Relation::predicate(
-        F(numerics.step_rad), {},
+        F(numerics.step_rad), {}, "a divisor of 360 deg",
         [](const O& o) {
           const double steps = 2.0 * std::numbers::pi / o.numerics.step_rad;
           return std::abs(steps - std::round(steps)) <= 1e-9 * steps;

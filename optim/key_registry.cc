@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "model/field_relations.h"
 #include "model/number_format.h"
 
 namespace pistonopt {
@@ -26,11 +27,10 @@ KeyRange closed(double lower, double upper, std::string text = {}) {
 KeyRange open_closed(double lower, double upper) { return {lower, upper, true, false, {}}; }
 KeyRange open(double lower, double upper) { return {lower, upper, true, true, {}}; }
 KeyRange any_number() { return {}; }
-// A range that depends on other keys: described here, checked by the relations
-// of the model's options (piston_model_relations) in build_options.
-KeyRange depends(std::string text) {
+// A range that depends on other keys: stated and checked by the relations of
+// the model's options (piston_model_relations).
+KeyRange depends() {
   KeyRange range;
-  range.text = std::move(text);
   range.alone = false;
   return range;
 }
@@ -191,19 +191,18 @@ std::vector<KeySpec> make_registry() {
                         "moment of inertia about a transverse axis through the centre of mass",
                         FIELD(piston.inertia_kg_m2)),
                    "m (3R^2 + L^2) / 12 (solid cylinder)"),
-      real("piston.cm_from_skirt_mm", "mm", kMm, depends("in (0, piston.length_mm)"), kAlways,
+      real("piston.cm_from_skirt_mm", "mm", kMm, depends(), kAlways,
            "centre of mass from the skirt end", FIELD(piston.cm_from_skirt_m)),
-      real("piston.wristpin_from_skirt_mm", "mm", kMm, depends("in (0, piston.length_mm)"), kAlways,
+      real("piston.wristpin_from_skirt_mm", "mm", kMm, depends(), kAlways,
            "wristpin axis from the skirt end", FIELD(piston.wristpin_from_skirt_m)),
-      typical(real("piston.clearance_um", "um", kUm, depends("> 0 and < the piston radius"),
-                   kAlways, "radial clearance c", FIELD(piston.clearance_m)),
+      typical(real("piston.clearance_um", "um", kUm, depends(), kAlways, "radial clearance c",
+                   FIELD(piston.clearance_m)),
               1, 50),
       boolean("groove.enabled", "the piston has an oil groove", FIELD(groove.enabled)),
-      real("groove.edge_from_skirt_mm", "mm", kMm, depends("in (0, piston.length_mm)"),
-           "when groove.enabled = true", "skirt-side edge of the groove from the skirt end",
-           FIELD(groove.edge_from_skirt_m)),
-      real("groove.width_mm", "mm", kMm, depends("> 0, edge + width < piston.length_mm"),
-           "when groove.enabled = true", "groove width", FIELD(groove.width_m)),
+      real("groove.edge_from_skirt_mm", "mm", kMm, depends(), "when groove.enabled = true",
+           "skirt-side edge of the groove from the skirt end", FIELD(groove.edge_from_skirt_m)),
+      real("groove.width_mm", "mm", kMm, depends(), "when groove.enabled = true", "groove width",
+           FIELD(groove.width_m)),
       real("groove.depth_mm", "mm", kMm, positive(), "", "groove depth (for its shear only)",
            FIELD(groove.depth_m)),
       typical(real("crank.speed_rpm", "rpm", kRpm, positive(), kAlways, "crank speed",
@@ -211,17 +210,15 @@ std::vector<KeySpec> make_registry() {
               500, 10000),
       real("crank.radius_mm", "mm", kMm, positive(), kAlways, "crank radius r",
            FIELD(crank.crank_radius_m)),
-      real("crank.rod_length_mm", "mm", kMm,
-           depends("> crank.radius_mm + |crank.offset_mm| (the crank turns through 360 deg)"),
-           kAlways, "connecting-rod length l", FIELD(crank.rod_length_m)),
+      real("crank.rod_length_mm", "mm", kMm, depends(), kAlways, "connecting-rod length l",
+           FIELD(crank.rod_length_m)),
       real("crank.offset_mm", "mm", kMm, any_number(), kAlways,
            "offset s of the cylinder axis from the crank centre", FIELD(crank.offset_m)),
       real("crank.rod_mass_kg", "kg", 1.0, non_negative(), kAlways, "connecting-rod mass",
            FIELD(crank.rod_mass_kg)),
-      with_default(
-          real("crank.rod_cm_from_big_end_mm", "mm", kMm, depends("in [0, crank.rod_length_mm]"),
-               "", "rod centre of mass from the big end", FIELD(crank.rod_cm_from_big_end_m)),
-          "l / 3"),
+      with_default(real("crank.rod_cm_from_big_end_mm", "mm", kMm, depends(), "",
+                        "rod centre of mass from the big end", FIELD(crank.rod_cm_from_big_end_m)),
+                   "l / 3"),
       typical(real("lubricant.viscosity_Pa_s", "Pa_s", 1.0, positive(), kAlways,
                    "dynamic viscosity", FIELD(lubricant.viscosity_Pa_s)),
               0.0001, 0.1),
@@ -288,16 +285,13 @@ std::vector<KeySpec> make_registry() {
       text("numerics.grid", {"custom", "thesis"}, "", "\"custom\"",
            "grid preset: \"custom\" (numerics.axial_nodes x numerics.circumferential_nodes) or "
            "\"thesis\" (17 x 11, the published mesh; not with the node keys in the same layer)"),
-      integer("numerics.axial_nodes",
-              depends("in [3, " + std::to_string(ModelLimits::kMaxNodes) + "]; [4, " +
-                      std::to_string(ModelLimits::kMaxNodes) + "] with a groove"),
+      integer("numerics.axial_nodes", depends(),
               "nodes along the whole piston length, groove edges included",
               FIELD(numerics.axial_nodes)),
       integer("numerics.circumferential_nodes",
               closed(ModelLimits::kMinCircumferentialNodes, ModelLimits::kMaxNodes),
               "nodes per patch (half domain)", FIELD(numerics.circumferential_nodes)),
-      integer("numerics.skirt_land_intervals",
-              depends("in [0, numerics.axial_nodes - 3] with a groove, >= 0 without"),
+      integer("numerics.skirt_land_intervals", depends(),
               "axial intervals on the skirt land; 0: half of the land intervals, whatever the land "
               "lengths",
               FIELD(numerics.skirt_land_intervals)),
@@ -359,9 +353,8 @@ std::vector<KeySpec> make_registry() {
                                      {"linear", PressureInterpolation::linear}},
                                     "interpolation of the table: periodic monotone cubic or linear",
                                     FIELD(pressure.interpolation)),
-      real("pressure.discharge_bar", "bar", kBar, depends("> pressure.shell_bar"),
-           "when pressure.source = \"ideal\"", "ideal cycle: discharge pressure, absolute",
-           FIELD(pressure.ideal.discharge_Pa)),
+      real("pressure.discharge_bar", "bar", kBar, depends(), "when pressure.source = \"ideal\"",
+           "ideal cycle: discharge pressure, absolute", FIELD(pressure.ideal.discharge_Pa)),
       real("pressure.polytropic_exponent", "-", 1.0,
            closed(IdealCycleOptions::kMinPolytropicExponent,
                   IdealCycleOptions::kMaxPolytropicExponent,
@@ -370,8 +363,8 @@ std::vector<KeySpec> make_registry() {
       real("pressure.clearance_volume_fraction", "-", 1.0, open(0.0, 1.0), "",
            "ideal cycle: clearance volume / swept volume",
            FIELD(pressure.ideal.clearance_volume_fraction)),
-      real("pressure.suction_valve_drop_bar", "bar", kBar, depends("in [0, pressure.shell_bar)"),
-           "", "ideal cycle: pressure drop while the suction valve is open",
+      real("pressure.suction_valve_drop_bar", "bar", kBar, depends(), "",
+           "ideal cycle: pressure drop while the suction valve is open",
            FIELD(pressure.ideal.suction_valve_drop_Pa)),
       real("pressure.discharge_valve_overpressure_bar", "bar", kBar, non_negative(), "",
            "ideal cycle: over-pressure while the discharge valve is open",
@@ -380,6 +373,33 @@ std::vector<KeySpec> make_registry() {
 }
 
 #undef FIELD
+
+// KeySpec::relations of every key: each relation whose field a key writes,
+// stated with each field named by the key that writes it and each constant in
+// the key's unit.
+std::vector<KeySpec> with_relations(std::vector<KeySpec> keys) {
+  const auto name = [&keys](const std::string& path) {
+    for (const KeySpec& spec : keys) {
+      for (const std::string& field : spec.fields) {
+        if (field == path) return spec.name;
+      }
+    }
+    return path;
+  };
+  const std::vector<FieldRelation> relations = piston_model_relations();
+  for (KeySpec& spec : keys) {
+    const double scale = spec.si_scale;
+    const auto number = [scale](double constant) { return ten_digits(constant / scale); };
+    for (const FieldRelation& relation : relations) {
+      bool own = false;
+      for (const std::string& field : spec.fields) own = own || field == relation.field;
+      if (!own) continue;
+      if (!spec.relations.empty()) spec.relations += "; ";
+      spec.relations += relation.text(name, number);
+    }
+  }
+  return keys;
+}
 
 std::string bound_text(double value) {
   return std::isinf(value) ? (value > 0 ? "inf" : "-inf") : ten_digits(value);
@@ -417,6 +437,7 @@ bool KeyRange::contains(double value) const {
 }
 
 std::string KeyRange::describe() const {
+  if (!alone) return {};
   if (!text.empty()) return text;
   const bool no_lower = std::isinf(lower), no_upper = std::isinf(upper);
   if (no_lower && no_upper) return "any";
@@ -434,7 +455,9 @@ std::string KeySpec::allowed() const {
     for (const auto& c : choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
     return list;
   }
-  return range.describe();
+  std::string text = range.describe();
+  if (!text.empty() && !relations.empty()) text += "; ";
+  return text + relations;
 }
 
 std::string KeySpec::default_value() const {
@@ -461,7 +484,7 @@ KeyType type_of(const KeyValue& value) {
 }
 
 const std::vector<KeySpec>& key_registry() {
-  static const std::vector<KeySpec> registry = make_registry();
+  static const std::vector<KeySpec> registry = with_relations(make_registry());
   return registry;
 }
 

@@ -5,8 +5,9 @@
 // hints and docs/configuration.md (`pistonopt keys --markdown`) all come from
 // this table; a single-key range is checked here and nowhere else in the
 // config layer, a range set by other keys is a relation of the model's options
-// (piston_model_relations, model/field_relations.h) that build_options words
-// in the keys' units by the fields each key writes. Engineering units exist
+// (piston_model_relations, model/field_relations.h) that the allowed text
+// states and build_options words in the keys' units, both by the fields each
+// key writes. Engineering units exist
 // only in the keys (`clearance_um`); `write` converts to SI, `read` back to
 // the key's unit.
 #pragma once
@@ -56,12 +57,13 @@ struct KeyRange {
   bool upper_open = false;
   // How the range reads ("> 0", "in (0, 10]"); empty: generated from the bounds.
   std::string text;
-  // false: the range depends on other keys and is checked with the whole
-  // config, by the relations of the fields (build_options); the bounds above
-  // are then not used.
+  // false: the range depends on other keys; the relations of the fields state
+  // it (KeySpec::relations) and check it with the whole config
+  // (build_options); the bounds above are then not used.
   bool alone = true;
 
   bool contains(double value) const;
+  // The range as text; empty when it depends on other keys.
   std::string describe() const;
 };
 
@@ -85,9 +87,15 @@ struct KeySpec {
   // The member paths of the fields `write` sets ("piston.clearance_m"); empty
   // for a key build_options interprets (a preset, a path).
   std::vector<std::string> fields;
+  // What the relations between fields (piston_model_relations) allow the
+  // fields this key writes, without values and named in keys, "; " between
+  // them: "in (0, piston.length_mm)"; empty when none constrains them.
+  // key_registry() states it from the relations.
+  std::string relations;
 
   std::string section() const { return name.substr(0, name.find('.')); }
-  std::string allowed() const;  // the range or the choices as text
+  // The range and the relations, or the choices, as text.
+  std::string allowed() const;
   // The default as text: default_text, or read() of default options; empty
   // when the key is required.
   std::string default_value() const;

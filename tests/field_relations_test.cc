@@ -1,8 +1,9 @@
 // The relations between fields of PistonModelOptions (model/field_relations.h):
 // each is violated once through a config, which must name the config key and
 // the values in config units, and once through the SI options, which must name
-// the SI field; every relation of the table is among the cases, and every field
-// a relation names is written by exactly one config key.
+// the SI field; every relation of the table is among the cases, every field a
+// relation names is written by exactly one config key, and the allowed text of
+// each key states the relations on its fields in keys.
 #include "model/field_relations.h"
 
 #include <gtest/gtest.h>
@@ -366,6 +367,81 @@ TEST(FieldRelations, ANestedStructNamesItsOwnFields) {
               "IdealCycleOptions.suction_valve_drop_Pa = -1 is invalid: must be in [0, suction_Pa "
               "= 62400)");
   }
+}
+
+TEST(FieldRelations, TheStatementWithoutValuesNamesEachFieldAndConstant) {
+  const RelationWording si = FieldRelationError::si_wording();
+  const auto constant = [&](double c) { return si.number(FieldSum{}, c); };
+  const auto statement = [&](const std::string& field, std::size_t index) {
+    std::size_t seen = 0;
+    for (const FieldRelation& relation : piston_model_relations()) {
+      if (relation.field == field && seen++ == index) return relation.text(si.name, constant);
+    }
+    ADD_FAILURE() << "no relation " << index << " on " << field;
+    return std::string();
+  };
+  EXPECT_EQ(statement("piston.cm_from_skirt_m", 0), "in (0, piston.length_m)");
+  EXPECT_EQ(statement("piston.clearance_m", 0),
+            "in (0, piston.diameter_m / 2) (less than the piston radius)");
+  EXPECT_EQ(statement("groove.width_m", 1),
+            "groove.edge_from_skirt_m + groove.width_m < piston.length_m (the groove must not "
+            "reach the head end)");
+  EXPECT_EQ(statement("crank.rod_length_m", 0),
+            "> crank.crank_radius_m + |crank.offset_m| (the crank must turn through 360 deg)");
+  EXPECT_EQ(statement("numerics.skirt_land_intervals", 0),
+            "in [0, numerics.axial_nodes - 3] with a groove");
+  EXPECT_EQ(statement("numerics.axial_nodes", 2),
+            "small enough with numerics.circumferential_nodes for the grid to need at most 8 GiB");
+  EXPECT_EQ(statement("pressure.ideal.suction_valve_drop_Pa", 0),
+            "in [0, pressure.ideal.suction_Pa)");
+}
+
+// The allowed text of a key comes from the relations on the fields it writes:
+// it names every other key those relations read, and a key whose range depends
+// on other keys has one.
+TEST(FieldRelations, TheAllowedTextOfAKeyNamesTheKeysItsRelationsRead) {
+  const std::vector<FieldRelation> relations = piston_model_relations();
+  for (const KeySpec& spec : key_registry()) {
+    SCOPED_TRACE(spec.name + ": " + spec.allowed());
+    int own = 0;
+    for (const FieldRelation& relation : relations) {
+      bool constrains = false;
+      for (const std::string& field : spec.fields)
+        constrains = constrains || field == relation.field;
+      if (!constrains) continue;
+      ++own;
+      for (const std::string& path : relation.paths()) {
+        const KeySpec* other = find_key_of_field(path);
+        ASSERT_NE(other, nullptr) << path;
+        if (other->name == spec.name) continue;
+        EXPECT_NE(spec.allowed().find(other->name), std::string::npos)
+            << "does not name " << other->name << " (" << path << ")";
+      }
+    }
+    EXPECT_EQ(own > 0, !spec.relations.empty());
+    if (!spec.range.alone) {
+      EXPECT_GT(own, 0) << "its range depends on other keys";
+    }
+  }
+}
+
+TEST(FieldRelations, TheAllowedTextOfAKeyKeepsItsOwnRangeAndStatesItsRelationsInKeys) {
+  const auto allowed = [](const std::string& key) {
+    const KeySpec* spec = find_key(key);
+    return spec != nullptr ? spec->allowed() : "unknown key " + key;
+  };
+  EXPECT_EQ(allowed("piston.cm_from_skirt_mm"), "in (0, piston.length_mm)");
+  EXPECT_EQ(allowed("crank.rod_length_mm"),
+            "> crank.radius_mm + |crank.offset_mm| (the crank must turn through 360 deg)");
+  EXPECT_EQ(allowed("numerics.skirt_land_intervals"),
+            "in [0, numerics.axial_nodes - 3] with a groove; >= 0");
+  EXPECT_EQ(allowed("numerics.axial_nodes").rfind("in [3, 2001]; in [4, 2001] with a groove", 0),
+            0u);
+  EXPECT_EQ(allowed("pressure.suction_valve_drop_bar"), "in [0, pressure.shell_bar)");
+  // A key with a range of its own and a relation: both.
+  EXPECT_EQ(allowed("numerics.step_deg"), "in [0.0036, 10]; a divisor of 360 deg");
+  // A key no relation constrains: its range alone.
+  EXPECT_EQ(allowed("numerics.circumferential_nodes"), "in [3, 2001]");
 }
 
 }  // namespace
