@@ -199,29 +199,20 @@ std::vector<std::string> summary_figure_names() {
   return names;
 }
 
-std::string unit_of(const std::string& key) {
-  static const std::vector<std::pair<std::string, std::string>> suffixes = {
-      {"_mm3_per_s", "mm³/s"},
-      {"_m3_per_s", "m³/s"},
-      {"_kg_m2", "kg·m²"},
-      {"_Pa_s", "Pa·s"},
-      {"_mm", "mm"},
-      {"_um", "µm"},
-      {"_kg", "kg"},
-      {"_rpm", "rpm"},
-      {"_deg", "deg"},
-      {"_bar", "bar"},
-      {"_Pa", "Pa"},
-      {"_W", "W"},
-      {"_s", "s"},
+std::string display_unit(std::string_view unit) {
+  static const std::vector<std::pair<std::string_view, std::string_view>> forms = {
+      {"-", ""},        {"um", "µm"},       {"m3_per_s", "m³/s"}, {"mm3_per_s", "mm³/s"},
+      {"Pa_s", "Pa·s"}, {"kg_m2", "kg·m²"},
   };
-  for (const auto& [suffix, unit] : suffixes) {
-    if (key.size() > suffix.size() &&
-        key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0) {
-      return unit;
-    }
+  for (const auto& [ascii, display] : forms) {
+    if (unit == ascii) return std::string(display);
   }
-  return "";
+  return std::string(unit);
+}
+
+std::string figure_unit(const std::string& figure) {
+  const std::optional<Figure> id = find_figure(figure);
+  return id ? display_unit(figure_spec(*id).unit) : std::string();
 }
 
 double config_real_value(const PistonModelOptions& options, const std::string& key) {
@@ -315,7 +306,7 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     if (v.key.rfind("groove.", 0) == 0 && !config.base_options.groove.enabled) {
       r.fail("key", "key " + v.key + " has no effect: the base config has groove.enabled = false");
     }
-    v.unit = unit_of(v.key);
+    v.unit = display_unit(info->unit);
     v.lower = *r.real("lower", true);
     v.upper = *r.real("upper", true);
     if (!(v.lower < v.upper)) {

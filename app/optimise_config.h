@@ -52,6 +52,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "model/piston_options.h"
@@ -114,9 +115,14 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
 // their order: what an objective or a constraint may name.
 std::vector<std::string> summary_figure_names();
 
-// The unit a key or figure name carries in its suffix, for people: "mm", "µm",
-// "W", "m³/s", "Pa·s", ...; "" when dimensionless or a count.
-std::string unit_of(const std::string& key);
+// An ASCII unit of the key registry or the figure table as people read it:
+// "um" -> "µm", "m3_per_s" -> "m³/s", "mm3_per_s" -> "mm³/s", "Pa_s" -> "Pa·s",
+// "kg_m2" -> "kg·m²", "-" (dimensionless or a count) -> ""; any other as it is.
+std::string display_unit(std::string_view unit);
+
+// The unit of a figure (figure table) as people read it; "" for a name that
+// is not a figure. A design variable's is DesignVariable::unit.
+std::string figure_unit(const std::string& figure);
 
 // The value of a float config key in the config's unit (from the loaded options;
 // e.g. 7.04 for groove.edge_from_skirt_mm). Throws std::invalid_argument for a

@@ -56,7 +56,7 @@ const char* to_string(OptimiserStatus status);
 
 struct DesignVariable {
   std::string key;     // config key the variable sets, e.g. "groove.width_mm"
-  std::string unit;    // taken from the key's suffix ("mm", "um", "Pa_s", ...), for reports
+  std::string unit;    // the key's unit as people read it ("mm", "µm", "Pa·s"; "" for "-")
   double lower = 0.0;  // bounds, in the key's (config) unit
   double upper = 0.0;
   double initial = 0.0;

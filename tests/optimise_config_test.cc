@@ -374,13 +374,48 @@ TEST(OptimiseConfig, MessagesNameTheFileAndLine) {
 }
 
 TEST(OptimiseConfig, UnitsAndFigureNames) {
-  EXPECT_EQ(unit_of("groove.width_mm"), "mm");
-  EXPECT_EQ(unit_of("piston.clearance_um"), "µm");
-  EXPECT_EQ(unit_of("lubricant.viscosity_Pa_s"), "Pa·s");
-  EXPECT_EQ(unit_of("head_land_flow_mm3_per_s"), "mm³/s");
-  EXPECT_EQ(unit_of("wear_rate_m3_per_s"), "m³/s");
-  EXPECT_EQ(unit_of("power_total_W"), "W");
-  EXPECT_EQ(unit_of("contact_fraction"), "");
+  EXPECT_EQ(display_unit("mm"), "mm");
+  EXPECT_EQ(display_unit("um"), "µm");
+  EXPECT_EQ(display_unit("Pa_s"), "Pa·s");
+  EXPECT_EQ(display_unit("kg_m2"), "kg·m²");
+  EXPECT_EQ(display_unit("-"), "");
+  // A design variable's unit is its registry key's.
+  const OptimiseConfig c = load("base = \"base.toml\"\n" + std::string(R"(
+[[variable]]
+key = "groove.width_mm"
+lower = 1
+upper = 8
+[[variable]]
+key = "piston.clearance_um"
+lower = 2
+upper = 8
+[[variable]]
+key = "lubricant.viscosity_Pa_s"
+lower = 0.001
+upper = 0.01
+[[variable]]
+key = "piston.inertia_kg_m2"
+lower = 1e-6
+upper = 1e-5
+[[variable]]
+key = "surface.pattern_ratio"
+lower = 1
+upper = 6
+)") + kObjective);
+  ASSERT_EQ(c.variables.size(), 5u);
+  EXPECT_EQ(c.variables[0].unit, "mm");
+  EXPECT_EQ(c.variables[1].unit, "µm");
+  EXPECT_EQ(c.variables[2].unit, "Pa·s");
+  EXPECT_EQ(c.variables[3].unit, "kg·m²");
+  EXPECT_EQ(c.variables[4].unit, "");
+  // A figure's from the figure table.
+  EXPECT_EQ(figure_unit("head_land_flow_mm3_per_s"), "mm³/s");
+  EXPECT_EQ(figure_unit("wear_rate_m3_per_s"), "m³/s");
+  EXPECT_EQ(figure_unit("min_film_um"), "µm");
+  EXPECT_EQ(figure_unit("power_total_W"), "W");
+  EXPECT_EQ(figure_unit("contact_fraction"), "");
+  EXPECT_EQ(figure_unit("cycles"), "");
+  EXPECT_EQ(figure_unit("groove.width_mm"), "");
   const auto names = summary_figure_names();
   EXPECT_NE(std::find(names.begin(), names.end(), "power_total_W"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "cycles"), names.end());

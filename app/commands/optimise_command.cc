@@ -71,7 +71,7 @@ class OptimiseProgress {
     char head[64];
     std::snprintf(head, sizeof head, "[%3d/%ld] ", known_, budget_);
     std::string out = head;
-    const std::string unit = pistonopt::unit_of(config_.objective);
+    const std::string unit = pistonopt::figure_unit(config_.objective);
     if (best_) {
       char best[96];
       std::snprintf(best, sizeof best, "best %.6g%s%s (#%d)", best_->objective,

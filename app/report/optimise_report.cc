@@ -42,7 +42,7 @@ std::vector<std::vector<std::string>> comparison_rows(const OptimiseConfig& conf
     const DesignVariable& v = config.variables[i];
     const double a = i < outcome.baseline.x.size() ? outcome.baseline.x[i] : NAN;
     const double b = best != nullptr ? best->x[i] : NAN;
-    rows.push_back({v.key, unit_of(v.key), number6(a), number6(b), change(a, b)});
+    rows.push_back({v.key, v.unit, number6(a), number6(b), change(a, b)});
   }
   rows.push_back({});  // separator
   for (const auto& figure : summary_figure_names()) {
@@ -55,8 +55,8 @@ std::vector<std::vector<std::string>> comparison_rows(const OptimiseConfig& conf
         "min_film_um",          "contact_fraction", "head_land_flow_mm3_per_s"};
     const bool compared = figure == config.objective ||
                           std::find(kCompared.begin(), kCompared.end(), figure) != kCompared.end();
-    rows.push_back({figure + (figure == config.objective ? " (objective)" : ""), unit_of(figure),
-                    number6(a), number6(b), compared ? change(a, b) : ""});
+    rows.push_back({figure + (figure == config.objective ? " (objective)" : ""),
+                    figure_unit(figure), number6(a), number6(b), compared ? change(a, b) : ""});
   }
   rows.push_back({});
   rows.push_back({"status", "", to_string(outcome.baseline.result.status),
@@ -83,7 +83,7 @@ double constraint_quantity(const OptimiseConfig& config, const Evaluation& e, st
 std::string constraint_limit(const OptimiseConfig& config, std::size_t i) {
   if (i < config.constraints.size()) {
     const FigureConstraint& c = config.constraints[i];
-    const std::string unit = unit_of(c.figure);
+    const std::string unit = figure_unit(c.figure);
     return (c.upper ? "≤ " : "≥ ") + shortest(c.limit) + (unit.empty() ? "" : " " + unit);
   }
   return "≥ " + shortest(config.lands.at(i - config.constraints.size()).min_mm) + " mm";
@@ -199,7 +199,7 @@ std::vector<std::string> active_limits(const OptimiseConfig& config, const Evalu
   for (std::size_t i = 0; i < config.variables.size() && i < e.x.size(); ++i) {
     const DesignVariable& v = config.variables[i];
     const double margin = kActiveTolerance * (v.upper - v.lower);
-    const std::string unit = unit_of(v.key).empty() ? "" : " " + unit_of(v.key);
+    const std::string unit = v.unit.empty() ? "" : " " + v.unit;
     if (e.x[i] <= v.lower + margin) {
       out.push_back(v.key + " = " + number6(e.x[i]) + unit + " (lower bound " + shortest(v.lower) +
                     ")");
@@ -351,7 +351,7 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
     }
   }
   md << ". Minimise **" << config.objective << "**"
-     << (unit_of(config.objective).empty() ? "" : " [" + unit_of(config.objective) + "]")
+     << (figure_unit(config.objective).empty() ? "" : " [" + figure_unit(config.objective) + "]")
      << " over " << config.variables.size() << " design variable"
      << (config.variables.size() == 1 ? "" : "s") << ".\n\n";
 
@@ -359,7 +359,7 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
      << "|---|---|---:|---:|---:|---:|\n";
   for (std::size_t i = 0; i < config.variables.size(); ++i) {
     const DesignVariable& v = config.variables[i];
-    md << "| " << v.key << " | " << unit_of(v.key) << " | " << shortest(v.lower) << " | "
+    md << "| " << v.key << " | " << v.unit << " | " << shortest(v.lower) << " | "
        << shortest(v.upper) << " | " << number6(v.initial) << " | "
        << (best != nullptr ? number6(best->x[i]) : "–") << " |\n";
   }
@@ -600,7 +600,7 @@ PlotReport write_optimise_plots(const fs::path& dir, const OptimiseConfig& confi
                 std::to_string(outcome.evaluations.size()) + " designs" +
                 (failed > 0 ? " (" + std::to_string(failed) + " failed, not drawn)" : "")));
   call.text("objective_label",
-            gnuplot_enhanced_escape(with_unit(config.objective, unit_of(config.objective))));
+            gnuplot_enhanced_escape(with_unit(config.objective, figure_unit(config.objective))));
   call.number("baseline_objective", outcome.baseline.objective);
   call.output("convergence_output", "convergence.png");
 
@@ -613,7 +613,7 @@ PlotReport write_optimise_plots(const fs::path& dir, const OptimiseConfig& confi
       write_results(dir / name, run->simulation);
     }
     const std::string objective_unit =
-        unit_of(config.objective).empty() ? "" : " " + unit_of(config.objective);
+        figure_unit(config.objective).empty() ? "" : " " + figure_unit(config.objective);
     call.text(
         "baseline_title",
         gnuplot_enhanced_escape("baseline (" + format_number("%.4g", outcome.baseline.objective) +

@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string labelled(const std::string& name) { return with_unit(name, unit_of(name)); }
+std::string labelled(const std::string& figure) { return with_unit(figure, figure_unit(figure)); }
 
 std::string goal_word(const ParetoOptions& p) { return p.maximise ? "maximise" : "minimise"; }
 
@@ -38,7 +38,7 @@ std::vector<std::vector<std::string>> front_rows(const OptimiseConfig& config,
                                                  const ParetoOutcome& outcome) {
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> header = {"design", "eval"};
-  for (const auto& v : config.variables) header.push_back(labelled(v.key));
+  for (const auto& v : config.variables) header.push_back(with_unit(v.key, v.unit));
   for (const auto& f : table_figures(config)) header.push_back(labelled(f));
   header.emplace_back("note");
   rows.push_back(header);
@@ -79,14 +79,14 @@ std::string design_text(const OptimiseConfig& config, const Evaluation& e) {
     out += format_number("%.4g", e.x[i]);
     if (!config.variables[i].unit.empty()) {
       out += ' ';
-      out += unit_of(config.variables[i].key);
+      out += config.variables[i].unit;
     }
   }
   return out;
 }
 
 std::string figure_value(const std::string& figure, double value) {
-  const std::string unit = unit_of(figure);
+  const std::string unit = figure_unit(figure);
   return format_number("%.4g", value) + (unit.empty() ? "" : " " + unit);
 }
 
@@ -146,7 +146,7 @@ std::string pareto_summary_text(const OptimiseConfig& config, const ParetoOutcom
   if (f.reference.size() == 2) {
     const double ref2 = p.maximise ? -f.reference[1] : f.reference[1];
     out << "hypervolume " << format_number("%.6g", f.hypervolume) << " ["
-        << unit_of(config.objective) << " x " << unit_of(p.figure)
+        << figure_unit(config.objective) << " x " << figure_unit(p.figure)
         << "] against the reference point (" << figure_value(config.objective, f.reference[0])
         << ", " << figure_value(p.figure, ref2) << ")"
         << (p.reference.empty() ? " (the front's worst values + 10 % of its ranges)" : "") << "\n";
