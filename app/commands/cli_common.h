@@ -1,7 +1,9 @@
-// What the commands of the command line share: exit codes, the checks of
-// --out and --resume, Ctrl-C handling and time on the terminal.
+// What the commands of the command line share: exit codes, the options of the
+// commands that run an optimisation-style file, the checks of --out and
+// --resume, Ctrl-C handling and time on the terminal.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -16,6 +18,30 @@ constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitNotConverged = 3;
+
+// The options of a command that runs an optimisation-style file (optimise,
+// pareto, sample).
+struct RunFileArgs {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string out;
+  int jobs = 0;  // 0: the file's own setting
+  bool resume = false;
+  bool plot = false;
+  bool json = false;
+};
+
+// What each of them says in --help.
+struct RunFileHelp {
+  const char* config;   // the positional file
+  const char* out;      // what --out DIR receives
+  const char* jobs;     // what runs at the same time
+  const char* plot;     // what --plot draws
+  const char* history;  // the file --resume continues ("history.csv")
+};
+
+// Declares config, --set, --out, --jobs, --resume, --plot and --json on `command`.
+void add_run_file_options(CLI::App& command, RunFileArgs& args, const RunFileHelp& help);
 
 // Checks --out and the options that need it; prints the error and returns false.
 bool check_out_dir(const std::string& out, bool plot);

@@ -116,30 +116,14 @@ class OptimiseProgress {
 CLI::App* add_optimise_command(CLI::App& app, OptimiseArgs& args) {
   CLI::App* optimise = app.add_subcommand(
       "optimise", "search the design variables of an optimisation file for the least objective");
-  optimise->add_option("config", args.config, "TOML optimisation file (see configs/optimise.toml)")
-      ->required();
-  optimise
-      ->add_option("--set", args.sets,
-                   "override a config key in every evaluation, after the file's own set "
-                   "(repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
-  optimise->add_option("--out", args.out,
-                       "write history.csv (as it goes), report.md, optimise.json and best.toml "
-                       "into DIR");
-  optimise->add_flag("--resume", args.resume,
-                     "continue from DIR/history.csv (needs --out): its designs are not "
-                     "simulated again");
-  optimise
-      ->add_option("--jobs", args.jobs,
-                   "starts of a multi-start run at the same time (default: driver.jobs)")
-      ->check(CLI::Range(1, 4096))
-      ->type_name("N");
-  optimise->add_flag("--json", args.json,
-                     "print the result as one JSON object on stdout (and no progress on stderr)");
-  optimise->add_flag("--plot", args.plot,
-                     "draw the convergence history and the films of the optimum against the "
-                     "baseline with gnuplot into the --out DIR");
+  add_run_file_options(
+      *optimise, args,
+      {"TOML optimisation file (see configs/optimise.toml)",
+       "write history.csv (as it goes), report.md, optimise.json and best.toml into DIR",
+       "starts of a multi-start run at the same time (default: driver.jobs)",
+       "draw the convergence history and the films of the optimum against the baseline with "
+       "gnuplot into the --out DIR",
+       "history.csv"});
   return optimise;
 }
 

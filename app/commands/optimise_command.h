@@ -5,17 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "app/commands/cli_common.h"
+
 namespace pistonopt::cli {
 
-struct OptimiseArgs {
-  std::string config;
-  std::vector<std::string> sets;
-  std::string out;
-  bool resume = false;
-  int jobs = 0;  // 0: the file's driver.jobs
-  bool json = false;
-  bool plot = false;
-};
+using OptimiseArgs = RunFileArgs;  // --jobs: starts at the same time
 
 // Declares the command and its options on `app`, bound to `args`.
 CLI::App* add_optimise_command(CLI::App& app, OptimiseArgs& args);

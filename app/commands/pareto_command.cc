@@ -17,35 +17,15 @@ namespace fs = std::filesystem;
 CLI::App* add_pareto_command(CLI::App& app, ParetoArgs& args) {
   CLI::App* pareto = app.add_subcommand(
       "pareto", "trace the Pareto front of the objective against a second figure ([pareto])");
-  pareto
-      ->add_option("config", args.config,
-                   "TOML optimisation file with a [pareto] table (see configs/pareto.toml)")
-      ->required();
-  pareto
-      ->add_option("--set", args.sets,
-                   "override a config key in every evaluation, after the file's own set "
-                   "(repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
-  pareto->add_option("--out", args.out,
-                     "write evaluations.csv (as it goes), pareto.csv, pareto.json and pareto.md "
-                     "into DIR");
+  add_run_file_options(
+      *pareto, args,
+      {"TOML optimisation file with a [pareto] table (see configs/pareto.toml)",
+       "write evaluations.csv (as it goes), pareto.csv, pareto.json and pareto.md into DIR",
+       "solves (epsilon) or evaluations (nsga2) at the same time (default: [pareto] jobs)",
+       "draw the front (pareto.png) with gnuplot into the --out DIR", "evaluations.csv"});
   pareto->add_option("--method", args.method, "epsilon or nsga2 (default: [pareto] method)")
       ->check(CLI::IsMember({"epsilon", "nsga2"}))
       ->type_name("METHOD");
-  pareto
-      ->add_option("--jobs", args.jobs,
-                   "solves (epsilon) or evaluations (nsga2) at the same time (default: [pareto] "
-                   "jobs)")
-      ->check(CLI::Range(1, 4096))
-      ->type_name("N");
-  pareto->add_flag("--resume", args.resume,
-                   "continue from DIR/evaluations.csv (needs --out): its designs are not "
-                   "simulated again");
-  pareto->add_flag("--plot", args.plot,
-                   "draw the front (pareto.png) with gnuplot into the --out DIR");
-  pareto->add_flag("--json", args.json,
-                   "print the result as one JSON object on stdout (and no progress on stderr)");
   return pareto;
 }
 

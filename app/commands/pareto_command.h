@@ -5,17 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "app/commands/cli_common.h"
+
 namespace pistonopt::cli {
 
-struct ParetoArgs {
-  std::string config;
-  std::vector<std::string> sets;
-  std::string out;
+struct ParetoArgs : RunFileArgs {
   std::string method;  // empty: [pareto] method
-  int jobs = 0;        // 0: [pareto] jobs
-  bool resume = false;
-  bool plot = false;
-  bool json = false;
 };
 
 // Declares the command and its options on `app`, bound to `args`.

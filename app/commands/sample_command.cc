@@ -17,29 +17,13 @@ namespace fs = std::filesystem;
 CLI::App* add_sample_command(CLI::App& app, SampleArgs& args) {
   CLI::App* sample = app.add_subcommand(
       "sample", "evaluate a design of experiments and the sensitivity of its figures ([sample])");
-  sample
-      ->add_option("config", args.config,
-                   "TOML optimisation file with a [sample] table (see configs/sample.toml)")
-      ->required();
-  sample
-      ->add_option("--set", args.sets,
-                   "override a config key in every evaluation, after the file's own set "
-                   "(repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
-  sample->add_option(
-      "--out", args.out,
-      "write evaluations.csv (as it goes), sample.json and sensitivity.csv into DIR");
-  sample->add_option("--jobs", args.jobs, "designs at the same time (default: [sample] jobs)")
-      ->check(CLI::Range(1, 4096))
-      ->type_name("N");
-  sample->add_flag("--resume", args.resume,
-                   "continue from DIR/evaluations.csv (needs --out): its designs are not "
-                   "simulated again");
-  sample->add_flag("--plot", args.plot,
-                   "draw the sensitivity bars (sensitivity.png) with gnuplot into the --out DIR");
-  sample->add_flag("--json", args.json,
-                   "print the result as one JSON object on stdout (and no progress on stderr)");
+  add_run_file_options(
+      *sample, args,
+      {"TOML optimisation file with a [sample] table (see configs/sample.toml)",
+       "write evaluations.csv (as it goes), sample.json and sensitivity.csv into DIR",
+       "designs at the same time (default: [sample] jobs)",
+       "draw the sensitivity bars (sensitivity.png) with gnuplot into the --out DIR",
+       "evaluations.csv"});
   return sample;
 }
 

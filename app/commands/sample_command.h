@@ -6,17 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "app/commands/cli_common.h"
+
 namespace pistonopt::cli {
 
-struct SampleArgs {
-  std::string config;
-  std::vector<std::string> sets;
-  std::string out;
-  int jobs = 0;  // 0: [sample] jobs
-  bool resume = false;
-  bool plot = false;
-  bool json = false;
-};
+using SampleArgs = RunFileArgs;
 
 // Declares the command and its options on `app`, bound to `args`.
 CLI::App* add_sample_command(CLI::App& app, SampleArgs& args);
