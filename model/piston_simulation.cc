@@ -111,13 +111,6 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
   SimulationResult result;
   SimulationSummary& sum = result.summary;
   sum.steps_per_cycle = N;
-  {
-    const SliderCrank crank(options.crank);
-    const double radius = 0.5 * options.piston.diameter_m;
-    sum.indicated_power_W =
-        indicated_power_W(make_cylinder_pressure(options, crank), crank,
-                          std::numbers::pi * radius * radius, options.crank.speed_rad_s);
-  }
   if (request.step_progress) {
     dyn.set_step_observer(
         [&request, &sum](int step, int steps) {
@@ -453,6 +446,13 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
 }  // namespace
 
 SimulationResult simulate(const PistonModelOptions& options, const SimulationRequest& request) {
-  return simulate_level(options, request, Level{});
+  SimulationResult result = simulate_level(options, request, Level{});
+  // Of the pressure cycle alone: once per simulation, not per level.
+  const SliderCrank crank(options.crank);
+  const double radius = 0.5 * options.piston.diameter_m;
+  result.summary.indicated_power_W =
+      indicated_power_W(make_cylinder_pressure(options, crank), crank,
+                        std::numbers::pi * radius * radius, options.crank.speed_rad_s);
+  return result;
 }
 }  // namespace pistonopt

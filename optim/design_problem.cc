@@ -308,4 +308,9 @@ std::optional<Evaluation> DesignProblem::best_feasible() const {
   return *best;
 }
 
+double figure_of(const Evaluation& e, const std::string& figure) {
+  const auto it = e.result.figures.find(figure);
+  return it == e.result.figures.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+}
+
 }  // namespace pistonopt

@@ -111,6 +111,9 @@ struct Evaluation {
   int index = 0;                    // 1-based order of first evaluation
 };
 
+// A figure of an evaluation; NaN when it has none (a failed or invalid design).
+double figure_of(const Evaluation& e, const std::string& figure);
+
 class DesignProblem {
  public:
   DesignProblem(std::vector<DesignVariable> variables, std::string objective_figure,

@@ -38,10 +38,20 @@ UnitPoints unit_designs(const SampleOptions& options, int dimension) {
   return {};
 }
 
-double figure_or_nan(const Evaluation& e, const std::string& figure) {
-  if (!e.result.ok) return std::numeric_limits<double>::quiet_NaN();
-  const auto it = e.result.figures.find(figure);
-  return it == e.result.figures.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+// The unit-cube points in the variables' units.
+std::vector<std::vector<double>> scaled(UnitPoints points,
+                                        const std::vector<DesignVariable>& variables) {
+  for (auto& x : points) {
+    for (std::size_t i = 0; i < variables.size(); ++i) {
+      x[i] = variables[i].lower + x[i] * (variables[i].upper - variables[i].lower);
+    }
+  }
+  return points;
+}
+
+// The figure for the estimators: NaN for a design that failed.
+double estimator_value(const Evaluation& e, const std::string& figure) {
+  return e.result.ok ? figure_of(e, figure) : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace
@@ -67,19 +77,20 @@ long sample_size(const SampleOptions& options, int dimension) {
 
 std::vector<std::vector<double>> sample_designs(const SampleOptions& options,
                                                 const std::vector<DesignVariable>& variables) {
-  std::vector<std::vector<double>> designs =
-      unit_designs(options, static_cast<int>(variables.size()));
-  for (auto& x : designs) {
-    for (std::size_t i = 0; i < variables.size(); ++i) {
-      x[i] = variables[i].lower + x[i] * (variables[i].upper - variables[i].lower);
-    }
-  }
-  return designs;
+  return scaled(unit_designs(options, static_cast<int>(variables.size())), variables);
 }
 
 SampleOutcome run_sample(DesignProblem& problem, const SampleOptions& options,
                          const std::vector<std::string>& figures, const SampleHooks& hooks) {
-  const std::vector<std::vector<double>> designs = sample_designs(options, problem.variables());
+  const int dimension = static_cast<int>(problem.dimension());
+  // A Morris sample keeps its design: the effects need the paths' step order.
+  const MorrisDesign morris =
+      options.method == SamplingMethod::morris
+          ? morris_points(dimension, options.designs, options.morris_levels, options.seed)
+          : MorrisDesign{};
+  const std::vector<std::vector<double>> designs =
+      options.method == SamplingMethod::morris ? scaled(morris.points, problem.variables())
+                                               : sample_designs(options, problem.variables());
   const int n = static_cast<int>(designs.size());
   SampleOutcome outcome;
   outcome.designs.resize(designs.size());
@@ -98,19 +109,14 @@ SampleOutcome run_sample(DesignProblem& problem, const SampleOptions& options,
   }
   if (outcome.stopped) return outcome;  // no indices from part of a design
 
-  const int dimension = static_cast<int>(problem.dimension());
   if (options.method != SamplingMethod::saltelli && options.method != SamplingMethod::morris) {
     return outcome;
   }
-  const MorrisDesign morris =
-      options.method == SamplingMethod::morris
-          ? morris_points(dimension, options.designs, options.morris_levels, options.seed)
-          : MorrisDesign{};
   for (const std::string& figure : figures) {
     FigureSensitivity s;
     s.figure = figure;
     std::vector<double> values;
-    for (const auto& e : outcome.designs) values.push_back(figure_or_nan(e, figure));
+    for (const auto& e : outcome.designs) values.push_back(estimator_value(e, figure));
     try {
       if (options.method == SamplingMethod::saltelli) {
         s.sobol = sobol_indices(values, dimension, options.designs,

@@ -150,11 +150,6 @@ std::string format_number(const char* format, double value) {
   return buffer;
 }
 
-double figure_of(const Evaluation& e, const std::string& figure) {
-  const auto it = e.result.figures.find(figure);
-  return it == e.result.figures.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
-}
-
 std::string with_unit(const std::string& name, const std::string& unit) {
   return unit.empty() ? name : name + " [" + unit + "]";
 }

@@ -74,10 +74,9 @@ std::string near_optimal_text(const OptimiseConfig& config, const OptimiseOutcom
 std::vector<std::string> sensitivity_lines(const OptimiseConfig& config,
                                            const OptimiseOutcome& outcome);
 // Small formatting helpers shared with the Pareto report: a printf-formatted
-// number ("–" for NaN, "inf" / "-inf"); a figure of an evaluation (NaN when it
-// has none); "name [unit]" (name alone for an empty unit).
+// number ("–" for NaN, "inf" / "-inf"); "name [unit]" (name alone for an empty
+// unit). figure_of (optim/design_problem.h) reads a figure of an evaluation.
 std::string format_number(const char* format, double value);
-double figure_of(const Evaluation& e, const std::string& figure);
 std::string with_unit(const std::string& name, const std::string& unit);
 std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome& outcome);
 

@@ -24,12 +24,11 @@ struct FigureRange {
 FigureRange range_of(const SampleOutcome& outcome, const std::string& figure) {
   FigureRange r;
   for (const Evaluation& e : outcome.designs) {
-    if (!e.result.ok) continue;
-    const auto it = e.result.figures.find(figure);
-    if (it == e.result.figures.end() || !std::isfinite(it->second)) continue;
-    r.min = std::min(r.min, it->second);
-    r.max = std::max(r.max, it->second);
-    r.mean += it->second;
+    const double value = figure_of(e, figure);
+    if (!e.result.ok || !std::isfinite(value)) continue;
+    r.min = std::min(r.min, value);
+    r.max = std::max(r.max, value);
+    r.mean += value;
     ++r.designs;
   }
   if (r.designs > 0) r.mean /= r.designs;
