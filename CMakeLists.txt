@@ -66,6 +66,22 @@ find_package(Ceres 2.1 REQUIRED)
 # pagmo2 (Debian: libpagmo-dev): NSGA-II and the hypervolume of `pistonopt pareto`.
 find_package(Pagmo 2.18 REQUIRED)
 
+# --- Precompiled headers: the standard library and Eigen for the simulator and
+# the design layer, GoogleTest for the tests, parsed once per target (for the
+# tests once for all of them) instead of once per file. Not for pistonopt_app: a
+# precompiled CLI11, toml++ or nlohmann-json costs its files more to load than
+# they spend parsing what they include (gcc 12 and clang 14 alike).
+# -DPISTONOPT_PCH=OFF compiles every file on its own includes. ---
+option(PISTONOPT_PCH "Precompile the shared external headers of each layer" ON)
+set(PISTONOPT_STD_HEADERS <algorithm> <cmath> <cstddef> <filesystem> <fstream> <functional>
+                          <map> <optional> <sstream> <stdexcept> <string> <string_view> <vector>)
+function(pistonopt_precompile target)
+  if(PISTONOPT_PCH)
+    target_precompile_headers(${target} PRIVATE ${PISTONOPT_STD_HEADERS} ${ARGN})
+  endif()
+endfunction()
+# --- end precompiled headers ---
+
 function(pistonopt_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                            -Wno-sign-conversion)
@@ -83,6 +99,7 @@ target_include_directories(pistonopt_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(pistonopt_model PUBLIC cxx_std_20)
 target_link_libraries(pistonopt_model PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
 pistonopt_warnings(pistonopt_model)
+pistonopt_precompile(pistonopt_model <Eigen/Core> <Eigen/SparseCore>)
 
 # pistonopt_optim: key registry, figures, design problem, drivers, Pareto,
 # designs of experiments and sensitivity indices (Boost.Random's Sobol); the
@@ -94,6 +111,7 @@ target_link_libraries(pistonopt_optim PUBLIC pistonopt::model
                                       PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres Pagmo::pagmo
                                               Boost::headers)
 pistonopt_warnings(pistonopt_optim)
+pistonopt_precompile(pistonopt_optim <Eigen/Core> <Eigen/SparseCore>)
 pistonopt_fuzz_coverage(pistonopt_optim)
 
 # pistonopt_app: TOML, CSV and JSON, reports and plots, the commands of the CLI.
@@ -111,7 +129,7 @@ pistonopt_warnings(pistonopt_app)
 pistonopt_fuzz_coverage(pistonopt_app)
 
 add_executable(pistonopt app/main.cc)
-target_link_libraries(pistonopt PRIVATE pistonopt::app CLI11::CLI11)
+target_link_libraries(pistonopt PRIVATE pistonopt::app)
 pistonopt_warnings(pistonopt)
 
 # Library examples: examples/NAME.cc -> build/examples/NAME.
@@ -136,6 +154,14 @@ if(PISTONOPT_BUILD_TESTS)
   # *_verification_test.cc are the slower convergence/verification studies and
   # get the "verification" label, the rest "unit", but for the tests whose
   # suite name ends in "Slow" (whole optimisations and fronts): label "slow".
+  # The test code itself is assertions around library calls: -O1 compiles it in
+  # about 60 % of the time of -O3, and under the sanitizers -O0 halves it again
+  # and leaves the run time as it is; the libraries keep the build type's flags.
+  if(PISTONOPT_SANITIZE)
+    set(PISTONOPT_TEST_OPT -O0)
+  else()
+    set(PISTONOPT_TEST_OPT $<$<CONFIG:Release>:-O1>)
+  endif()
   function(pistonopt_add_test source)
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
@@ -154,14 +180,17 @@ if(PISTONOPT_BUILD_TESTS)
       PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       PISTONOPT_BINARY="$<TARGET_FILE:pistonopt>")
     pistonopt_warnings(${name})
-    # The test code itself is assertions around library calls: -O1 compiles it
-    # in about 60 % of the time of -O3; the libraries keep the build type's flags.
-    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
-    if(PISTONOPT_SANITIZE)
-      # Under the sanitizers -O0 halves the tests' compile time (3.1 to 1.5 min
-      # on 2 cores) and leaves their run time as it is (the libraries stay -O1).
-      target_compile_options(${name} PRIVATE -O0)
+    # One precompiled header (GoogleTest) for every test program: the first one
+    # builds it, the others (same compile flags) reuse it.
+    get_property(pch_owner GLOBAL PROPERTY PISTONOPT_TEST_PCH_OWNER)
+    if(NOT PISTONOPT_PCH)
+    elseif(pch_owner)
+      target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+    else()
+      pistonopt_precompile(${name} <gtest/gtest.h>)
+      set_property(GLOBAL PROPERTY PISTONOPT_TEST_PCH_OWNER ${name})
     endif()
+    target_compile_options(${name} PRIVATE ${PISTONOPT_TEST_OPT})
     if(name MATCHES "_verification_test$")
       set(label verification)
     else()

@@ -11,8 +11,7 @@
 namespace pistonopt_test {
 
 inline std::string coarse_pareto_problem() {
-  return "base = " +
-         pistonopt::json_quote(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml") +
+  return "base = " + pistonopt::json_quote(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml")) +
          "\n"
          "set = [\"numerics.axial_nodes = 9\", \"numerics.circumferential_nodes = 5\",\n"
          "       \"numerics.step_deg = 2\", \"surface.roughness_um = 0.6\",\n"

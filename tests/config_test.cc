@@ -601,7 +601,7 @@ namespace pistonopt {
 namespace {
 
 TEST(GridPresetTest, ThesisPresetFromSetReplacesTheFileGrid) {
-  const std::string base = std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml";
+  const std::string base = PISTONOPT_SOURCE_DIR "/configs/base.toml";
   const PistonModelOptions o = load_config(base, {"numerics.grid=thesis"});
   EXPECT_EQ(o.numerics.axial_nodes, 17);
   EXPECT_EQ(o.numerics.circumferential_nodes, 11);

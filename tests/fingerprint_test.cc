@@ -25,7 +25,7 @@ OptimiseConfig config(const std::string& extra = "", double film_limit = 1.5) {
           "[objective]\nfigure = \"power_total_W\"\n"
           "[[constraint]]\nfigure = \"min_film_um\"\nmin = " +
           std::to_string(film_limit) + "\nreason = \"test\"\n",
-      std::string(PISTONOPT_SOURCE_DIR) + "/configs", {}, "fingerprint.toml");
+      std::string(PISTONOPT_SOURCE_DIR "/configs"), {}, "fingerprint.toml");
 }
 
 std::string refusal(const fs::path& history, const OptimiseConfig& now) {

@@ -65,7 +65,7 @@ TEST_P(MeshContinuityTest, FiguresLieOnASmoothCurveAcrossAnOldNodeSwitch) {
     std::snprintf(text, sizeof text, "%s=%.9g", s.key, value);
     overrides.emplace_back(text);
     const PistonModelOptions o =
-        load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml", overrides);
+        load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"), overrides);
     const SimulationResult r = simulate(o);
     ASSERT_TRUE(r.summary.converged()) << text << ": " << r.summary.brief();
     x.push_back(value);

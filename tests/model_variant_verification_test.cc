@@ -32,7 +32,7 @@ namespace pistonopt {
 namespace {
 
 PistonModelOptions thesis_base() {
-  return load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml",
+  return load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"),
                      {"numerics.axial_nodes=17", "numerics.circumferential_nodes=11"});
 }
 

@@ -14,7 +14,7 @@ namespace pistonopt {
 namespace {
 
 PistonModelOptions thesis_grid_options(bool inertia) {
-  return load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml",
+  return load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"),
                      {"numerics.axial_nodes=17", "numerics.circumferential_nodes=11",
                       std::string("model.inertia=") + (inertia ? "true" : "false")});
 }

@@ -21,7 +21,7 @@ PistonModelOptions options(std::vector<std::string> overrides = {}, bool thesis 
     overrides.insert(overrides.begin(), "numerics.circumferential_nodes=11");
     overrides.insert(overrides.begin(), "numerics.axial_nodes=17");
   }
-  return load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml", overrides);
+  return load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"), overrides);
 }
 
 SimulationResult run(const PistonModelOptions& o, const SimulationRequest& r = {}) {

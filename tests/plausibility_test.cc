@@ -16,7 +16,7 @@ namespace pistonopt {
 namespace {
 
 PistonModelOptions base(std::vector<std::string> overrides = {}) {
-  return load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml", overrides);
+  return load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"), overrides);
 }
 
 TEST(Plausibility, TheBaseCaseHasNoWarnings) {
@@ -78,8 +78,8 @@ TEST(Plausibility, FrictionAboveAFifthOfTheIndicatedPowerIsNamed) {
 // case's ideal cycle and its measured table.
 TEST(Plausibility, TheBaseCaseLosesAFewPercentOfItsIndicatedPower) {
   for (const char* source : {"base.toml", "base_table.toml"}) {
-    const PistonModelOptions o = load_config(
-        std::string(PISTONOPT_SOURCE_DIR) + "/configs/" + source, {"numerics.grid=thesis"});
+    const PistonModelOptions o = load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/") + source,
+                                             {"numerics.grid=thesis"});
     const SimulationResult r = simulate(o);
     ASSERT_TRUE(r.summary.converged()) << source;
     const double share = r.summary.power_total_W / r.summary.indicated_power_W;

@@ -18,7 +18,7 @@ SimulationResult simulate_base(const std::vector<std::string>& overrides, double
   all.insert(all.end(), overrides.begin(), overrides.end());
   SimulationRequest request;
   request.snapshot_crank_deg = {crank_deg};
-  return simulate(load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml", all),
+  return simulate(load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"), all),
                   request);
 }
 

@@ -89,7 +89,7 @@ TEST(PressureTable, RejectsMalformedFilesNamingFileAndLine) {
 // header states; it is printed to 1e-6 bar (0.1 Pa), and its knots are 2 deg apart, so the
 // ideal cycle at those angles must match to the printing resolution.
 TEST(PressureTable, ExampleTableMatchesItsIdealCycle) {
-  const std::string path = std::string(PISTONOPT_SOURCE_DIR) + "/configs/pressure_r600a_lbp.csv";
+  const std::string path = PISTONOPT_SOURCE_DIR "/configs/pressure_r600a_lbp.csv";
   const CylinderPressure table = from_csv(path, PressureInterpolation::linear);
   SliderCrankOptions crank_options;  // r = 11.4 mm, l = 47 mm, s = 2.7 mm
   const SliderCrank crank(crank_options);

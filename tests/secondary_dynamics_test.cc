@@ -17,7 +17,7 @@ namespace {
 PistonModelOptions thesis_options(std::vector<std::string> overrides = {}) {
   overrides.push_back("numerics.axial_nodes=17");
   overrides.push_back("numerics.circumferential_nodes=11");
-  return load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml", overrides);
+  return load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"), overrides);
 }
 
 // Every accepted crank step, also those whose last Newton update was taken
@@ -127,7 +127,7 @@ TEST(MultistepStateAtFinerStep, ExactForCubicsAndFourthOrderInThePose) {
 // order within a cycle, the cycle counted from 1; watching changes no figure.
 TEST(StepProgress, ReportsEveryHundredthOfEachCycleAndChangesNothing) {
   const PistonModelOptions o =
-      load_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml",
+      load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"),
                   {"numerics.axial_nodes=9", "numerics.circumferential_nodes=5",
                    "numerics.step_deg=1", "numerics.max_cycles=3"});
   const SimulationResult plain = simulate(o);

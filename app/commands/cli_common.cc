@@ -198,22 +198,4 @@ bool start_recorded_run(const OptimiseConfig& config, const std::string& out, bo
   return lock.acquire(out);  // one run per --out directory
 }
 
-void add_run_file_options(CLI::App& command, RunFileArgs& args, const RunFileHelp& help) {
-  command.add_option("config", args.config, help.config)->required();
-  command
-      .add_option("--set", args.sets,
-                  "override a config key in every evaluation, after the file's own set "
-                  "(repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
-  command.add_option("--out", args.out, help.out);
-  command.add_option("--jobs", args.jobs, help.jobs)->check(CLI::Range(1, 4096))->type_name("N");
-  command.add_flag("--resume", args.resume,
-                   std::string("continue from DIR/") + help.history +
-                       " (needs --out): its designs are not simulated again");
-  command.add_flag("--plot", args.plot, help.plot);
-  command.add_flag("--json", args.json,
-                   "print the result as one JSON object on stdout (and no progress on stderr)");
-}
-
 }  // namespace pistonopt::cli

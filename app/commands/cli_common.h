@@ -3,7 +3,6 @@
 // --resume, Ctrl-C handling and time on the terminal.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -31,7 +30,7 @@ struct RunFileArgs {
   bool json = false;
 };
 
-// What each of them says in --help.
+// What each of them says in --help (command_line.cc declares them on CLI11).
 struct RunFileHelp {
   const char* config;   // the positional file
   const char* out;      // what --out DIR receives
@@ -39,9 +38,6 @@ struct RunFileHelp {
   const char* plot;     // what --plot draws
   const char* history;  // the file --resume continues ("history.csv")
 };
-
-// Declares config, --set, --out, --jobs, --resume, --plot and --json on `command`.
-void add_run_file_options(CLI::App& command, RunFileArgs& args, const RunFileHelp& help);
 
 // Checks --out and the options that need it; prints the error and returns false.
 bool check_out_dir(const std::string& out, bool plot);

@@ -113,20 +113,6 @@ class OptimiseProgress {
 
 }  // namespace
 
-CLI::App* add_optimise_command(CLI::App& app, OptimiseArgs& args) {
-  CLI::App* optimise = app.add_subcommand(
-      "optimise", "search the design variables of an optimisation file for the least objective");
-  add_run_file_options(
-      *optimise, args,
-      {"TOML optimisation file (see configs/optimise.toml)",
-       "write history.csv (as it goes), report.md, optimise.json and best.toml into DIR",
-       "starts of a multi-start run at the same time (default: driver.jobs)",
-       "draw the convergence history and the films of the optimum against the baseline with "
-       "gnuplot into the --out DIR",
-       "history.csv"});
-  return optimise;
-}
-
 int run_optimise_command(const OptimiseArgs& args) {
   std::optional<pistonopt::OptimiseConfig> loaded =
       load_run_file(args.config, args.sets, args.out, args.plot, args.resume, "history.csv");

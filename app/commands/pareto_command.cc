@@ -14,21 +14,6 @@
 namespace pistonopt::cli {
 namespace fs = std::filesystem;
 
-CLI::App* add_pareto_command(CLI::App& app, ParetoArgs& args) {
-  CLI::App* pareto = app.add_subcommand(
-      "pareto", "trace the Pareto front of the objective against a second figure ([pareto])");
-  add_run_file_options(
-      *pareto, args,
-      {"TOML optimisation file with a [pareto] table (see configs/pareto.toml)",
-       "write evaluations.csv (as it goes), pareto.csv, pareto.json and pareto.md into DIR",
-       "solves (epsilon) or evaluations (nsga2) at the same time (default: [pareto] jobs)",
-       "draw the front (pareto.png) with gnuplot into the --out DIR", "evaluations.csv"});
-  pareto->add_option("--method", args.method, "epsilon or nsga2 (default: [pareto] method)")
-      ->check(CLI::IsMember({"epsilon", "nsga2"}))
-      ->type_name("METHOD");
-  return pareto;
-}
-
 int run_pareto_command(const ParetoArgs& args) {
   std::optional<pistonopt::OptimiseConfig> loaded =
       load_run_file(args.config, args.sets, args.out, args.plot, args.resume, "evaluations.csv");

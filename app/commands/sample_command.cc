@@ -14,19 +14,6 @@
 namespace pistonopt::cli {
 namespace fs = std::filesystem;
 
-CLI::App* add_sample_command(CLI::App& app, SampleArgs& args) {
-  CLI::App* sample = app.add_subcommand(
-      "sample", "evaluate a design of experiments and the sensitivity of its figures ([sample])");
-  add_run_file_options(
-      *sample, args,
-      {"TOML optimisation file with a [sample] table (see configs/sample.toml)",
-       "write evaluations.csv (as it goes), sample.json and sensitivity.csv into DIR",
-       "designs at the same time (default: [sample] jobs)",
-       "draw the sensitivity bars (sensitivity.png) with gnuplot into the --out DIR",
-       "evaluations.csv"});
-  return sample;
-}
-
 namespace {
 
 // A line on stderr at most every 5 s and at the end: designs done, elapsed

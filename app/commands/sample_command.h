@@ -2,7 +2,6 @@
 // optimisation file ([sample]), with the global sensitivity of its figures.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
@@ -11,9 +10,6 @@
 namespace pistonopt::cli {
 
 using SampleArgs = RunFileArgs;
-
-// Declares the command and its options on `app`, bound to `args`.
-CLI::App* add_sample_command(CLI::App& app, SampleArgs& args);
 
 // Runs the parsed command; returns the exit code (cli_common.h).
 int run_sample_command(const SampleArgs& args);

@@ -15,29 +15,6 @@
 namespace pistonopt::cli {
 namespace fs = std::filesystem;
 
-CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
-  CLI::App* simulate =
-      app.add_subcommand("simulate", "simulate one converged piston cycle from a config");
-  simulate->add_option("config", args.config, "TOML configuration file")->required();
-  simulate
-      ->add_option("--set", args.sets,
-                   "override a config key, e.g. --set piston.clearance_um=4 (repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
-  simulate->add_option("--out", args.out,
-                       "write summary.json and cycle.csv (and the plots) into DIR");
-  simulate->add_flag("--plot", args.plot, "draw PNG plots with gnuplot into the --out DIR");
-  simulate->add_flag("--json", args.json, "print the summary as one JSON object on stdout");
-  simulate
-      ->add_option("--pressure-at", args.pressure_at_deg,
-                   "write the film pressure field at this crank angle [deg] into the --out DIR "
-                   "as pressure_<deg>deg.csv (repeatable; the nearest crank step is used)")
-      ->check(CLI::Range(-3600.0, 3600.0))
-      ->allow_extra_args(false)
-      ->type_name("DEG");
-  return simulate;
-}
-
 namespace {
 
 // The pressure fields of an earlier run into the same directory, so that the

@@ -11,31 +11,6 @@
 namespace pistonopt::cli {
 namespace fs = std::filesystem;
 
-CLI::App* add_study_command(CLI::App& app, StudyArgs& args) {
-  CLI::App* study = app.add_subcommand(
-      "study", "run the cases of a parametric study file in parallel and tabulate them");
-  study->add_option("config", args.study, "TOML study file (see configs/study.toml)")->required();
-  study
-      ->add_option("--set", args.sets,
-                   "override a config key in every case, after the study's own set and before "
-                   "the case's (repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
-  study->add_option(
-      "--out", args.out,
-      "write study.csv, study.md, study.json and <case>/{summary.json,cycle.csv} into DIR");
-  study
-      ->add_option("--jobs", args.jobs,
-                   "cases run at the same time (default: the number of hardware threads)")
-      ->check(CLI::Range(1, 4096))
-      ->type_name("N");
-  study->add_flag("--plot", args.plot,
-                  "draw per-group overlay PNGs with gnuplot into the --out DIR");
-  study->add_flag("--json", args.json,
-                  "print {\"cases\": [...]} as JSON on stdout (and no progress on stderr)");
-  return study;
-}
-
 int run_study_command(const StudyArgs& args) {
   if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
 
@@ -55,8 +30,12 @@ int run_study_command(const StudyArgs& args) {
               << study.groups.size() << " groups\n";
     progress = [](const pistonopt::StudyProgress& p) {
       const pistonopt::StudyCaseResult& r = *p.result;
-      std::string line = "[" + std::to_string(p.finished) + "/" + std::to_string(p.total) + "] " +
-                         p.study_case->name + "  " + pistonopt::to_string(r.status);
+      char count[48];
+      std::snprintf(count, sizeof count, "[%zu/%zu] ", p.finished, p.total);
+      std::string line = count;
+      line += p.study_case->name;
+      line += "  ";
+      line += pistonopt::to_string(r.status);
       if (r.simulated()) {
         char time[32];
         std::snprintf(time, sizeof time, "  (%d cycles, %.1f s)", r.simulation.summary.cycles,

@@ -1,7 +1,6 @@
 // pistonopt study: the cases of a parametric study, in parallel, tabulated.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
@@ -15,9 +14,6 @@ struct StudyArgs {
   bool json = false;
   int jobs = 0;
 };
-
-// Declares the command and its options on `app`, bound to `args`.
-CLI::App* add_study_command(CLI::App& app, StudyArgs& args);
 
 // Runs the parsed command; returns the exit code (cli_common.h).
 int run_study_command(const StudyArgs& args);
