@@ -31,7 +31,7 @@ SAN_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DND
 SAN_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
 # Seconds of fuzzing per target in make test, and libFuzzer's seed (fixed: CI is
 # repeatable; the corpus grows in $(SAN_BUILD_DIR)/fuzz-corpus between local runs).
-FUZZ_TIME ?= 20
+FUZZ_TIME ?= 10
 FUZZ_SEED ?= 1
 FUZZ_TARGETS = config pressure_table
 

@@ -61,6 +61,17 @@ Fingerprint run_fingerprint(const OptimiseConfig& config) {
   for (const LandLimit& land : config.lands) {
     f.emplace_back(land.name, ">= " + shortest(land.min_mm) + " mm");
   }
+  for (const OperatingPoint& point : config.operating_points) {
+    std::string text = "weight " + shortest(point.weight) + "; set";
+    for (const auto& entry : point.sets) text += " [" + entry + "]";
+    if (point.model.pressure_table.crank_deg.size() > 0) {
+      text += "; pressure table " + samples_checksum(point.model.pressure_table);
+    }
+    f.emplace_back("operating point " + point.name, text);
+  }
+  if (!config.operating_points.empty()) {
+    f.emplace_back("over_points", to_string(config.over_points));
+  }
   f.emplace_back("warm_start", config.warm_start ? "true" : "false");
   return f;
 }

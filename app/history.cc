@@ -11,6 +11,7 @@
 
 #include "app/optimise_config.h"
 #include "app/output.h"
+#include "optim/figures.h"
 
 namespace pistonopt {
 namespace {
@@ -134,10 +135,16 @@ std::string HistoryLayout::row(const Evaluation& e) const {
   return out + "\n";
 }
 
-HistoryLayout history_layout(const std::vector<DesignVariable>& variables) {
+HistoryLayout history_layout(const std::vector<DesignVariable>& variables,
+                             const std::vector<OperatingPoint>& points) {
   HistoryLayout layout;
   for (const auto& v : variables) layout.variables.push_back(v.key);
   layout.figures = summary_figure_names();
+  for (const OperatingPoint& point : points) {
+    for (const std::string& figure : physical_figure_names()) {
+      layout.figures.push_back(point_figure(point.name, figure));
+    }
+  }
   return layout;
 }
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "optim/design_problem.h"
+#include "optim/operating_map.h"
 
 namespace pistonopt {
 
@@ -37,8 +38,10 @@ struct HistoryLayout {
   std::string row(const Evaluation& e) const;  // one line, with the newline
 };
 
-// The layout of a problem's history with the numeric summary figures as columns.
-HistoryLayout history_layout(const std::vector<DesignVariable>& variables);
+// The layout of a problem's history with the numeric summary figures as columns,
+// then for each operating point its physical figures ("<point>.<figure>").
+HistoryLayout history_layout(const std::vector<DesignVariable>& variables,
+                             const std::vector<OperatingPoint>& points = {});
 
 // Appends rows to a history file, each written and flushed at once.
 class HistoryWriter {

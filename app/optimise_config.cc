@@ -31,29 +31,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> set_entries(const toml::table& root, const std::string& source,
-                                     const fs::path& base_dir) {
-  std::vector<std::string> entries;
-  const toml::node* node = root.get("set");
-  if (node == nullptr) return entries;
-  const toml::array* array = node->as_array();
-  if (array == nullptr) {
-    throw OptimiseConfigError(toml_where(source, *node) +
-                              ": set must be an array of \"KEY=VALUE\" strings");
-  }
-  for (const toml::node& element : *array) {
-    const auto* text = element.as_string();
-    if (text == nullptr || text->get().find('=') == std::string::npos) {
-      throw OptimiseConfigError(toml_where(source, element) +
-                                ": every entry of set must be a \"KEY=VALUE\" string, got " +
-                                (text == nullptr ? std::string("a value that is not a string")
-                                                 : "\"" + text->get() + "\""));
-    }
-    entries.push_back(resolve_table_override(text->get(), base_dir));
-  }
-  return entries;
-}
-
 }  // namespace
 
 std::vector<std::string> summary_figure_names() {
@@ -74,7 +51,8 @@ std::string display_unit(std::string_view unit) {
 }
 
 std::string figure_unit(const std::string& figure) {
-  const std::optional<Figure> id = find_figure(figure);
+  const auto at_point = split_point_figure(figure);
+  const std::optional<Figure> id = find_figure(at_point ? at_point->second : figure);
   return id ? display_unit(figure_spec(*id).unit) : std::string();
 }
 
@@ -101,10 +79,10 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
                               std::to_string(begin.column) +
                               ": TOML syntax error: " + std::string(e.description()));
   }
-  check_known_keys<OptimiseConfigError>(
-      root,
-      {"base", "set", "variable", "objective", "constraint", "lands", "driver", "pareto", "sample"},
-      src, "the optimisation file");
+  check_known_keys<OptimiseConfigError>(root,
+                                        {"base", "set", "variable", "objective", "constraint",
+                                         "operating_point", "lands", "driver", "pareto", "sample"},
+                                        src, "the optimisation file");
   const TableReader top(root, src, src, "the optimisation file");
 
   OptimiseConfig config;
@@ -113,7 +91,7 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
   if (base.empty()) top.fail("base", "base must name the model config file");
   config.base_config =
       fs::path(base).is_absolute() ? base : (dir / base).lexically_normal().string();
-  config.overrides = set_entries(root, src, dir);
+  config.overrides = set_entries(root, src, dir);  // then the command line's
   config.overrides.insert(config.overrides.end(), extra_overrides.begin(), extra_overrides.end());
 
   // The base config must exist and load with the overrides shared by every evaluation.
@@ -201,10 +179,20 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     throw OptimiseConfigError(src + ": the optimisation file has no [objective]");
   }
   {
-    check_known_keys<OptimiseConfigError>(*objective, {"figure", "near_optimal"}, src,
-                                          "[objective]");
+    check_known_keys<OptimiseConfigError>(*objective, {"figure", "near_optimal", "over_points"},
+                                          src, "[objective]");
     const TableReader r(*objective, src, toml_where(src, *objective), "[objective]");
     config.objective = check_figure(r, "figure", *r.text("figure", true));
+    if (const auto over = r.text("over_points")) {
+      const auto aggregate = parse_point_aggregate(*over);
+      if (!aggregate) {
+        r.fail("over_points", "over_points = \"" + *over + "\" must be weighted_mean or max");
+      }
+      if (!root.contains("operating_point")) {
+        r.fail("over_points", "over_points needs [[operating_point]] tables");
+      }
+      config.over_points = *aggregate;
+    }
     if (const auto v = r.real("near_optimal")) {
       if (!(*v >= 0.0 && *v <= 1.0)) {
         r.fail("near_optimal", "near_optimal = " + shortest(*v) +
@@ -234,6 +222,10 @@ OptimiseConfig load_optimise_config_string(const std::string& toml_text,
     if (c.reason.empty()) r.fail("reason", "reason must say why this limit");
     config.constraints.push_back(std::move(c));
   }
+
+  const std::vector<std::string> file_sets(config.overrides.begin(),
+                                           config.overrides.end() - extra_overrides.size());
+  read_operating_points(root, src, dir, file_sets, extra_overrides, config);
 
   // Land lengths, linear in the groove edge and width.
   if (const toml::table* lands = sub_table(root, "lands", src)) {

@@ -14,11 +14,17 @@
 //
 //   [objective]
 //   figure = "power_total_W"              # a numeric summary figure, minimised
+//   over_points = "weighted_mean"         # or "max": how operating points combine
 //
 //   [[constraint]]                        # zero or more
 //   figure = "min_film_um"                # a numeric summary figure
 //   min = 1.5                             # exactly one of min / max, in the figure's unit
 //   reason = "..."                        # required: why this value
+//
+//   [[operating_point]]                   # zero or more: every design runs at each
+//   name = "low"                          # a word; its figures are "low.<figure>"
+//   weight = 0.5                          # > 0, default 1
+//   set = ["crank.speed_rpm = 1600"]      # after the file's set, before --set
 //
 //   [lands]                               # optional; linear, needs no simulation
 //   skirt_min_mm = 2.0                    # groove.edge_from_skirt_mm >= skirt_min_mm
@@ -67,6 +73,7 @@
 #include "optim/design_sample.h"
 #include "optim/drivers.h"
 #include "optim/model_config.h"
+#include "optim/operating_map.h"
 #include "optim/pareto_front.h"
 
 namespace pistonopt {
@@ -107,6 +114,11 @@ struct OptimiseConfig {
   bool has_sample = false;  // the file has a [sample] table
   // [sample] figures: whose sensitivity a saltelli or morris sample reports.
   std::vector<std::string> sample_figures;
+  // [[operating_point]]: the conditions each design is simulated at (empty: the
+  // base config alone); the constraints above are then one per point.
+  std::vector<OperatingPoint> operating_points;
+  // [objective] over_points: how the objective (and every plain figure) combines them.
+  PointAggregate over_points = PointAggregate::weighted_mean;
   ModelConfig base_model;           // the base config with the overrides, as typed values
   PistonModelOptions base_options;  // build_options(base_model)
 };

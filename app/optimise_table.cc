@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "app/study.h"
 #include "optim/figures.h"
 #include "optim/names.h"
 
@@ -55,6 +56,29 @@ std::string check_figure(const TableReader& reader, std::string_view key,
     reader.fail(key, "figure \"" + figure + "\"" + what + "; one of: " + join_names(names));
   }
   return figure;
+}
+
+std::vector<std::string> set_entries(const toml::table& table, const std::string& source,
+                                     const std::filesystem::path& base_dir) {
+  std::vector<std::string> entries;
+  const toml::node* node = table.get("set");
+  if (node == nullptr) return entries;
+  const toml::array* array = node->as_array();
+  if (array == nullptr) {
+    throw OptimiseConfigError(toml_where(source, *node) +
+                              ": set must be an array of \"KEY=VALUE\" strings");
+  }
+  for (const toml::node& element : *array) {
+    const auto* text = element.as_string();
+    if (text == nullptr || text->get().find('=') == std::string::npos) {
+      throw OptimiseConfigError(toml_where(source, element) +
+                                ": every entry of set must be a \"KEY=VALUE\" string, got " +
+                                (text == nullptr ? std::string("a value that is not a string")
+                                                 : "\"" + text->get() + "\""));
+    }
+    entries.push_back(resolve_table_override(text->get(), base_dir));
+  }
+  return entries;
 }
 
 }  // namespace pistonopt

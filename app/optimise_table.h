@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -120,6 +121,25 @@ std::vector<const toml::table*> table_array(const toml::table& root, std::string
 // (solver counters are named as such), else the error lists the allowed ones.
 std::string check_figure(const TableReader& reader, std::string_view key,
                          const std::string& figure);
+
+// The "KEY=VALUE" strings of `table`'s set (empty when absent); a relative
+// pressure.table in them is resolved against base_dir.
+std::vector<std::string> set_entries(const toml::table& table, const std::string& source,
+                                     const std::filesystem::path& base_dir);
+
+// check_figure, and for a map's "<point>.<figure>" the point checked against
+// the map's points.
+std::string check_map_figure(const TableReader& reader, std::string_view key,
+                             const std::string& figure, const OptimiseConfig& config);
+
+// [[operating_point]] of the root into config.operating_points, each the base
+// config with the file's set, the point's set and then extra_overrides (the
+// command line's --set, which applies at every point); [objective] over_points
+// must be read already. Expands config.constraints to every point.
+void read_operating_points(const toml::table& root, const std::string& source,
+                           const std::filesystem::path& base_dir,
+                           const std::vector<std::string>& file_sets,
+                           const std::vector<std::string>& extra_overrides, OptimiseConfig& config);
 
 // [sample] of the root into config.sample, config.sample_figures and
 // config.has_sample (app/sample_table.cc); the objective and constraints must

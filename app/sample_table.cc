@@ -90,7 +90,7 @@ void read_sample_table(const toml::table& root, const std::string& source, Optim
     for (const toml::node& element : *array) {
       const std::optional<std::string> name = element.value<std::string>();
       if (!name) r.fail(element, "figures must be strings");
-      config.sample_figures.push_back(check_figure(r, "figures", *name));
+      config.sample_figures.push_back(check_map_figure(r, "figures", *name, config));
     }
   }
   const long total = sample_size(s, static_cast<int>(config.variables.size()));

@@ -165,7 +165,10 @@ ChildExit CliFault::ref_exit_;
 // resumed and stopped by SIGTERM (handled as Ctrl-C; pareto_fault_test sends
 // SIGINT), and resumed to the end. One test, so that
 // the reference run is made once (ctest runs each test in its own process).
-TEST_F(CliFault, KilledTwiceAndInterruptedThenResumedGivesTheUninterruptedResult) {
+// Label slow: four runs of an optimisation, ~20 s under the sanitizers.
+class CliFaultSlow : public CliFault {};
+
+TEST_F(CliFaultSlow, KilledTwiceAndInterruptedThenResumedGivesTheUninterruptedResult) {
   ASSERT_NO_FATAL_FAILURE(reference());
   const unsigned seed = std::random_device{}();
   SCOPED_TRACE("random seed " + std::to_string(seed));

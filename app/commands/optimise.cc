@@ -8,10 +8,24 @@
 #include "app/history.h"
 #include "optim/drivers.h"
 #include "optim/near_optimal.h"
+#include "optim/operating_map.h"
 #include "optim/piston_evaluator.h"
 #include "optim/sensitivity.h"
 
 namespace pistonopt {
+
+DesignEvaluator design_evaluator(const OptimiseConfig& config) {
+  std::vector<double> initial;
+  for (const auto& v : config.variables) initial.push_back(v.initial);
+  if (!config.operating_points.empty()) {
+    OperatingMapEvaluator map(config.operating_points, config.variables, config.over_points);
+    if (config.warm_start) map.set_warm_start_anchor(initial);
+    return map;
+  }
+  PistonEvaluator piston(config.base_model, config.variables);
+  if (config.warm_start) piston.set_warm_start_anchor(initial);
+  return piston;
+}
 
 RecordedProblem::RecordedProblem(const OptimiseConfig& config, const OptimiseRunOptions& options) {
   std::vector<std::string> keys;
@@ -26,15 +40,7 @@ RecordedProblem::RecordedProblem(const OptimiseConfig& config, const OptimiseRun
   }
 
   DesignEvaluator evaluator = options.evaluator;
-  if (!evaluator) {
-    PistonEvaluator piston(config.base_model, config.variables);
-    if (config.warm_start) {
-      std::vector<double> initial;
-      for (const auto& v : config.variables) initial.push_back(v.initial);
-      piston.set_warm_start_anchor(initial);
-    }
-    evaluator = piston;
-  }
+  if (!evaluator) evaluator = design_evaluator(config);
   problem_ = std::make_unique<DesignProblem>(config.variables, config.objective, config.constraints,
                                              config.linear_constraints, std::move(evaluator));
   problem_->preload(previous.evaluations);
@@ -51,8 +57,8 @@ RecordedProblem::RecordedProblem(const OptimiseConfig& config, const OptimiseRun
     // A row cut short by a killed run goes before new rows are appended.
     if (options.resume) std::filesystem::resize_file(options.history, previous.valid_bytes);
     if (!options.resume) write_fingerprint(options.history, run_fingerprint(config));
-    history_ = std::make_unique<HistoryWriter>(options.history, history_layout(config.variables),
-                                               options.resume);
+    history_ = std::make_unique<HistoryWriter>(
+        options.history, history_layout(config.variables, config.operating_points), options.resume);
   }
   HistoryWriter* history = history_.get();
   problem_->set_observer([history, progress = options.progress](const Evaluation& e) {

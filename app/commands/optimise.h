@@ -33,6 +33,11 @@ struct OptimiseRunOptions {
   std::function<void(const std::string&)> note;  // remarks for people (e.g. a truncated row)
 };
 
+// The evaluator of an optimisation file's designs: the piston simulation of the
+// base config, or at each of its operating points; with [driver] warm_start,
+// from the initial design's orbit.
+DesignEvaluator design_evaluator(const OptimiseConfig& config);
+
 // Throws HistoryError when the history to resume cannot be read or belongs to
 // other design variables (before anything is evaluated or written), and
 // whatever the evaluation observers throw (e.g. a failed history write).

@@ -184,7 +184,11 @@ int run_optimise_command(const OptimiseArgs& args) {
     }
     if (!args.json) std::cerr << "wrote " << run.history.string() << "\n";
     if (args.plot) {
-      pistonopt::PistonEvaluator evaluator(config.base_model, config.variables);
+      // With operating points, the films are drawn at the first one.
+      const pistonopt::ModelConfig& drawn = config.operating_points.empty()
+                                                ? config.base_model
+                                                : config.operating_points.front().model;
+      pistonopt::PistonEvaluator evaluator(drawn, config.variables);
       // As in the run: the optimum from the baseline's orbit, so its films are
       // those of the evaluation reported.
       if (config.warm_start) evaluator.set_warm_start_anchor(outcome.baseline.x);

@@ -14,6 +14,7 @@
 
 #include "app/config.h"
 #include "app/report/json_output.h"
+#include "optim/figures.h"
 #include "optim/plausibility.h"
 
 namespace pistonopt {
@@ -55,8 +56,33 @@ std::vector<std::vector<std::string>> comparison_rows(const OptimiseConfig& conf
         "min_film_um",          "contact_fraction", "head_land_flow_mm3_per_s"};
     const bool compared = figure == config.objective ||
                           std::find(kCompared.begin(), kCompared.end(), figure) != kCompared.end();
-    rows.push_back({figure + (figure == config.objective ? " (objective)" : ""),
-                    figure_unit(figure), number6(a), number6(b), compared ? change(a, b) : ""});
+    std::vector<std::string> notes;
+    if (figure == config.objective) notes.emplace_back("objective");
+    if (!config.operating_points.empty()) {
+      notes.push_back(std::string(to_string(config.over_points)) + " over the points");
+    }
+    std::string label = figure;
+    for (std::size_t k = 0; k < notes.size(); ++k) label += (k == 0 ? " (" : ", ") + notes[k];
+    if (!notes.empty()) label += ")";
+    rows.push_back(
+        {label, figure_unit(figure), number6(a), number6(b), compared ? change(a, b) : ""});
+  }
+  // At each operating point: the objective and the constrained figures.
+  std::vector<std::string> at_points = {config.objective};
+  for (const auto& c : config.constraints) {
+    const auto split = split_point_figure(c.figure);
+    if (split && std::find(at_points.begin(), at_points.end(), split->second) == at_points.end()) {
+      at_points.push_back(split->second);
+    }
+  }
+  for (const OperatingPoint& point : config.operating_points) {
+    rows.push_back({});
+    for (const std::string& figure : at_points) {
+      const std::string name = point_figure(point.name, figure);
+      const double a = figure_of(outcome.baseline, name);
+      const double b = best != nullptr ? figure_of(*best, name) : NAN;
+      rows.push_back({name, figure_unit(name), number6(a), number6(b), change(a, b)});
+    }
   }
   rows.push_back({});
   rows.push_back({"status", "", to_string(outcome.baseline.result.status),
@@ -154,6 +180,22 @@ std::string with_unit(const std::string& name, const std::string& unit) {
   return unit.empty() ? name : name + " [" + unit + "]";
 }
 
+// Each operating point of the map with its physical figures for the design.
+OrderedJson operating_points_json(const OptimiseConfig& config, const Evaluation& e) {
+  OrderedJson points = OrderedJson::array();
+  for (const OperatingPoint& point : config.operating_points) {
+    OrderedJson figures = OrderedJson::object();
+    for (const std::string& figure : physical_figure_names()) {
+      figures[figure] = json_number_value(figure_of(e, point_figure(point.name, figure)));
+    }
+    points.push_back(OrderedJson{{"name", point.name},
+                                 {"weight", point.weight},
+                                 {"set", point.sets},
+                                 {"figures", std::move(figures)}});
+  }
+  return points;
+}
+
 OrderedJson evaluation_json(const OptimiseConfig& config, const Evaluation& e) {
   OrderedJson object = OrderedJson::object();
   for (const auto& field : summary_fields(SimulationSummary{})) {
@@ -172,6 +214,8 @@ OrderedJson evaluation_json(const OptimiseConfig& config, const Evaluation& e) {
     design[config.variables[i].key] = json_number_value(i < e.x.size() ? e.x[i] : NAN);
   }
   object["design"] = std::move(design);
+  if (!config.operating_points.empty())
+    object["operating_points"] = operating_points_json(config, e);
   object["feasible"] = e.feasible;
   object["objective"] = json_number_value(e.objective);
   object["index"] = e.index;

@@ -105,7 +105,7 @@ bool pareto_log_axis(const std::vector<double>& values) {
 }
 
 std::string pareto_csv(const OptimiseConfig& config, const ParetoOutcome& outcome) {
-  const HistoryLayout layout = history_layout(config.variables);
+  const HistoryLayout layout = history_layout(config.variables, config.operating_points);
   std::string out = layout.header();
   for (const auto& e : outcome.front.front) out += layout.row(e);
   return out;

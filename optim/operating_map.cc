@@ -1,0 +1,134 @@
+#include "optim/operating_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "model/number_format.h"
+
+namespace pistonopt {
+
+const char* to_string(PointAggregate aggregate) {
+  switch (aggregate) {
+    case PointAggregate::weighted_mean:
+      return "weighted_mean";
+    case PointAggregate::max:
+      return "max";
+  }
+  return "?";
+}
+
+std::optional<PointAggregate> parse_point_aggregate(std::string_view text) {
+  for (const PointAggregate a : {PointAggregate::weighted_mean, PointAggregate::max}) {
+    if (text == to_string(a)) return a;
+  }
+  return std::nullopt;
+}
+
+std::string point_figure(std::string_view point, std::string_view figure) {
+  std::string name(point);
+  name += '.';
+  name += figure;
+  return name;
+}
+
+std::optional<std::pair<std::string, std::string>> split_point_figure(std::string_view name) {
+  const std::size_t dot = name.find('.');
+  if (dot == std::string_view::npos || dot == 0 || dot + 1 == name.size()) return std::nullopt;
+  return std::make_pair(std::string(name.substr(0, dot)), std::string(name.substr(dot + 1)));
+}
+
+std::vector<FigureConstraint> constraints_at_points(
+    const std::vector<FigureConstraint>& constraints, const std::vector<OperatingPoint>& points) {
+  std::vector<FigureConstraint> each;
+  for (const FigureConstraint& c : constraints) {
+    for (const OperatingPoint& p : points) {
+      FigureConstraint at = c;
+      at.figure = point_figure(p.name, c.figure);
+      each.push_back(std::move(at));
+    }
+  }
+  return each;
+}
+
+EvaluatorResult combine_points(const std::vector<OperatingPoint>& points,
+                               const std::vector<EvaluatorResult>& results,
+                               PointAggregate aggregate) {
+  if (points.size() != results.size() || points.empty()) {
+    throw std::invalid_argument("combine_points: " + std::to_string(results.size()) +
+                                " results for " + std::to_string(points.size()) + " points");
+  }
+  EvaluatorResult combined;
+  combined.ok = true;
+  combined.status = DesignStatus::converged;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const EvaluatorResult& r = results[i];
+    for (const auto& [figure, value] : r.figures) {
+      combined.figures[point_figure(points[i].name, figure)] = value;
+    }
+    if (!r.ok && combined.ok) {
+      combined.ok = false;
+      combined.status = r.status == DesignStatus::not_run ? DesignStatus::failed : r.status;
+      combined.reason = "at operating point " + points[i].name + ": " +
+                        (r.reason.empty() ? to_string(combined.status) : r.reason);
+    }
+  }
+  if (!combined.ok) return combined;
+
+  double weights = 0.0;
+  for (const OperatingPoint& p : points) weights += p.weight;
+  for (const auto& [figure, first] : results.front().figures) {
+    double value = aggregate == PointAggregate::max ? first : 0.0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto it = results[i].figures.find(figure);
+      const double f = it == results[i].figures.end() ? std::nan("") : it->second;
+      value = aggregate == PointAggregate::max ? std::max(value, f)
+                                               : value + points[i].weight / weights * f;
+      if (std::isnan(f)) value = f;
+    }
+    combined.figures[figure] = value;
+  }
+  return combined;
+}
+
+OperatingMapEvaluator::OperatingMapEvaluator(std::vector<OperatingPoint> points,
+                                             std::vector<DesignVariable> variables,
+                                             PointAggregate aggregate)
+    : points_(std::move(points)), aggregate_(aggregate) {
+  if (points_.empty()) throw std::invalid_argument("an operating map needs at least one point");
+  std::set<std::string> names;
+  for (const OperatingPoint& p : points_) {
+    if (!names.insert(p.name).second) {
+      throw std::invalid_argument("operating point " + p.name + " is named twice");
+    }
+    if (!(p.weight > 0.0 && std::isfinite(p.weight))) {
+      throw std::invalid_argument("operating point " + p.name + ": weight = " + shortest(p.weight) +
+                                  " must be a finite number > 0");
+    }
+    evaluators_.emplace_back(p.model, variables);
+  }
+}
+
+void OperatingMapEvaluator::set_warm_start_anchor(const std::vector<double>& anchor) {
+  for (PistonEvaluator& e : evaluators_) e.set_warm_start_anchor(anchor);
+}
+
+EvaluatorResult OperatingMapEvaluator::operator()(const std::vector<double>& x) const {
+  std::vector<EvaluatorResult> results;
+  results.reserve(evaluators_.size());
+  // A design that fails at one point is infeasible: the points after it are not run.
+  for (const PistonEvaluator& e : evaluators_) {
+    results.push_back(results.empty() || results.back().ok ? e(x) : EvaluatorResult{});
+  }
+  return combine_points(points_, results, aggregate_);
+}
+
+std::vector<DesignRun> OperatingMapEvaluator::run(const std::vector<double>& x) const {
+  std::vector<DesignRun> runs;
+  runs.reserve(evaluators_.size());
+  for (const PistonEvaluator& e : evaluators_) runs.push_back(e.run(x));
+  return runs;
+}
+
+}  // namespace pistonopt
