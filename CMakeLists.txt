@@ -127,6 +127,10 @@ target_compile_definitions(pistonopt_app PRIVATE
                            PISTONOPT_VERSION="${PROJECT_VERSION}")
 pistonopt_warnings(pistonopt_app)
 pistonopt_fuzz_coverage(pistonopt_app)
+# Files, text and the command line, no loops that matter: -O1 compiles them in
+# about 75 % of the time of -O3 (CLI11's file in 55 %); the simulator and the
+# design layer keep the build type's flags.
+target_compile_options(pistonopt_app PRIVATE $<$<CONFIG:Release>:-O1>)
 
 add_executable(pistonopt app/main.cc)
 target_link_libraries(pistonopt PRIVATE pistonopt::app)

@@ -41,8 +41,15 @@ std::vector<std::string> summary_figure_names() {
 
 std::string display_unit(std::string_view unit) {
   static const std::vector<std::pair<std::string_view, std::string_view>> forms = {
-      {"-", ""},        {"um", "µm"},       {"m3_per_s", "m³/s"}, {"mm3_per_s", "mm³/s"},
-      {"Pa_s", "Pa·s"}, {"kg_m2", "kg·m²"},
+      {"-", ""},
+      {"um", "µm"},
+      {"m3_per_s", "m³/s"},
+      {"mm3_per_s", "mm³/s"},
+      {"Pa_s", "Pa·s"},
+      {"kg_m2", "kg·m²"},
+      {"degC", "°C"},
+      {"mm2_per_s", "mm²/s"},
+      {"kg_per_m3", "kg/m³"},
   };
   for (const auto& [ascii, display] : forms) {
     if (unit == ascii) return std::string(display);

@@ -33,6 +33,13 @@ struct GrooveGeometry {
 
 struct LubricantOptions {
   double viscosity_Pa_s = 0.002;  // dynamic viscosity mu [Pa s]
+  // The oil's data sheet, from which the loader derives viscosity_Pa_s at
+  // temperature_C (model/lubricant.h) when the temperature is given.
+  double temperature_C = 40.0;       // oil temperature in the film [degC]
+  int iso_grade = 0;                 // ISO 3448 viscosity grade (0: none given)
+  double viscosity_40C_m2_s = 0.0;   // kinematic viscosity at 40 degC [m^2/s]
+  double viscosity_100C_m2_s = 0.0;  // kinematic viscosity at 100 degC [m^2/s]
+  double density_15C_kg_m3 = 0.0;    // density at 15 degC [kg/m^3]
 };
 
 enum class ReynoldsModel { standard, average };

@@ -1,5 +1,6 @@
 #include "optim/model_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -8,6 +9,7 @@
 #include "model/cylinder_pressure.h"
 #include "model/field_relations.h"
 #include "model/kinematics.h"
+#include "model/lubricant.h"
 #include "model/number_format.h"
 #include "optim/names.h"
 
@@ -130,7 +132,67 @@ void check_crank(const Reader& r, PistonModelOptions& o) {
   if (!r.real("crank.rod_cm_from_big_end_mm")) {
     o.crank.rod_cm_from_big_end_m = o.crank.rod_length_m / 3.0;
   }
-  (void)r.required_real("lubricant.viscosity_Pa_s");
+}
+
+// The viscosity: given, or from the oil's temperature and data sheet (ASTM D341).
+void check_lubricant(const Reader& r, PistonModelOptions& o) {
+  static const char* const kSheet[] = {"lubricant.grade", "lubricant.viscosity_40C_mm2_s",
+                                       "lubricant.viscosity_100C_mm2_s",
+                                       "lubricant.density_15C_kg_m3"};
+  // The later layer wins: a temperature given by an override (--set, a point's
+  // or a study's set) replaces the file's viscosity, and the other way round.
+  const bool temperature = r.given("lubricant.temperature_C");
+  const bool viscosity = r.given("lubricant.viscosity_Pa_s");
+  if (temperature && viscosity &&
+      r.from_override("lubricant.temperature_C") == r.from_override("lubricant.viscosity_Pa_s")) {
+    r.fail("lubricant.viscosity_Pa_s",
+           "and lubricant.temperature_C are both given in the same layer: give the viscosity "
+           "or the temperature with the oil's data sheet, not both");
+  }
+  if (!temperature || (viscosity && r.from_override("lubricant.viscosity_Pa_s"))) {
+    for (const char* key : kSheet) {
+      if (!temperature && r.given(key)) {
+        r.fail(key, "needs lubricant.temperature_C (the oil temperature)");
+      }
+    }
+    (void)r.required_real("lubricant.viscosity_Pa_s", "unless lubricant.temperature_C is given");
+    return;
+  }
+  LubricantOptions& oil = o.lubricant;
+  if (const auto grade = r.integer("lubricant.grade")) {
+    static const int kGrades[] = {2, 3, 5, 7, 10, 15, 22, 32, 46, 68, 100};
+    if (std::find(std::begin(kGrades), std::end(kGrades), *grade) == std::end(kGrades)) {
+      r.fail("lubricant.grade",
+             "is not an ISO 3448 grade: 2, 3, 5, 7, 10, 15, 22, 32, 46, 68 or 100");
+    }
+    const double nominal = static_cast<double>(*grade) * 1e-6;
+    if (!r.given("lubricant.viscosity_40C_mm2_s")) {
+      oil.viscosity_40C_m2_s = nominal;
+    } else if (std::abs(oil.viscosity_40C_m2_s / nominal - 1.0) > 0.1) {
+      r.fail("lubricant.viscosity_40C_mm2_s",
+             "is outside its grade's +-10 % (ISO 3448) around lubricant.grade = " +
+                 std::to_string(*grade));
+    }
+  } else {
+    (void)r.required_real("lubricant.viscosity_40C_mm2_s",
+                          "with lubricant.temperature_C unless lubricant.grade is given");
+  }
+  (void)r.required_real("lubricant.viscosity_100C_mm2_s", "with lubricant.temperature_C");
+  (void)r.required_real("lubricant.density_15C_kg_m3", "with lubricant.temperature_C");
+  if (!(oil.viscosity_100C_m2_s >= kWaltherMinViscosity_m2_s &&
+        oil.viscosity_100C_m2_s < oil.viscosity_40C_m2_s)) {
+    r.fail("lubricant.viscosity_100C_mm2_s",
+           "must be >= 2 (ASTM D341's form) and below the viscosity at 40 degC (" +
+               shortest(oil.viscosity_40C_m2_s * 1e6) + " mm^2/s)");
+  }
+  const double nu =
+      walther_viscosity_m2_s(oil.viscosity_40C_m2_s, oil.viscosity_100C_m2_s, oil.temperature_C);
+  if (!(nu >= kWaltherMinViscosity_m2_s)) {
+    r.fail("lubricant.temperature_C",
+           "gives the oil " + shortest(nu * 1e6) +
+               " mm^2/s, below the 2 mm^2/s down to which ASTM D341's form holds");
+  }
+  oil.viscosity_Pa_s = nu * oil_density_kg_m3(oil.density_15C_kg_m3, oil.temperature_C);
 }
 
 void check_surface(const Reader& r, PistonModelOptions& o) {
@@ -320,6 +382,7 @@ PistonModelOptions build_options(const ModelConfig& config) {
   const Reader r(config);
   check_piston(r, o);
   check_crank(r, o);
+  check_lubricant(r, o);
   check_surface(r, o);
   check_numerics(r, o);
   check_pressure(r, config, o);

@@ -417,6 +417,10 @@ TEST_F(ConfigTest, BaseConfigStatesEveryKey) {
   const toml::table base = toml::parse_file((kSourceDir / "configs/base.toml").string());
   for (const auto& spec : key_registry()) {
     if (spec.name == "pressure.table") continue;  // only with source = "table"
+    // The oil's data sheet: only instead of lubricant.viscosity_Pa_s (in a comment there).
+    if (spec.name.rfind("lubricant.", 0) == 0 && spec.name != "lubricant.viscosity_Pa_s") {
+      continue;
+    }
     EXPECT_TRUE(base.at_path(spec.name)) << spec.name << " is not stated in configs/base.toml";
   }
 }

@@ -96,12 +96,13 @@ TEST(KeyRegistry, RealKeysConvertToSIByTheirScale) {
     if (spec.unit != "-") {
       EXPECT_EQ(spec.name.substr(spec.name.size() - spec.unit.size()), spec.unit);
     }
-    const double expected = spec.unit == "mm"    ? 1e-3
-                            : spec.unit == "um"  ? 1e-6
-                            : spec.unit == "bar" ? 1e5
-                            : spec.unit == "deg" ? M_PI / 180.0
-                            : spec.unit == "rpm" ? M_PI / 30.0
-                                                 : 1.0;
+    const double expected = spec.unit == "mm"      ? 1e-3
+                            : spec.unit == "um"    ? 1e-6
+                            : spec.unit == "bar"   ? 1e5
+                            : spec.unit == "deg"   ? M_PI / 180.0
+                            : spec.unit == "rpm"   ? M_PI / 30.0
+                            : spec.unit == "mm2_s" ? 1e-6
+                                                   : 1.0;
     EXPECT_DOUBLE_EQ(spec.si_scale, expected);
   }
 }
