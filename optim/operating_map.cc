@@ -6,8 +6,18 @@
 #include <stdexcept>
 
 #include "model/number_format.h"
+#include "optim/figures.h"
 
 namespace pistonopt {
+namespace {
+
+// Where the minimum film sits: each point has its own, the map none.
+bool is_location(const std::string& figure) {
+  const std::optional<Figure> id = find_figure(figure);
+  return id == Figure::min_film_crank || id == Figure::min_film_xi || id == Figure::min_film_theta;
+}
+
+}  // namespace
 
 const char* to_string(PointAggregate aggregate) {
   switch (aggregate) {
@@ -79,6 +89,7 @@ EvaluatorResult combine_points(const std::vector<OperatingPoint>& points,
   double weights = 0.0;
   for (const OperatingPoint& p : points) weights += p.weight;
   for (const auto& [figure, first] : results.front().figures) {
+    if (is_location(figure)) continue;  // a mean crank angle or position means nothing
     double value = aggregate == PointAggregate::max ? first : 0.0;
     for (std::size_t i = 0; i < points.size(); ++i) {
       const auto it = results[i].figures.find(figure);

@@ -3,9 +3,10 @@
 // weight. A design is simulated at every point; its figures are those of each
 // point, named "<point>.<figure>" (e.g. "low.power_total_W"), and under the
 // plain figure name their weighted mean or their maximum over the points (the
-// map's aggregate). An objective names the plain figure; every constraint is
-// applied at every point (constraints_at_points), so the design must satisfy it
-// in the worst case.
+// map's aggregate); the location of the minimum film (min_film_crank_deg,
+// min_film_xi_mm, min_film_theta_deg) is a point's only. An objective names the plain figure; every
+// constraint is applied at every point (constraints_at_points), so the design must satisfy it in
+// the worst case.
 #pragma once
 
 #include <optional>

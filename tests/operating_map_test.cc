@@ -26,7 +26,7 @@ EvaluatorResult converged(double power, double film) {
   EvaluatorResult r;
   r.ok = true;
   r.status = DesignStatus::converged;
-  r.figures = {{"power_total_W", power}, {"min_film_um", film}};
+  r.figures = {{"power_total_W", power}, {"min_film_um", film}, {"min_film_crank_deg", 180.0}};
   return r;
 }
 
@@ -55,6 +55,8 @@ TEST(OperatingMap, PlainFiguresAreTheWeightedMeanOrTheMaximum) {
   EXPECT_DOUBLE_EQ(mean.figures.at("min_film_um"), (1.9 + 3.0 * 1.1) / 4.0);
   EXPECT_EQ(mean.figures.at("low.power_total_W"), 2.0);
   EXPECT_EQ(mean.figures.at("high.min_film_um"), 1.1);
+  EXPECT_EQ(mean.figures.at("low.min_film_crank_deg"), 180.0);
+  EXPECT_EQ(mean.figures.count("min_film_crank_deg"), 0u);  // a location is a point's only
   const EvaluatorResult max = combine_points(points, results, PointAggregate::max);
   EXPECT_EQ(max.figures.at("power_total_W"), 6.0);
   EXPECT_EQ(max.figures.at("min_film_um"), 1.9);
