@@ -121,6 +121,16 @@ add_library(pistonopt_app ${PISTONOPT_APP_SOURCES})
 add_library(pistonopt::app ALIAS pistonopt_app)
 target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11
                                               nlohmann_json::nlohmann_json)
+# The git commit of the build (app/version.h), written at every build into the
+# build tree's app/build_commit.h.
+add_custom_target(pistonopt_build_commit
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/app/build_commit.h
+                          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_commit.cmake
+                  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/app/build_commit.h
+                  COMMENT "git commit of the build")
+add_dependencies(pistonopt_app pistonopt_build_commit)
+target_include_directories(pistonopt_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # The gnuplot scripts of the plots, read at run time (app/output.h, plot_scripts_dir).
 target_compile_definitions(pistonopt_app PRIVATE
                            PISTONOPT_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app/plots"

@@ -1,5 +1,6 @@
 // pistonopt: command-line front end.
 //
+//   pistonopt --version
 //   pistonopt keys [--markdown]
 //   pistonopt simulate CONFIG [--set KEY=VALUE]... [--out DIR] [--plot] [--json]
 //   pistonopt study STUDY [--set KEY=VALUE]... [--out DIR] [--plot] [--json] [--jobs N]

@@ -36,6 +36,25 @@ class CliTest : public pistonopt_test::CliFixture {
   }
 };
 
+// The version names the commit built (the source tree's HEAD, when it is a
+// git checkout), the compiler and every library with a version number.
+TEST_F(CliTest, VersionNamesTheCommitTheCompilerAndTheLibraries) {
+  ASSERT_EQ(run("--version"), 0);
+  EXPECT_EQ(stdout_.rfind("pistonopt 0.1.0\ncommit: ", 0), 0u) << stdout_;
+  for (const char* library : {"\nEigen 3.", "\nBoost 1.", "\nNLopt 2.", "\nCeres 2.", "\npagmo2 2.",
+                              "\ntoml++ 3.", "\nCLI11 2.", "\nnlohmann-json 3.", "\ncompiler: "}) {
+    EXPECT_NE(stdout_.find(library), std::string::npos) << library << " in " << stdout_;
+  }
+  const fs::path head = dir_ / "head";
+  const std::string git = "git -C " + quote(kSourceDir.string()) + " rev-parse HEAD > " +
+                          quote(head.string()) + " 2>/dev/null";
+  if (std::system(git.c_str()) == 0) {
+    std::string commit = read(head);
+    commit.erase(commit.find_last_not_of('\n') + 1);
+    EXPECT_NE(stdout_.find("commit: " + commit), std::string::npos) << stdout_;
+  }
+}
+
 TEST_F(CliTest, BadConfigExitsWithCode2AndWritesNothing) {
   const fs::path config = write_config("bad.toml", "clearance_um = 3.0", "clearance_um = 0.0");
   const fs::path out = dir_ / "out";

@@ -12,6 +12,7 @@
 #include "app/commands/sample_command.h"
 #include "app/commands/simulate_command.h"
 #include "app/commands/study_command.h"
+#include "app/version.h"
 
 namespace pistonopt::cli {
 namespace {
@@ -130,6 +131,10 @@ CLI::App* add_sample_command(CLI::App& app, SampleArgs& args) {
 int run_command_line(int argc, char** argv) {
   CLI::App app{"pistonopt: piston lubrication simulator of a hermetic compressor"};
   app.require_subcommand(1);
+  std::string version = version_text();
+  version.pop_back();  // CLI11 ends it with a newline
+  app.set_version_flag("--version", version,
+                       "print the version, the commit, the compiler and the libraries, and exit");
   // Command-line errors read like every other bad input: "error: ...".
   app.failure_message([](const CLI::App* command, const CLI::Error& e) {
     return "error: " + CLI::FailureMessage::simple(command, e);

@@ -1,0 +1,26 @@
+#include "optim/library_versions.h"
+
+#include <ceres/version.h>
+
+#include <Eigen/Core>
+#include <boost/version.hpp>
+#include <nlopt.hpp>
+#include <pagmo/config.hpp>
+
+namespace pistonopt {
+
+std::vector<std::pair<std::string, std::string>> design_library_versions() {
+  int major = 0, minor = 0, bugfix = 0;
+  nlopt::version(major, minor, bugfix);
+  const auto dotted = [](int a, int b, int c) {
+    return std::to_string(a) + "." + std::to_string(b) + "." + std::to_string(c);
+  };
+  return {
+      {"Eigen", dotted(EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+      {"Boost", dotted(BOOST_VERSION / 100000, BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100)},
+      {"NLopt", dotted(major, minor, bugfix)},
+      {"Ceres", CERES_VERSION_STRING},
+      {"pagmo2", PAGMO_VERSION}};
+}
+
+}  // namespace pistonopt
