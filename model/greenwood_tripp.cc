@@ -47,7 +47,11 @@ using gt_detail::kTableStep;
 
 double table_node(std::size_t i) { return kTableMin + static_cast<double>(i) * kTableStep; }
 
-std::vector<gt_detail::Interval> build_table() {
+}  // namespace
+
+namespace gt_detail {
+
+std::vector<Interval> build_f52_table() {
   std::vector<double> value(kTableSize), log_value(kTableSize), log_slope(kTableSize);
   for (std::size_t i = 0; i < kTableSize; ++i) {
     const double x = table_node(i);
@@ -60,7 +64,7 @@ std::vector<gt_detail::Interval> build_table() {
   // Hermite on [x_i, x_i+1] in u = (x - x_i) / h, less its value at u = 0:
   //   g - g_i = u m0 + u^2 (3 dg - 2 m0 - m1) + u^3 (m0 + m1 - 2 dg),
   // dg = g_i+1 - g_i, m = h g' at the two ends.
-  std::vector<gt_detail::Interval> table(kTableSize - 1);
+  std::vector<Interval> table(kTableSize - 1);
   for (std::size_t i = 0; i + 1 < kTableSize; ++i) {
     const double dg = log_value[i + 1] - log_value[i];
     const double m0 = log_slope[i] * kTableStep, m1 = log_slope[i + 1] * kTableStep;
@@ -68,6 +72,10 @@ std::vector<gt_detail::Interval> build_table() {
   }
   return table;
 }
+
+}  // namespace gt_detail
+
+namespace {
 
 [[noreturn]] void throw_asperity_field(const char* field, double value) {
   throw std::invalid_argument("AsperityOptions." + std::string(field) + " = " + shortest(value) +
@@ -116,10 +124,9 @@ double greenwood_tripp_integral(double n, double x) {
 
 namespace gt_detail {
 
-const Interval* f52_table() {
-  static const std::vector<Interval> table = build_table();  // thread-safe initialisation
-  return table.data();
-}
+extern const Interval kF52Table[kTableSize - 1];  // model/greenwood_tripp_table.cc
+
+const Interval* f52_table() { return kF52Table; }
 
 }  // namespace gt_detail
 

@@ -2,7 +2,7 @@
 // surfaces with Gaussian summit heights:
 //   p_c(h) = K E' F_{5/2}(h / sigma),  K = (16 sqrt(2) / 15) pi (sigma eta beta)^2 sqrt(sigma /
 //   beta) F_n(x) = (1 / sqrt(2 pi)) int_x^inf (s - x)^n exp(-s^2 / 2) ds
-// F_{5/2} is tabulated once by quadrature: ln F_{5/2} is interpolated by cubic
+// F_{5/2} is tabulated by quadrature (compiled in): ln F_{5/2} is interpolated by cubic
 // Hermite splines using the exact derivative dF_n/dx = -n F_{n-1}, and the
 // exponential of the interpolant is taken relative to the tabulated value at the
 // interval's start (a short Taylor series, no call); it accepts any real
@@ -12,13 +12,14 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <vector>
 
 namespace pistonopt {
 
 // F_n(x) by adaptive quadrature (slow; reference values and table construction).
 double greenwood_tripp_integral(double n, double x);
 
-// Fast F_{5/2}(x) and its derivative, from a table built on first use.
+// Fast F_{5/2}(x) and its derivative, from a precomputed table.
 struct GtValue {
   double value = 0.0;       // F_{5/2}(x)
   double derivative = 0.0;  // dF_{5/2}/dx (= -(5/2) F_{3/2}(x))
@@ -39,8 +40,13 @@ struct Interval {
   double value = 0.0;  // F_{5/2}(x_i)
   double c1 = 0.0, c2 = 0.0, c3 = 0.0;
 };
-// kTableSize - 1 intervals, built on first use (thread-safe).
+// kTableSize - 1 intervals: constant data compiled from
+// model/greenwood_tripp_table.cc, which holds build_f52_table()'s values bit for
+// bit (tests/greenwood_tripp_test.cc checks it and writes the file anew when
+// the quadrature or the grid changes).
 const Interval* f52_table();
+// The table computed by quadrature (about 25 ms).
+std::vector<Interval> build_f52_table();
 
 // F_{5/2}(x) and dF_{5/2}/dx for x in [kTableMin, kTableMax]: F = F(x_i) exp(r) with
 // |r| <= kTableStep max|d ln F / dx| < 0.125, exp(r) by its Taylor series to r^8
