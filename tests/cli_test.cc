@@ -36,8 +36,8 @@ class CliTest : public pistonopt_test::CliFixture {
   }
 };
 
-// The version names the commit built (the source tree's HEAD, when it is a
-// git checkout), the compiler and every library with a version number.
+// The version names a commit of the source tree (HEAD or an ancestor of it, as
+// of the last build), the compiler and every library with a version number.
 TEST_F(CliTest, VersionNamesTheCommitTheCompilerAndTheLibraries) {
   ASSERT_EQ(run("--version"), 0);
   EXPECT_EQ(stdout_.rfind("pistonopt 0.1.0\ncommit: ", 0), 0u) << stdout_;
@@ -45,14 +45,13 @@ TEST_F(CliTest, VersionNamesTheCommitTheCompilerAndTheLibraries) {
                               "\ntoml++ 3.", "\nCLI11 2.", "\nnlohmann-json 3.", "\ncompiler: "}) {
     EXPECT_NE(stdout_.find(library), std::string::npos) << library << " in " << stdout_;
   }
-  const fs::path head = dir_ / "head";
-  const std::string git = "git -C " + quote(kSourceDir.string()) + " rev-parse HEAD > " +
-                          quote(head.string()) + " 2>/dev/null";
-  if (std::system(git.c_str()) == 0) {
-    std::string commit = read(head);
-    commit.erase(commit.find_last_not_of('\n') + 1);
-    EXPECT_NE(stdout_.find("commit: " + commit), std::string::npos) << stdout_;
-  }
+  const std::string git = "git -C " + quote(kSourceDir.string());
+  if (std::system((git + " rev-parse HEAD > /dev/null 2>&1").c_str()) != 0) return;
+  const std::size_t at = stdout_.find("commit: ") + 8;
+  const std::string commit = stdout_.substr(at, stdout_.find_first_of(" \n", at) - at);
+  ASSERT_EQ(commit.size(), 40u) << stdout_;
+  EXPECT_EQ(std::system((git + " merge-base --is-ancestor " + commit + " HEAD").c_str()), 0)
+      << commit << " is not HEAD or an ancestor of it";
 }
 
 TEST_F(CliTest, BadConfigExitsWithCode2AndWritesNothing) {
