@@ -7,22 +7,11 @@
 
 #include "app/config.h"
 #include "app/optimise_table.h"
+#include "app/study.h"
 #include "model/number_format.h"
 #include "optim/operating_map.h"
 
 namespace pistonopt {
-namespace {
-
-bool is_point_name(const std::string& name) {
-  if (name.empty()) return false;
-  return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-           c == '-';
-  });
-}
-
-}  // namespace
-
 std::string check_map_figure(const TableReader& reader, std::string_view key,
                              const std::string& figure, const OptimiseConfig& config) {
   const auto split = split_point_figure(figure);
@@ -53,10 +42,12 @@ void read_operating_points(const toml::table& root, const std::string& source,
     const TableReader r(table, source, toml_where(source, table), context);
     OperatingPoint point;
     point.name = *r.text("name", true);
-    if (!is_point_name(point.name)) {
-      r.fail("name", "name = \"" + point.name +
-                         "\" must be a word of letters, digits, '_' or '-' (it prefixes the "
-                         "point's figures: \"<name>.power_total_W\")");
+    if (!valid_name(point.name)) {
+      r.fail("name",
+             "name = \"" + point.name +
+                 "\" must be a word of letters, digits, '_' or '-', not starting with '-' (it "
+                 "prefixes the "
+                 "point's figures: \"<name>.power_total_W\")");
     }
     for (const auto& other : config.operating_points) {
       if (other.name == point.name)

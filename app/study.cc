@@ -60,16 +60,6 @@ std::vector<std::string> set_entries(const toml::table& table, const std::string
   return entries;
 }
 
-bool valid_case_name(const std::string& name) {
-  if (name.empty()) return false;
-  for (const char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-';
-    if (!ok) return false;
-  }
-  return name.front() != '-';
-}
-
 std::string slug_of(const std::string& name) {
   std::string slug;
   bool gap = false;
@@ -188,7 +178,7 @@ Study load_study_string(const std::string& toml_text, const std::string& base_di
       StudyCase c;
       c.group = group_index;
       c.name = string_value(entry, "name", source_name, case_where, "a case of " + context, true);
-      if (!valid_case_name(c.name)) {
+      if (!valid_name(c.name)) {
         throw StudyError(case_where + ": case name \"" + c.name +
                          "\" must be non-empty and made of letters, digits, '_' and '-' (it "
                          "names the case's output directory)");
@@ -255,6 +245,16 @@ StudyResult run_study(const Study& study, int jobs, const StudyProgressCallback&
     };
   }
   return run_cases(inputs, jobs, on_case);
+}
+
+bool valid_name(const std::string& name) {
+  if (name.empty()) return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) return false;
+  }
+  return name.front() != '-';
 }
 
 }  // namespace pistonopt

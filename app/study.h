@@ -103,6 +103,10 @@ StudyResult run_study(const Study& study, int jobs = 0, const StudyProgressCallb
 // pressure.table there means relative to that file, so it is rewritten to an
 // absolute path (the config loader resolves a --set path against the current
 // directory). Any other entry is returned unchanged.
+// A name that can label a directory or prefix a figure: letters, digits, '_'
+// and '-', not starting with '-' (study cases, operating points).
+bool valid_name(const std::string& name);
+
 std::string resolve_table_override(const std::string& entry, const std::filesystem::path& base_dir);
 
 }  // namespace pistonopt

@@ -16,6 +16,10 @@ namespace pistonopt {
 // The lowest kinematic viscosity the Walther form above holds for [m^2/s].
 inline constexpr double kWaltherMinViscosity_m2_s = 2e-6;
 
+// The ISO 3448 viscosity grades up to VG 100: the kinematic viscosity at 40 degC
+// in mm^2/s (each a class of +-10 % about it).
+inline constexpr int kIsoGrades[] = {2, 3, 5, 7, 10, 15, 22, 32, 46, 68, 100};
+
 // A typical volumetric thermal expansion coefficient of mineral and ester
 // refrigeration oils [1/K].
 inline constexpr double kOilExpansion_per_K = 6.5e-4;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "model/field_relations.h"
+#include "model/lubricant.h"
 #include "model/number_format.h"
 
 namespace pistonopt {
@@ -169,6 +170,16 @@ KeySpec with_default(KeySpec k, std::string default_text) {
   return k;
 }
 
+// "an ISO 3448 grade: 2, 3, ... or 100".
+std::string iso_grades_text() {
+  std::string text = "an ISO 3448 grade: ";
+  const std::size_t n = std::size(kIsoGrades);
+  for (std::size_t i = 0; i < n; ++i) {
+    text += (i == 0 ? "" : (i + 1 == n ? " or " : ", ")) + std::to_string(kIsoGrades[i]);
+  }
+  return text;
+}
+
 // The member path of a field as text and a reference to it: two arguments.
 // clang-format off
 #define FIELD(path) #path, [](PistonModelOptions& o) -> auto& { return o.path; }
@@ -223,27 +234,34 @@ std::vector<KeySpec> make_registry() {
                    "unless lubricant.temperature_C is given", "dynamic viscosity in the film",
                    FIELD(lubricant.viscosity_Pa_s)),
               0.0001, 0.1),
-      typical(real("lubricant.temperature_C", "C", 1.0, closed(-50.0, 200.0), "",
-                   "oil temperature in the film: the viscosity then follows from the oil's "
-                   "data sheet (lubricant.grade or lubricant.viscosity_40C_mm2_s, "
-                   "lubricant.viscosity_100C_mm2_s, lubricant.density_15C_kg_m3) by ASTM D341, "
-                   "instead of lubricant.viscosity_Pa_s",
-                   FIELD(lubricant.temperature_C)),
-              0.0, 150.0),
-      integer("lubricant.grade",
-              closed(2, 100, "an ISO 3448 grade: 2, 3, 5, 7, 10, 15, 22, 32, 46, 68 or 100"),
-              "ISO viscosity grade VG: the kinematic viscosity at 40 degC in mm^2/s, the "
-              "default of lubricant.viscosity_40C_mm2_s",
-              FIELD(lubricant.iso_grade)),
-      real("lubricant.viscosity_40C_mm2_s", "mm2_s", 1e-6, positive(), "",
-           "kinematic viscosity at 40 degC (data sheet; default: lubricant.grade)",
-           FIELD(lubricant.viscosity_40C_m2_s)),
-      real("lubricant.viscosity_100C_mm2_s", "mm2_s", 1e-6, positive(), "",
-           "kinematic viscosity at 100 degC (data sheet), >= 2 and below the 40 degC one",
+      with_default(
+          typical(real("lubricant.temperature_C", "C", 1.0, closed(-50.0, 200.0), "",
+                       "oil temperature in the film: the viscosity then follows from the oil's "
+                       "data sheet (lubricant.grade or lubricant.viscosity_40C_mm2_s, "
+                       "lubricant.viscosity_100C_mm2_s, lubricant.density_15C_kg_m3) by ASTM D341, "
+                       "instead of lubricant.viscosity_Pa_s",
+                       FIELD(lubricant.temperature_C)),
+                  0.0, 150.0),
+          "none (lubricant.viscosity_Pa_s is used)"),
+      with_default(
+          integer("lubricant.grade",
+                  closed(kIsoGrades[0], kIsoGrades[std::size(kIsoGrades) - 1], iso_grades_text()),
+                  "ISO viscosity grade VG: the kinematic viscosity at 40 degC in mm^2/s, the "
+                  "default of lubricant.viscosity_40C_mm2_s",
+                  FIELD(lubricant.iso_grade)),
+          "none"),
+      with_default(real("lubricant.viscosity_40C_mm2_s", "mm2_s", 1e-6, positive(), "",
+                        "kinematic viscosity at 40 degC (data sheet; default: lubricant.grade)",
+                        FIELD(lubricant.viscosity_40C_m2_s)),
+                   "lubricant.grade"),
+      real("lubricant.viscosity_100C_mm2_s", "mm2_s", 1e-6, positive(),
+           "with lubricant.temperature_C",
+           "kinematic viscosity at 100 degC (data sheet), at least 2 (ASTM D341's form) and "
+           "below the 40 degC one",
            FIELD(lubricant.viscosity_100C_m2_s)),
-      real("lubricant.density_15C_kg_m3", "kg_m3", 1.0, positive(), "",
-           "density at 15 degC (data sheet); at the oil temperature it is "
-           "rho_15 (1 - 6.5e-4 (T - 15))",
+      real("lubricant.density_15C_kg_m3", "kg_m3", 1.0, positive(), "with lubricant.temperature_C",
+           "density at 15 degC (data sheet); at the oil temperature it follows a linear "
+           "expansion (docs/model.md)",
            FIELD(lubricant.density_15C_kg_m3)),
       typical(real("surface.roughness_um", "um", kUm, positive(), "",
                    "combined rms roughness sigma of piston and bore", FIELD(surface.roughness_m)),

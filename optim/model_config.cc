@@ -160,11 +160,9 @@ void check_lubricant(const Reader& r, PistonModelOptions& o) {
   }
   LubricantOptions& oil = o.lubricant;
   if (const auto grade = r.integer("lubricant.grade")) {
-    static const int kGrades[] = {2, 3, 5, 7, 10, 15, 22, 32, 46, 68, 100};
-    if (std::find(std::begin(kGrades), std::end(kGrades), *grade) == std::end(kGrades)) {
-      r.fail("lubricant.grade",
-             "is not an ISO 3448 grade: 2, 3, 5, 7, 10, 15, 22, 32, 46, 68 or 100");
-    }
+    r.check("lubricant.grade",
+            std::find(std::begin(kIsoGrades), std::end(kIsoGrades), *grade) != std::end(kIsoGrades),
+            find_key("lubricant.grade")->range.describe());
     const double nominal = static_cast<double>(*grade) * 1e-6;
     if (!r.given("lubricant.viscosity_40C_mm2_s")) {
       oil.viscosity_40C_m2_s = nominal;
@@ -182,15 +180,17 @@ void check_lubricant(const Reader& r, PistonModelOptions& o) {
   if (!(oil.viscosity_100C_m2_s >= kWaltherMinViscosity_m2_s &&
         oil.viscosity_100C_m2_s < oil.viscosity_40C_m2_s)) {
     r.fail("lubricant.viscosity_100C_mm2_s",
-           "must be >= 2 (ASTM D341's form) and below the viscosity at 40 degC (" +
+           "must be at least " + shortest(kWaltherMinViscosity_m2_s * 1e6) +
+               " (ASTM D341's form) and below the viscosity at 40 degC (" +
                shortest(oil.viscosity_40C_m2_s * 1e6) + " mm^2/s)");
   }
   const double nu =
       walther_viscosity_m2_s(oil.viscosity_40C_m2_s, oil.viscosity_100C_m2_s, oil.temperature_C);
   if (!(nu >= kWaltherMinViscosity_m2_s)) {
-    r.fail("lubricant.temperature_C",
-           "gives the oil " + shortest(nu * 1e6) +
-               " mm^2/s, below the 2 mm^2/s down to which ASTM D341's form holds");
+    r.fail("lubricant.temperature_C", "gives the oil " + shortest(nu * 1e6) +
+                                          " mm^2/s, below the " +
+                                          shortest(kWaltherMinViscosity_m2_s * 1e6) +
+                                          " mm^2/s down to which ASTM D341's form holds");
   }
   oil.viscosity_Pa_s = nu * oil_density_kg_m3(oil.density_15C_kg_m3, oil.temperature_C);
 }

@@ -135,11 +135,4 @@ EvaluatorResult OperatingMapEvaluator::operator()(const std::vector<double>& x) 
   return combine_points(points_, results, aggregate_);
 }
 
-std::vector<DesignRun> OperatingMapEvaluator::run(const std::vector<double>& x) const {
-  std::vector<DesignRun> runs;
-  runs.reserve(evaluators_.size());
-  for (const PistonEvaluator& e : evaluators_) runs.push_back(e.run(x));
-  return runs;
-}
-
 }  // namespace pistonopt

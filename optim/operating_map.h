@@ -67,8 +67,6 @@ class OperatingMapEvaluator {
 
   // The points one after the other (the design's parallelism is the driver's).
   EvaluatorResult operator()(const std::vector<double>& x) const;
-  // Each point's run in full, in the order of points (for plots).
-  std::vector<DesignRun> run(const std::vector<double>& x) const;
 
   const std::vector<OperatingPoint>& points() const { return points_; }
 

@@ -109,7 +109,8 @@ TEST(LubricantConfig, MistakesNameTheKey) {
     o.push_back(std::move(extra));
     return o;
   };
-  EXPECT_NE(error_of(with("lubricant.grade = 12")).find("is not an ISO 3448 grade"),
+  EXPECT_NE(error_of(with("lubricant.grade = 12"))
+                .find("is out of range: must be an ISO 3448 grade: 2, 3, 5, 7, 10"),
             std::string::npos);
   EXPECT_NE(error_of(with("lubricant.viscosity_40C_mm2_s = 12")).find("+-10 %"), std::string::npos);
   EXPECT_NE(error_of(with("lubricant.viscosity_100C_mm2_s = 11")).find("below the viscosity at 40"),
