@@ -117,6 +117,7 @@ pistonopt_fuzz_coverage(pistonopt_optim)
 # pistonopt_app: TOML, CSV and JSON, reports and plots, the commands of the CLI.
 file(GLOB_RECURSE PISTONOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
 list(FILTER PISTONOPT_APP_SOURCES EXCLUDE REGEX ".*/app/main\\.cc$")
+list(FILTER PISTONOPT_APP_SOURCES EXCLUDE REGEX ".*/app/cluster/mpi_plugin\\.cc$")
 add_library(pistonopt_app ${PISTONOPT_APP_SOURCES})
 add_library(pistonopt::app ALIAS pistonopt_app)
 target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11
@@ -142,9 +143,31 @@ pistonopt_fuzz_coverage(pistonopt_app)
 # design layer keep the build type's flags.
 target_compile_options(pistonopt_app PRIVATE $<$<CONFIG:Release>:-O1>)
 
+target_link_libraries(pistonopt_app PRIVATE ${CMAKE_DL_LIBS})
+
 add_executable(pistonopt app/main.cc)
 target_link_libraries(pistonopt PRIVATE pistonopt::app)
 pistonopt_warnings(pistonopt)
+
+# MPI (app/cluster/): a plug-in beside the executable, loaded only by a process
+# an MPI launcher started, so that no other run loads the MPI libraries.
+option(PISTONOPT_MPI "Build the MPI plug-in when MPI is found" ON)
+if(PISTONOPT_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(PISTONOPT_MPI AND MPI_CXX_FOUND)
+  add_library(pistonopt_mpi MODULE app/cluster/mpi_plugin.cc)
+  target_include_directories(pistonopt_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(pistonopt_mpi PRIVATE MPI::MPI_CXX)
+  set_target_properties(pistonopt_mpi PROPERTIES PREFIX "lib" OUTPUT_NAME pistonopt_mpi
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  pistonopt_warnings(pistonopt_mpi)
+  add_dependencies(pistonopt pistonopt_mpi)
+  find_program(PISTONOPT_MPIEXEC NAMES mpiexec mpirun HINTS ${MPIEXEC_EXECUTABLE})
+else()
+  message(STATUS "MPI not found (or PISTONOPT_MPI=OFF): no MPI plug-in, runs use threads only")
+endif()
 
 # Library examples: examples/NAME.cc -> build/examples/NAME.
 if(PISTONOPT_BUILD_EXAMPLES)
@@ -227,6 +250,15 @@ if(PISTONOPT_BUILD_TESTS)
     get_filename_component(name ${source} NAME_WE)
     add_dependencies(${name} pistonopt)
   endforeach()
+  find_package(Python3 COMPONENTS Interpreter)
+  if(TARGET pistonopt_mpi AND PISTONOPT_MPIEXEC AND Python3_Interpreter_FOUND)
+    # sample, pareto, optimise and study under mpiexec against the threaded runs.
+    add_test(NAME mpi_matches_threads
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/mpi_matches_threads.py
+                     $<TARGET_FILE:pistonopt> ${PISTONOPT_MPIEXEC} ${CMAKE_CURRENT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/mpi-test)
+    set_tests_properties(mpi_matches_threads PROPERTIES LABELS mpi TIMEOUT 600)
+  endif()
 endif()
 
 if(PISTONOPT_BUILD_BENCHMARKS)

@@ -27,7 +27,7 @@ SAN_BUILD_DIR ?= build-asan
 SAN_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
                   -DCMAKE_CXX_COMPILER=clang++ -DPISTONOPT_SANITIZE=ON -DPISTONOPT_FUZZ=ON \
                   -DPISTONOPT_BUILD_BENCHMARKS=OFF -DPISTONOPT_BUILD_EXAMPLES=OFF \
-                  -DPISTONOPT_BUILD_PYTHON=OFF
+                  -DPISTONOPT_BUILD_PYTHON=OFF -DPISTONOPT_MPI=OFF
 SAN_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
 # Seconds of fuzzing per target in make test, and libFuzzer's seed (fixed: CI is
 # repeatable; the corpus grows in $(SAN_BUILD_DIR)/fuzz-corpus between local runs).

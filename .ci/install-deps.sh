@@ -11,6 +11,7 @@ packages=(
   libnlopt-cxx-dev libceres-dev libpagmo-dev
   nlohmann-json3-dev libboost-dev liblapack-dev
   gnuplot-nox
+  libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
   pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-matplotlib
 )

@@ -76,6 +76,27 @@ Fingerprint run_fingerprint(const OptimiseConfig& config) {
   return f;
 }
 
+Fingerprint study_fingerprint(const Study& study) {
+  Fingerprint f;
+  f.emplace_back("program", std::string("pistonopt ") + PISTONOPT_VERSION);
+  for (const auto& [key, given] : study.base.values()) f.emplace_back(key, to_text(given.value));
+  if (!study.base.pressure_table.crank_deg.empty()) {
+    f.emplace_back("pressure table content", samples_checksum(study.base.pressure_table));
+  }
+  for (const StudyCase& c : study.cases) {
+    std::string overrides;
+    for (const std::string& entry : c.overrides) overrides += " [" + entry + "]";
+    f.emplace_back("case " + c.name, overrides);
+  }
+  return f;
+}
+
+std::string fingerprint_text(const Fingerprint& fingerprint) {
+  std::string text;
+  for (const auto& [what, value] : fingerprint) text += what + " = " + value + "\n";
+  return text;
+}
+
 std::filesystem::path fingerprint_path(const std::filesystem::path& history) {
   return history.string() + ".fingerprint.json";
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/optimise_config.h"
+#include "app/study.h"
 
 namespace pistonopt {
 
@@ -20,6 +21,12 @@ namespace pistonopt {
 using Fingerprint = std::vector<std::pair<std::string, std::string>>;
 
 Fingerprint run_fingerprint(const OptimiseConfig& config);
+// What decides the cases of a study: the program, every key of its base config
+// (the shared overrides applied) with the pressure table's content, and each
+// case's name and overrides.
+Fingerprint study_fingerprint(const Study& study);
+// One "what = value" line per entry.
+std::string fingerprint_text(const Fingerprint& fingerprint);
 
 // Where the fingerprint of a history is kept.
 std::filesystem::path fingerprint_path(const std::filesystem::path& history);

@@ -224,7 +224,7 @@ Study load_study(const std::string& path, const std::vector<std::string>& extra_
   return load_study_string(text, parent.empty() ? "." : parent.string(), extra_overrides, path);
 }
 
-StudyResult run_study(const Study& study, int jobs, const StudyProgressCallback& progress) {
+std::vector<StudyCaseInput> study_case_inputs(const Study& study) {
   // Each case is a copy of the base config (read once, by load_study) with its
   // own overrides.
   const ModelConfig& base = study.base;
@@ -238,13 +238,19 @@ StudyResult run_study(const Study& study, int jobs, const StudyProgressCallback&
       inputs[i].invalid_reason = e.what();
     }
   }
+  return inputs;
+}
+
+StudyResult run_study(const Study& study, int jobs, const StudyProgressCallback& progress,
+                      const CaseSimulator& simulator) {
+  const std::vector<StudyCaseInput> inputs = study_case_inputs(study);
   CaseProgressCallback on_case;
   if (progress) {
     on_case = [&](const CaseProgress& p) {
       progress(StudyProgress{p.index, p.finished, p.total, &study.cases[p.index], p.result});
     };
   }
-  return run_cases(inputs, jobs, on_case);
+  return run_cases(inputs, jobs, on_case, simulator);
 }
 
 bool valid_name(const std::string& name) {

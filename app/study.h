@@ -97,7 +97,11 @@ using StudyProgressCallback = std::function<void(const StudyProgress&)>;
 // on `jobs` threads, the same results for any number of jobs, an invalid case a
 // result with status invalid_config, an exception of the progress callback
 // rethrown.
-StudyResult run_study(const Study& study, int jobs = 0, const StudyProgressCallback& progress = {});
+// `simulator` as run_cases's (empty: simulate).
+StudyResult run_study(const Study& study, int jobs = 0, const StudyProgressCallback& progress = {},
+                      const CaseSimulator& simulator = {});
+// Each case's options (the base with its overrides), or why they do not load.
+std::vector<StudyCaseInput> study_case_inputs(const Study& study);
 
 // A "KEY = VALUE" override from a study or optimisation file: a relative
 // pressure.table there means relative to that file, so it is rewritten to an

@@ -57,7 +57,7 @@ bool StudyResult::all_converged() const {
 }
 
 StudyResult run_cases(const std::vector<StudyCaseInput>& cases, int jobs,
-                      const CaseProgressCallback& progress) {
+                      const CaseProgressCallback& progress, const CaseSimulator& simulator) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t total = cases.size();
   StudyResult result;
@@ -101,7 +101,7 @@ StudyResult run_cases(const std::vector<StudyCaseInput>& cases, int jobs,
       const std::size_t i = queue[k];
       StudyCaseResult& r = result.cases[i];
       try {
-        r.simulation = simulate(r.options);
+        r.simulation = simulator ? simulator(i, r.options) : simulate(r.options);
         r.status = case_status(r.simulation.summary.status);
         r.message = r.simulation.summary.message;
         if (r.status == CaseStatus::failed && r.message.empty()) {

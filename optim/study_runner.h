@@ -59,12 +59,18 @@ struct CaseProgress {
 // Called from the worker threads, one call at a time (under a lock).
 using CaseProgressCallback = std::function<void(const CaseProgress&)>;
 
+// Simulates case `index` with its options (the default: simulate(options); an
+// MPI run hands it to another rank). Called from the worker threads at once.
+using CaseSimulator =
+    std::function<SimulationResult(std::size_t index, const PistonModelOptions& options)>;
+
 // Reports the invalid cases, then simulates the valid ones on `jobs` threads
 // (<= 0: std::thread::hardware_concurrency()); each case is independent, so the
 // results are the same for any number of jobs. A case that fails in any way is a
 // result with its status and message; the others still run. An exception thrown
 // by the progress callback stops the remaining cases and is rethrown.
 StudyResult run_cases(const std::vector<StudyCaseInput>& cases, int jobs = 0,
-                      const CaseProgressCallback& progress = {});
+                      const CaseProgressCallback& progress = {},
+                      const CaseSimulator& simulator = {});
 
 }  // namespace pistonopt

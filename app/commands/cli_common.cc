@@ -13,6 +13,7 @@
 #include <iostream>
 #include <system_error>
 
+#include "app/cluster/spread.h"
 #include "app/fingerprint.h"
 #include "app/history.h"
 
@@ -196,6 +197,38 @@ bool start_recorded_run(const OptimiseConfig& config, const std::string& out, bo
   run.resume = resume;
   if (resume && !resumable(run.history, config)) return false;
   return lock.acquire(out);  // one run per --out directory
+}
+
+int rank_slots(int jobs_arg) { return jobs_arg > 0 ? jobs_arg : 1; }
+
+namespace {
+
+void report_spread(const cluster::Spread& spread, int& jobs, bool quiet) {
+  for (const std::string& remark : spread.remarks) std::cerr << "warning: " << remark << "\n";
+  jobs = spread.slots;
+  if (!quiet) {
+    std::cerr << "MPI: " << spread.ranks << " rank" << (spread.ranks > 1 ? "s" : "") << ", "
+              << spread.slots << " evaluation" << (spread.slots > 1 ? "s" : "") << " at once\n";
+  }
+}
+
+}  // namespace
+
+void spread_over_ranks(const OptimiseConfig& config, int jobs_arg, int& jobs,
+                       OptimiseRunOptions& run, bool quiet) {
+  if (cluster::workers() == nullptr) return;
+  run.evaluator = design_evaluator(config);
+  const std::optional<cluster::Spread> spread = cluster::spread_designs(
+      run.evaluator, fingerprint_text(run_fingerprint(config)), rank_slots(jobs_arg));
+  if (spread) report_spread(*spread, jobs, quiet);
+}
+
+void spread_study_over_ranks(const Study& study, int jobs_arg, int& jobs, CaseSimulator& simulator,
+                             bool quiet) {
+  if (cluster::workers() == nullptr) return;
+  const std::optional<cluster::Spread> spread = cluster::spread_cases(
+      simulator, fingerprint_text(study_fingerprint(study)), rank_slots(jobs_arg));
+  if (spread) report_spread(*spread, jobs, quiet);
 }
 
 }  // namespace pistonopt::cli

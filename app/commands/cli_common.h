@@ -10,6 +10,7 @@
 
 #include "app/commands/optimise.h"
 #include "app/optimise_config.h"
+#include "app/study.h"
 
 namespace pistonopt::cli {
 
@@ -90,5 +91,19 @@ class OutDirLock {
 // variables or to another problem (its fingerprint), or another run holds DIR.
 bool start_recorded_run(const OptimiseConfig& config, const std::string& out, bool resume,
                         const char* history_name, OptimiseRunOptions& run, OutDirLock& lock);
+
+// Designs (or cases) one rank of an MPI job runs at once: --jobs, else 1 (one
+// rank per core).
+int rank_slots(int jobs_arg);
+
+// On rank 0 of an MPI job: the evaluations of `run` spread over the ranks
+// (app/cluster/spread.h) and `jobs`, the designs the driver runs at once, set
+// to the slots of every rank; prints the ranks that take no part and, unless
+// quiet, the spread. Outside an MPI job: nothing.
+void spread_over_ranks(const OptimiseConfig& config, int jobs_arg, int& jobs,
+                       OptimiseRunOptions& run, bool quiet);
+// The same for a study's cases: `simulator` and `jobs` for run_study.
+void spread_study_over_ranks(const Study& study, int jobs_arg, int& jobs, CaseSimulator& simulator,
+                             bool quiet);
 
 }  // namespace pistonopt::cli

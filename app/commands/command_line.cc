@@ -3,8 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <optional>
 #include <string>
 
+#include "app/cluster/pool.h"
+#include "app/cluster/ranks.h"
 #include "app/commands/cli_common.h"
 #include "app/commands/keys.h"
 #include "app/commands/optimise_command.h"
@@ -12,6 +15,7 @@
 #include "app/commands/sample_command.h"
 #include "app/commands/simulate_command.h"
 #include "app/commands/study_command.h"
+#include "app/commands/worker_command.h"
 #include "app/version.h"
 
 namespace pistonopt::cli {
@@ -129,6 +133,15 @@ CLI::App* add_sample_command(CLI::App& app, SampleArgs& args) {
 }  // namespace
 
 int run_command_line(int argc, char** argv) {
+  // In an MPI job every rank parses the same command line; rank 0 runs the
+  // command, the others serve it evaluations (app/cluster/pool.h).
+  std::optional<cluster::Session> session;
+  try {
+    session.emplace(argc, argv);
+  } catch (const cluster::ClusterError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitError;
+  }
   CLI::App app{"pistonopt: piston lubrication simulator of a hermetic compressor"};
   app.require_subcommand(1);
   std::string version = version_text();
@@ -159,8 +172,27 @@ int run_command_line(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    const int code = cluster::rank() == 0 ? app.exit(e) : e.get_exit_code();  // rank 0 prints
     return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  const bool spreads =
+      study->parsed() || optimise->parsed() || pareto->parsed() || sample->parsed();
+  if (cluster::rank() > 0) {
+    if (study->parsed()) return serve_study(study_args);
+    if (optimise->parsed()) return serve_run_file(optimise_args);
+    if (pareto->parsed()) return serve_run_file(pareto_args);
+    if (sample->parsed()) return serve_run_file(sample_args);
+    return kExitOk;  // rank 0 runs it alone
+  }
+  std::optional<cluster::Workers> workers;  // stops the other ranks when the command ends
+  if (cluster::ranks() > 1) {
+    if (spreads) {
+      workers.emplace();
+    } else {
+      std::cerr << "note: only study, optimise, pareto and sample spread their work over MPI "
+                   "ranks; this command runs on rank 0 alone\n";
+    }
   }
 
   try {

@@ -126,6 +126,7 @@ int run_optimise_command(const OptimiseArgs& args) {
   if (!start_recorded_run(config, args.out, args.resume, "history.csv", run, lock)) {
     return kExitBadInput;
   }
+  spread_over_ranks(config, args.jobs, config.driver.jobs, run, args.json);
 
   if (!args.json) {
     std::cerr << "optimise " << args.config << ": " << config.variables.size()

@@ -34,6 +34,7 @@ int run_pareto_command(const ParetoArgs& args) {
   if (!start_recorded_run(config, args.out, args.resume, "evaluations.csv", run, lock)) {
     return kExitBadInput;
   }
+  spread_over_ranks(config, args.jobs, config.pareto.jobs, run, args.json);
 
   const auto start = std::chrono::steady_clock::now();
   std::atomic<int> simulations{0};

@@ -61,6 +61,7 @@ int run_sample_command(const SampleArgs& args) {
   if (!start_recorded_run(config, args.out, args.resume, "evaluations.csv", run, lock)) {
     return kExitBadInput;
   }
+  spread_over_ranks(config, args.jobs, config.sample.jobs, run, args.json);
   const long total =
       pistonopt::sample_size(config.sample, static_cast<int>(config.variables.size()));
   if (!args.json) {

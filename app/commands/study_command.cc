@@ -46,7 +46,10 @@ int run_study_command(const StudyArgs& args) {
       std::cerr << line << "\n" << std::flush;
     };
   }
-  const pistonopt::StudyResult result = pistonopt::run_study(study, args.jobs, progress);
+  int jobs = args.jobs;
+  pistonopt::CaseSimulator simulator;
+  spread_study_over_ranks(study, args.jobs, jobs, simulator, args.json);
+  const pistonopt::StudyResult result = pistonopt::run_study(study, jobs, progress, simulator);
   if (!args.json) {
     std::fprintf(stderr, "%zu cases on %d threads in %.1f s\n", study.cases.size(), result.jobs,
                  result.wall_time_s);

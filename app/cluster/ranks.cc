@@ -1,0 +1,169 @@
+#include "app/cluster/ranks.h"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "app/cluster/mpi_plugin.h"
+
+namespace pistonopt::cluster {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr const char* kPluginName = "libpistonopt_mpi.so";
+
+struct Job {
+  const PistonoptMpiPlugin* mpi = nullptr;  // null outside an MPI job
+  int rank = 0;
+  int ranks = 1;
+  std::mutex lock;  // MPI_THREAD_SERIALIZED: one call at a time
+};
+
+Job& job() {
+  static Job j;
+  return j;
+}
+
+fs::path executable_dir() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : self.parent_path();
+}
+
+// PISTONOPT_MPI_PLUGIN, else beside the executable (the build tree), else in
+// ../lib/pistonopt of it (an installed tree).
+std::vector<fs::path> plugin_candidates() {
+  std::vector<fs::path> paths;
+  if (const char* given = std::getenv("PISTONOPT_MPI_PLUGIN")) paths.emplace_back(given);
+  const fs::path dir = executable_dir();
+  if (!dir.empty()) {
+    paths.push_back(dir / kPluginName);
+    paths.push_back(dir / ".." / "lib" / "pistonopt" / kPluginName);
+  }
+  return paths;
+}
+
+std::optional<fs::path> plugin_path() {
+  std::error_code ec;
+  for (const fs::path& path : plugin_candidates()) {
+    if (fs::is_regular_file(path, ec)) return path;
+  }
+  return std::nullopt;
+}
+
+const PistonoptMpiPlugin* load_plugin() {
+  const std::optional<fs::path> path = plugin_path();
+  if (!path) {
+    std::string looked;
+    for (const fs::path& p : plugin_candidates())
+      looked += (looked.empty() ? "" : ", ") + p.string();
+    throw ClusterError("started by an MPI launcher (" + launcher_variable().value_or("?") +
+                       ") but this pistonopt has no MPI plug-in (looked for " + looked +
+                       "): build it with Open MPI installed (libopenmpi-dev) or run without "
+                       "mpirun");
+  }
+  void* handle = ::dlopen(path->c_str(), RTLD_NOW | RTLD_GLOBAL);
+  if (handle == nullptr) {
+    throw ClusterError("cannot load the MPI plug-in " + path->string() + ": " + ::dlerror());
+  }
+  using Entry = const PistonoptMpiPlugin* (*)();
+  const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "pistonopt_mpi_plugin"));
+  const PistonoptMpiPlugin* plugin = entry != nullptr ? entry() : nullptr;
+  if (plugin == nullptr || plugin->abi_version != kPistonoptMpiAbi) {
+    throw ClusterError("the MPI plug-in " + path->string() +
+                       " belongs to another build of pistonopt (rebuild it)");
+  }
+  return plugin;
+}
+
+void check(int code, const char* what) {
+  if (code != 0)
+    throw ClusterError(std::string("MPI ") + what + " failed (code " + std::to_string(code) + ")");
+}
+
+}  // namespace
+
+std::optional<std::string> launcher_variable() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    if (const char* value = std::getenv(name)) return std::string(name) + "=" + value;
+  }
+  return std::nullopt;
+}
+
+Session::Session(int& argc, char**& argv) {
+  if (!launcher_variable()) return;
+  Job& j = job();
+  const PistonoptMpiPlugin* plugin = load_plugin();
+  char error[256] = {};
+  if (plugin->start(&argc, &argv, &j.rank, &j.ranks, error, sizeof error) != 0) {
+    throw ClusterError(error);
+  }
+  j.mpi = plugin;
+}
+
+Session::~Session() {
+  Job& j = job();
+  if (j.mpi != nullptr) j.mpi->finish();
+  j.mpi = nullptr;
+  j.rank = 0;
+  j.ranks = 1;
+}
+
+int rank() { return job().rank; }
+int ranks() { return job().ranks; }
+
+std::string mpi_library() {
+  Job& j = job();
+  if (j.mpi == nullptr) return "";
+  char text[512] = {};
+  j.mpi->library(text, sizeof text);
+  std::string version(text);
+  while (!version.empty() && (version.back() == '\n' || version.back() == ' ')) version.pop_back();
+  return version;
+}
+
+bool mpi_built() { return plugin_path().has_value(); }
+
+void send(int to, int tag, const std::string& bytes) {
+  Job& j = job();
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw ClusterError("MPI message of " + std::to_string(bytes.size()) + " bytes (at most 2 GiB)");
+  }
+  const std::lock_guard<std::mutex> guard(j.lock);
+  check(j.mpi->send(to, tag, bytes.data(), static_cast<int>(bytes.size())), "send");
+}
+
+std::optional<Message> take(int from, int tag) {
+  Job& j = job();
+  const std::lock_guard<std::mutex> guard(j.lock);
+  int found = 0;
+  int size = 0;
+  Message m;
+  check(j.mpi->probe(from, tag, &found, &m.source, &m.tag, &size), "probe");
+  if (found == 0) return std::nullopt;
+  m.bytes.assign(static_cast<std::size_t>(size), '\0');
+  check(j.mpi->receive(m.source, m.tag, m.bytes.data(), size), "receive");
+  return m;
+}
+
+Message wait_for(int from, int tag, int poll_us) {
+  for (;;) {
+    if (std::optional<Message> m = take(from, tag)) return std::move(*m);
+    std::this_thread::sleep_for(std::chrono::microseconds(poll_us));
+  }
+}
+
+void abort_all(int code) {
+  Job& j = job();
+  if (j.mpi != nullptr) j.mpi->abort_all(code);
+  std::_Exit(code);
+}
+
+}  // namespace pistonopt::cluster

@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""Runs sample, pareto (NSGA-II and epsilon), study and optimise once on threads
+and once under mpirun, and checks that the MPI run gives the same designs with
+the same figures (row order, indices and timings aside) and the same results;
+then the failures of an MPI run: a rank that read other inputs or cannot read
+them takes no part (and rank 0 says so), a rank-0 error ends every rank.
+
+usage: mpi_matches_threads.py PISTONOPT MPIEXEC SOURCE_DIR WORK_DIR
+"""
+import csv
+import os
+import shutil
+import subprocess
+import sys
+
+TIMING_COLUMNS = {"index", "wall_time_s", "evaluation_time_s"}
+
+pistonopt, mpiexec, source, work = sys.argv[1:5]
+base = os.path.join(source, "configs", "base.toml")
+coarse = ('set = ["numerics.axial_nodes = 9", "numerics.circumferential_nodes = 5", '
+          '"numerics.step_deg = 2"%s]\n')
+rough = (', "surface.roughness_um = 0.6", "surface.piston_roughness_um = 0.4242640687", '
+         '"surface.bore_roughness_um = 0.4242640687"')
+problem = ('[[variable]]\nkey = "piston.clearance_um"\nlower = 2.5\nupper = 4.0\n'
+           '[[variable]]\nkey = "lubricant.viscosity_Pa_s"\nlower = 0.0005\nupper = 0.003\n'
+           '[objective]\nfigure = "power_total_W"\n')
+FILES = {
+    "sample.toml": coarse % "" + problem +
+                   '[[constraint]]\nfigure = "min_film_um"\nmin = 1.5\nreason = "film"\n'
+                   '[sample]\nmethod = "saltelli"\ndesigns = 8\nbootstrap = 200\n',
+    "pareto.toml": coarse % rough + problem +
+                   '[driver]\nalgorithm = "LN_COBYLA"\nmax_evaluations = 25\n'
+                   '[pareto]\nfigure = "wear_rate_m3_per_s"\nmethod = "nsga2"\npoints = 3\n'
+                   'population = 8\ngenerations = 3\n',
+    "optimise.toml": coarse % "" + problem +
+                     '[driver]\nalgorithm = "LN_COBYLA"\nmax_evaluations = 20\nstarts = 3\n',
+    "study.toml": coarse % "" +
+                  '[[group]]\nname = "clearance"\n'
+                  '[[group.case]]\nname = "c3"\nset = ["piston.clearance_um = 3"]\n'
+                  '[[group.case]]\nname = "c5"\nset = ["piston.clearance_um = 5"]\n'
+                  '[[group.case]]\nname = "bad"\nset = ["piston.clearance_um = -1"]\n',
+}
+
+failures = []
+
+
+def check(condition, what):
+    print(("ok      " if condition else "FAILED  ") + what, flush=True)
+    if not condition:
+        failures.append(what)
+
+
+def run(command, expect):
+    done = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    if done.returncode != expect:
+        print(" ".join(command), "exit", done.returncode, "\n", done.stderr[-3000:])
+    check(done.returncode == expect, " ".join(os.path.basename(c) for c in command[:6]) +
+          f" ... exits {expect}")
+    return done
+
+
+def mpirun(ranks, *args):
+    return [mpiexec, "--oversubscribe", "-n", str(ranks), pistonopt, *args]
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return sorted(tuple((k, v) for k, v in row.items() if k not in TIMING_COLUMNS)
+                      for row in csv.DictReader(f))
+
+
+def same_rows(a, b, name):
+    ra, rb = rows(os.path.join(a, name)), rows(os.path.join(b, name))
+    check(len(ra) > 0 and ra == rb, f"{name}: {len(ra)} rows on threads, {len(rb)} under MPI, "
+          "the same designs and figures")
+
+
+def same_text(a, b, name, skip=()):
+    def text(d):
+        with open(os.path.join(d, name)) as f:
+            return [line for line in f if not any(s in line for s in skip)]
+    check(text(a) == text(b), f"{name} is the same")
+
+
+os.environ.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+                  OMPI_MCA_rmaps_base_oversubscribe="1")
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+os.chdir(work)
+for name, text in FILES.items():
+    with open(name, "w") as f:
+        f.write(f'base = "{base}"\n' + text)
+
+# The same runs on threads and on ranks.
+run([pistonopt, "sample", "sample.toml", "--out", "sample-threads", "--jobs", "2"], 0)
+run(mpirun(2, "sample", "sample.toml", "--out", "sample-mpi"), 0)
+same_rows("sample-threads", "sample-mpi", "evaluations.csv")
+same_text("sample-threads", "sample-mpi", "sensitivity.csv")
+
+for method, ranks in (("nsga2", 2), ("epsilon", 3)):
+    run([pistonopt, "pareto", "pareto.toml", "--method", method, "--out", method + "-threads",
+         "--jobs", "2"], 0)
+    run(mpirun(ranks, "pareto", "pareto.toml", "--method", method, "--out", method + "-mpi"), 0)
+    same_rows(method + "-threads", method + "-mpi", "evaluations.csv")
+    same_rows(method + "-threads", method + "-mpi", "pareto.csv")
+
+run([pistonopt, "optimise", "optimise.toml", "--out", "optimise-threads", "--jobs", "3"], 0)
+run(mpirun(3, "optimise", "optimise.toml", "--out", "optimise-mpi"), 0)
+same_rows("optimise-threads", "optimise-mpi", "history.csv")
+same_text("optimise-threads", "optimise-mpi", "best.toml")
+
+run([pistonopt, "study", "study.toml", "--out", "study-threads", "--jobs", "2"], 3)
+run(mpirun(3, "study", "study.toml", "--out", "study-mpi"), 3)
+same_rows("study-threads", "study-mpi", "study.csv")
+same_rows(os.path.join("study-threads", "c5"), os.path.join("study-mpi", "c5"), "cycle.csv")
+
+# A rank with other inputs, or none, takes no part; the run goes on without it.
+other = run([mpiexec, "-n", "1", pistonopt, "sample", "sample.toml", "--out", "other", ":",
+             "-n", "1", pistonopt, "sample", "pareto.toml"], 0)
+check("MPI rank 1 takes no part: it read other inputs" in other.stderr,
+      "a rank that read other inputs is named")
+same_rows("sample-threads", "other", "evaluations.csv")
+missing = run([mpiexec, "-n", "1", pistonopt, "sample", "sample.toml", "--out", "missing", ":",
+               "-n", "1", pistonopt, "sample", "no-such-file.toml"], 0)
+check("MPI rank 1 takes no part: cannot read" in missing.stderr,
+      "a rank that cannot read its inputs is named")
+# An error on rank 0 before any evaluation ends the other ranks too.
+bad = run(mpirun(2, "sample", "sample.toml", "--out", "/proc/no-such-dir"), 2)
+check(bad.stderr.count("error: --out") == 1, "the error is printed once, by rank 0")
+
+if failures:
+    print(f"{len(failures)} checks failed")
+    sys.exit(1)
+print("every check passed")
