@@ -1,6 +1,7 @@
 #include "app/cluster/pool.h"
 
 #include <chrono>
+#include <cstdio>
 #include <deque>
 #include <exception>
 #include <sstream>
@@ -52,14 +53,28 @@ std::string reply_bytes(std::uint8_t status, const std::string& body) {
 
 }  // namespace
 
+void PollBackoff::pause() {
+  std::this_thread::sleep_for(std::chrono::microseconds(pause_us_));
+  pause_us_ = std::min(2 * pause_us_, kLastUs);
+}
+
 Workers::Workers()
     : hello_received_(static_cast<std::size_t>(ranks()), 0),
-      hello_(static_cast<std::size_t>(ranks())) {
+      hello_(static_cast<std::size_t>(ranks())),
+      evaluations_(static_cast<std::size_t>(ranks()), 0) {
   g_workers = this;
 }
 
 Workers::~Workers() {
   g_workers = nullptr;
+  if (report_at_end_) {
+    std::string text = "MPI: evaluations by rank:";
+    const std::vector<long> counts = evaluations_by_rank();
+    for (std::size_t r = 0; r < counts.size(); ++r) {
+      text += (r == 0 ? " " : ", ") + std::to_string(counts[r]);
+    }
+    std::fprintf(stderr, "%s\n", text.c_str());
+  }
   try {
     for (int worker = 1; worker < ranks(); ++worker) {
       receive_hello(worker);  // every worker says hello once, whatever happened here
@@ -71,6 +86,11 @@ Workers::~Workers() {
 }
 
 Workers* workers() { return g_workers; }
+
+std::vector<long> Workers::evaluations_by_rank() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return evaluations_;
+}
 
 void Workers::receive_hello(int worker) {
   const auto k = static_cast<std::size_t>(worker);
@@ -114,6 +134,7 @@ std::string Workers::call(const std::string& request, const Handler& local) {
     slot_freed_.wait(lock, [this] { return !free_.empty(); });
     slot = free_.back();
     free_.pop_back();
+    ++evaluations_[static_cast<std::size_t>(slot.rank)];
   }
   struct Release {
     Workers* self;
@@ -159,7 +180,11 @@ std::string Workers::await_reply(int rank, int tag) {
     lock.unlock();
     std::vector<Message> replies;
     while (std::optional<Message> m = take(-1, -1)) replies.push_back(std::move(*m));
-    if (replies.empty()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    if (replies.empty()) {
+      poll_backoff_.pause();  // only the polling thread touches it
+    } else {
+      poll_backoff_.reset();
+    }
     lock.lock();
     polling_ = false;
     for (Message& m : replies) {
@@ -176,7 +201,9 @@ void serve(const std::string& signature, int slots, const Handler& handler) {
   // This thread receives; `slots` threads evaluate, each reply sent by its thread.
   std::mutex mutex;
   std::condition_variable arrived;
+  std::condition_variable freed;
   std::deque<Message> queue;
+  int busy = 0;  // requests queued or being evaluated (rank 0 sends at most `slots`)
   bool stopping = false;
   const auto evaluate = [&] {
     for (;;) {
@@ -197,16 +224,29 @@ void serve(const std::string& signature, int slots, const Handler& handler) {
         reply = reply_bytes(kReplyError, "unknown exception");
       }
       send(0, kReplyTag + (m.tag - kRequestTag), reply);
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        --busy;
+      }
+      freed.notify_one();
     }
   };
   std::vector<std::thread> threads;
   for (int t = 0; t < slots; ++t) threads.emplace_back(evaluate);
+  PollBackoff backoff;
   for (;;) {
+    {
+      // No polling while every slot is taken: nothing can come but a request
+      // for a free slot (or stop, when all are free).
+      std::unique_lock<std::mutex> lock(mutex);
+      freed.wait(lock, [&] { return busy < slots; });
+    }
     std::optional<Message> m = take(0, -1);
     if (!m) {
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      backoff.pause();
       continue;
     }
+    backoff.reset();
     const bool stop = m->tag == kStopTag;
     {
       const std::lock_guard<std::mutex> lock(mutex);
@@ -214,6 +254,7 @@ void serve(const std::string& signature, int slots, const Handler& handler) {
         stopping = true;
       } else {
         queue.push_back(std::move(*m));
+        ++busy;
       }
     }
     if (stop) {

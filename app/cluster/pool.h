@@ -30,6 +30,22 @@ namespace pistonopt::cluster {
 // A request's bytes -> the reply's bytes (throws on failure).
 using Handler = std::function<std::string(const std::string& request)>;
 
+// The pause between two polls of MPI that found nothing: from 20 us, doubling
+// up to 250 us. A message waits at most ~0.25 ms (an evaluation takes
+// milliseconds to seconds), and a waiting rank costs a few thousand polls a
+// second, not a core (MPI's own blocking calls spin), so the evaluation beside
+// it keeps its core.
+class PollBackoff {
+ public:
+  void reset() { pause_us_ = kFirstUs; }
+  void pause();
+
+ private:
+  static constexpr int kFirstUs = 20;
+  static constexpr int kLastUs = 250;
+  int pause_us_ = kFirstUs;
+};
+
 // Rank 0's side, alive for the whole command (command_line.cc) on rank 0 of a
 // job of several ranks; workers() finds it.
 class Workers {
@@ -47,6 +63,10 @@ class Workers {
   // Slots of the joined ranks, this one's included (after join).
   int slots() const { return total_slots_; }
   int joined_ranks() const { return joined_ranks_; }
+  // Evaluations run on each rank so far (by rank).
+  std::vector<long> evaluations_by_rank() const;
+  // Print them on stderr when the command ends.
+  void report_at_end() { report_at_end_ = true; }
   // Runs `request` on a free slot (waiting for one): on this rank through
   // `local`, on a worker through its handler. Thread-safe. Throws what `local`
   // throws, or ClusterError with a worker's error.
@@ -68,15 +88,18 @@ class Workers {
   bool joined_ = false;
   int total_slots_ = 0;
   int joined_ranks_ = 1;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable slot_freed_;
   std::vector<Slot> free_;
+  std::vector<long> evaluations_;  // by rank
+  bool report_at_end_ = false;
 
   struct Waiter {
     std::condition_variable woken;
   };
   std::mutex mailbox_mutex_;
   bool polling_ = false;                                // a thread is polling MPI
+  PollBackoff poll_backoff_;                            // the polling thread's
   std::map<std::pair<int, int>, std::string> arrived_;  // (rank, tag) -> reply
   std::map<std::pair<int, int>, Waiter*> waiting_;      // (rank, tag) -> its waiter
 };

@@ -207,6 +207,7 @@ void report_spread(const cluster::Spread& spread, int& jobs, bool quiet) {
   for (const std::string& remark : spread.remarks) std::cerr << "warning: " << remark << "\n";
   jobs = spread.slots;
   if (!quiet) {
+    cluster::workers()->report_at_end();
     std::cerr << "MPI: " << spread.ranks << " rank" << (spread.ranks > 1 ? "s" : "") << ", "
               << spread.slots << " evaluation" << (spread.slots > 1 ? "s" : "") << " at once\n";
   }
