@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/build_commit.h"  // generated at every build (CMakeLists.txt)
+#include "app/cluster/ranks.h"
 #include "optim/library_versions.h"
 
 namespace pistonopt {
@@ -40,6 +41,9 @@ std::string version_text() {
                                               std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
                                               std::to_string(NLOHMANN_JSON_VERSION_PATCH));
   for (const auto& [name, version] : libraries) text += name + " " + version + "\n";
+  // Loaded under an MPI launcher only (app/cluster/ranks.h), so named, not asked.
+  const std::optional<std::string> mpi = cluster::mpi_plugin_file();
+  text += "MPI plug-in: " + mpi.value_or(std::string("none (built without MPI)")) + "\n";
   return text;
 }
 

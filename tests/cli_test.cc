@@ -41,8 +41,9 @@ class CliTest : public pistonopt_test::CliFixture {
 TEST_F(CliTest, VersionNamesTheCommitTheCompilerAndTheLibraries) {
   ASSERT_EQ(run("--version"), 0);
   EXPECT_EQ(stdout_.rfind("pistonopt 0.1.0\ncommit: ", 0), 0u) << stdout_;
-  for (const char* library : {"\nEigen 3.", "\nBoost 1.", "\nNLopt 2.", "\nCeres 2.", "\npagmo2 2.",
-                              "\ntoml++ 3.", "\nCLI11 2.", "\nnlohmann-json 3.", "\ncompiler: "}) {
+  for (const char* library :
+       {"\nEigen 3.", "\nBoost 1.", "\nNLopt 2.", "\nCeres 2.", "\npagmo2 2.", "\ntoml++ 3.",
+        "\nCLI11 2.", "\nnlohmann-json 3.", "\ncompiler: ", "\nMPI plug-in: "}) {
     EXPECT_NE(stdout_.find(library), std::string::npos) << library << " in " << stdout_;
   }
   const std::string git = "git -C " + quote(kSourceDir.string());

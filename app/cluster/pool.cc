@@ -1,6 +1,7 @@
 #include "app/cluster/pool.h"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <deque>
 #include <exception>
@@ -197,6 +198,11 @@ std::string Workers::await_reply(int rank, int tag) {
 
 void serve(const std::string& signature, int slots, const Handler& handler) {
   slots = std::max(1, std::min(slots, kMaxSlots));
+  // Ctrl-C or a batch system's SIGTERM reaches every rank: rank 0 stops its
+  // run after the designs under way, which this rank finishes, and then stops
+  // this rank; the launcher's SIGKILL still ends it if rank 0 is gone.
+  std::signal(SIGINT, SIG_IGN);
+  std::signal(SIGTERM, SIG_IGN);
   send(0, kHelloTag, hello_bytes(slots, signature, ""));
   // This thread receives; `slots` threads evaluate, each reply sent by its thread.
   std::mutex mutex;

@@ -98,7 +98,17 @@ std::optional<std::string> launcher_variable() {
 }
 
 Session::Session(int& argc, char**& argv) {
-  if (!launcher_variable()) return;
+  if (!launcher_variable()) {
+    // srun without an MPI plug-in starts independent copies: each would run
+    // the whole command.
+    const char* tasks = std::getenv("SLURM_NTASKS");
+    if (std::getenv("SLURM_PROCID") != nullptr && tasks != nullptr && std::atoi(tasks) > 1) {
+      throw ClusterError(std::string("started by srun as one of SLURM_NTASKS=") + tasks +
+                         " tasks without MPI (no PMIx or PMI rank variable): run srun --mpi=pmix, "
+                         "or one task");
+    }
+    return;
+  }
   Job& j = job();
   const PistonoptMpiPlugin* plugin = load_plugin();
   char error[256] = {};
@@ -129,7 +139,11 @@ std::string mpi_library() {
   return version;
 }
 
-bool mpi_built() { return plugin_path().has_value(); }
+std::optional<std::string> mpi_plugin_file() {
+  const std::optional<fs::path> path = plugin_path();
+  if (!path) return std::nullopt;
+  return fs::weakly_canonical(*path).string();
+}
 
 void send(int to, int tag, const std::string& bytes) {
   Job& j = job();

@@ -39,8 +39,8 @@ int rank();   // 0 outside an MPI job
 int ranks();  // 1 outside an MPI job
 // "Open MPI v4.1.4, ..." in an MPI job, otherwise empty.
 std::string mpi_library();
-// Whether this build has the MPI plug-in next to it.
-bool mpi_built();
+// The MPI plug-in this process would load, if there is one.
+std::optional<std::string> mpi_plugin_file();
 
 // Point-to-point messages of MPI_COMM_WORLD, each call under one lock (the
 // ranks' threads share it). Throws ClusterError on an MPI error.

@@ -10,8 +10,10 @@ usage: mpi_matches_threads.py PISTONOPT MPIEXEC SOURCE_DIR WORK_DIR
 import csv
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 TIMING_COLUMNS = {"index", "wall_time_s", "evaluation_time_s"}
 
@@ -127,6 +129,35 @@ check("MPI rank 1 takes no part: cannot read" in missing.stderr,
 # An error on rank 0 before any evaluation ends the other ranks too.
 bad = run(mpirun(2, "sample", "sample.toml", "--out", "/proc/no-such-dir"), 2)
 check(bad.stderr.count("error: --out") == 1, "the error is printed once, by rank 0")
+
+# Ctrl-C: rank 0 lets the designs under way finish, writes its outputs and
+# ends the other ranks.
+with open("many.toml", "w") as f:
+    f.write(f'base = "{base}"\n' + FILES["sample.toml"].replace(
+        'method = "saltelli"\ndesigns = 8\nbootstrap = 200', 'method = "sobol"\ndesigns = 5000'))
+run_log = open("interrupted.err", "w")
+job = subprocess.Popen(mpirun(2, "sample", "many.toml", "--out", "interrupted"),
+                       stdout=subprocess.DEVNULL, stderr=run_log)
+history = os.path.join("interrupted", "evaluations.csv")
+for _ in range(600):
+    if os.path.exists(history) and sum(1 for _ in open(history)) > 20:
+        break
+    time.sleep(0.05)
+job.send_signal(signal.SIGINT)
+job.wait(timeout=120)
+run_log.close()
+log = open("interrupted.err").read()
+check("the sample was stopped before its last design" in log and
+      os.path.exists(os.path.join("interrupted", "sample.json")),
+      "Ctrl-C stops the MPI run with its outputs written")
+rows_written = len(rows(history))
+check(20 < rows_written < 5000, f"{rows_written} designs kept of 5000")
+
+# srun without an MPI plug-in: independent copies, refused.
+srun = subprocess.run([pistonopt, "sample", "sample.toml"], capture_output=True, text=True,
+                      env=dict(os.environ, SLURM_PROCID="0", SLURM_NTASKS="4"), timeout=60)
+check(srun.returncode == 1 and "srun --mpi=pmix" in srun.stderr,
+      "srun of several tasks without MPI is an error")
 
 if failures:
     print(f"{len(failures)} checks failed")
