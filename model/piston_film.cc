@@ -1,5 +1,6 @@
 #include "model/piston_film.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -173,6 +174,16 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
   }
   weights_ = pressure_weights_;
   functional_.setZero(2, 4);
+  centred_film_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const auto ks = static_cast<size_t>(k);
+    // theta from cos(theta): the relief depends on sin^2 only.
+    const double cos_theta = mesh_->cos_theta()[ks];
+    centred_film_[k] =
+        options_.piston.clearance_m +
+        options_.profile.relief_m(mesh_->node_xi()[ks], std::acos(std::clamp(cos_theta, -1.0, 1.0)),
+                                  options_.piston.length_m);
+  }
   h_.setZero(n);
   hdot_.setZero(n);
   pc_.setZero(n);
@@ -181,21 +192,21 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
 
 double PistonFilm::film(const Pose& q, double xi, double theta) const {
   const double x = q.x_cm_m + (xi - options_.piston.cm_from_skirt_m) * q.tilt_rad;
-  return options_.piston.clearance_m - x * std::cos(theta);
+  return options_.piston.clearance_m +
+         options_.profile.relief_m(xi, theta, options_.piston.length_m) - x * std::cos(theta);
 }
 
 const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, double p_head,
                                      bool jacobian) {
   const PistonMesh& m = *mesh_;
   const int n = m.node_count();
-  const double c = options_.piston.clearance_m;
   const double mu = options_.lubricant.viscosity_Pa_s;
   const double f = options_.surface.boundary_friction;
   const double R = m.radius_m();
   const double depth = m.groove_depth_m();
   const double sgnU = U > 0.0 ? 1.0 : (U < 0.0 ? -1.0 : 0.0);
   const auto d0 = direction_.col(0).array(), d1 = direction_.col(1).array();
-  h_.array() = c + d0 * q.x_cm_m + d1 * q.tilt_rad;
+  h_.array() = centred_film_.array() + d0 * q.x_cm_m + d1 * q.tilt_rad;
   hdot_.array() = d0 * rate.x_cm_m + d1 * rate.tilt_rad;
   FilmLoad& out = load_;
   out = FilmLoad{};

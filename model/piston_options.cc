@@ -52,6 +52,12 @@ const std::vector<Relation>& relations() {
                     .above(0.0)
                     .below(Sum::half(F(piston.diameter_m)))
                     .because("(less than the piston radius)"));
+    // Profile: the crown of a barrel on the piston.
+    t.push_back(Relation(F(profile.barrel_from_skirt_m))
+                    .at_least(0.0)
+                    .at_most(F(piston.length_m))
+                    .when("when {profile.barrel_m} > 0",
+                          [](const O& o) { return o.profile.barrel_m > 0.0; }));
     // Groove: both lands must have positive length, so the groove touches neither end.
     t.push_back(Relation(F(groove.edge_from_skirt_m))
                     .above(0.0)
@@ -130,6 +136,23 @@ double simulation_memory_bytes(const PistonModelOptions& options) {
   return unknowns * (3400.0 + 8.0 * (half_bandwidth + 1.0));
 }
 
+double ProfileOptions::relief_m(double xi, double theta, double length_m) const {
+  double r = taper_m * xi / length_m;
+  if (barrel_m > 0.0) {
+    const double reach =
+        xi < barrel_from_skirt_m ? barrel_from_skirt_m : length_m - barrel_from_skirt_m;
+    if (reach > 0.0) {
+      const double s = (xi - barrel_from_skirt_m) / reach;
+      r += barrel_m * s * s;
+    }
+  }
+  if (ovality_m > 0.0) {
+    const double sine = std::sin(theta);
+    r += ovality_m * sine * sine;
+  }
+  return r;
+}
+
 std::vector<FieldRelation> piston_model_relations() {
   std::vector<FieldRelation> statements;
   for (const auto& relation : relations()) statements.push_back(relation.statement());
@@ -152,6 +175,12 @@ void PistonModelOptions::validate() const {
   require_positive("piston.mass_kg", piston.mass_kg);
   require_positive("piston.inertia_kg_m2", piston.inertia_kg_m2);
   if (groove.enabled) require_positive("groove.depth_m", groove.depth_m);
+  require_non_negative("profile.taper_m", profile.taper_m);
+  require_non_negative("profile.barrel_m", profile.barrel_m);
+  require_non_negative("profile.ovality_m", profile.ovality_m);
+  if (!std::isfinite(profile.barrel_from_skirt_m)) {
+    throw_field("profile.barrel_from_skirt_m", profile.barrel_from_skirt_m, "finite");
+  }
 
   try {
     crank.validate();

@@ -24,6 +24,25 @@ struct PistonGeometry {
   double clearance_m = 3.0e-6;              // radial clearance c [m]
 };
 
+// The piston's running surface relieved from the cylinder of radius R: a
+// radial relief r(xi, theta) >= 0 that adds to the film h everywhere it enters
+// (the Reynolds coefficients and wedge term, contact, shear, the corner films).
+// All zero: the cylinder.
+//   r = taper xi / L                                      (the head end smaller)
+//     + barrel ((xi - xi_b) / xi_b)^2        for xi < xi_b (a crown at xi_b,
+//     + barrel ((xi - xi_b) / (L - xi_b))^2  for xi > xi_b  parabolic to both ends)
+//     + ovality sin^2(theta)    (relief on the wristpin axis, none on the thrust axis)
+struct ProfileOptions {
+  double taper_m = 0.0;              // relief of the head end [m]
+  double barrel_m = 0.0;             // relief of both ends from the crown [m]
+  double barrel_from_skirt_m = 0.0;  // the crown's axial position xi_b [m]
+  double ovality_m = 0.0;            // relief at theta = +-90 deg [m]
+
+  // r at axial position xi [m] and angle theta from the thrust axis [rad] on a
+  // piston of length L [m].
+  double relief_m(double xi, double theta, double length_m) const;
+};
+
 struct GrooveGeometry {
   bool enabled = true;
   double edge_from_skirt_m = 7.04e-3;  // skirt-side edge xi_g [m]
@@ -163,6 +182,7 @@ double simulation_memory_bytes(const PistonModelOptions& options);
 
 struct PistonModelOptions {
   PistonGeometry piston;
+  ProfileOptions profile;
   GrooveGeometry groove;
   SliderCrankOptions crank;
   LubricantOptions lubricant;

@@ -209,6 +209,21 @@ std::vector<KeySpec> make_registry() {
       typical(real("piston.clearance_um", "um", kUm, depends(), kAlways, "radial clearance c",
                    FIELD(piston.clearance_m)),
               1, 50),
+      real("profile.taper_um", "um", kUm, non_negative(), "",
+           "radial relief of the head end, linear from none at the skirt end (docs/model.md, "
+           "\"Piston profile\")",
+           FIELD(profile.taper_m)),
+      real("profile.barrel_um", "um", kUm, non_negative(), "",
+           "radial relief of both ends from a crown at profile.barrel_from_skirt_mm, parabolic "
+           "towards each end",
+           FIELD(profile.barrel_m)),
+      real("profile.barrel_from_skirt_mm", "mm", kMm, depends(), "with profile.barrel_um > 0",
+           "axial position of the barrel's crown from the skirt end",
+           FIELD(profile.barrel_from_skirt_m)),
+      real("profile.ovality_um", "um", kUm, non_negative(), "",
+           "radial relief on the wristpin axis (90 deg from the thrust side), ovality "
+           "sin^2(theta)",
+           FIELD(profile.ovality_m)),
       boolean("groove.enabled", "the piston has an oil groove", FIELD(groove.enabled)),
       real("groove.edge_from_skirt_mm", "mm", kMm, depends(), "when groove.enabled = true",
            "skirt-side edge of the groove from the skirt end", FIELD(groove.edge_from_skirt_m)),

@@ -118,6 +118,9 @@ void check_piston(const Reader& r, PistonModelOptions& o) {
                              (3.0 * radius_m * radius_m + o.piston.length_m * o.piston.length_m) /
                              12.0;
   }
+  if (o.profile.barrel_m > 0.0) {
+    (void)r.required_real("profile.barrel_from_skirt_mm", "with profile.barrel_um > 0");
+  }
   if (!o.groove.enabled) return;
   for (const char* key : {"groove.edge_from_skirt_mm", "groove.width_mm"}) {
     (void)r.required_real(key, "when groove.enabled = true");

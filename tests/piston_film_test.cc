@@ -20,6 +20,7 @@ struct JacobianCase {
   bool poiseuille = false;
   bool unequal_roughness = false;  // piston 0.3 um, bore 0.2 um
   double U = 2.5;                  // sliding velocity [m/s]; 0: pure squeeze
+  bool profiled = false;           // taper 1 um, barrel 0.5 um at 8 mm, ovality 0.5 um
 };
 
 class PistonFilmJacobian : public ::testing::TestWithParam<JacobianCase> {};
@@ -34,6 +35,12 @@ TEST_P(PistonFilmJacobian, MatchesFiniteDifferences) {
     o.surface.piston_roughness_m = 0.3e-6;
     o.surface.bore_roughness_m = 0.2e-6;
     o.surface.roughness_m = std::hypot(0.3e-6, 0.2e-6);
+  }
+  if (jc.profiled) {
+    o.profile.taper_m = 1e-6;
+    o.profile.barrel_m = 0.5e-6;
+    o.profile.barrel_from_skirt_m = 8e-3;
+    o.profile.ovality_m = 0.5e-6;
   }
   PistonFilm film(o, MeshOptions{17, 11, 0});
   const Pose q{jc.x_cm_m, jc.tilt_rad};
@@ -94,7 +101,11 @@ INSTANTIATE_TEST_SUITE_P(
                      true},
         // Pure squeeze near contact: d(h_T)/dt = Phi(H) dh/dt depends on the pose.
         JacobianCase{CavitationModel::reynolds, 1.9e-6, 1.2e-4, true, ReynoldsModel::average, false,
-                     false, 0.0}));
+                     false, 0.0},
+        // A profiled piston in contact at the head end: the relief enters every
+        // film-dependent term.
+        JacobianCase{CavitationModel::reynolds, 2.8e-6, 1.2e-4, true, ReynoldsModel::average, true,
+                     false, 2.5, true}));
 
 // A centred piston carries no lateral load and its hydrodynamic loss is the
 // Couette value mu U^2 A / c over the lubricated land plus the groove's.
