@@ -109,7 +109,7 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
   ReynoldsOptions ro;
   ro.cavitation = options.model.cavitation;
   ro.viscosity_Pa_s = options.lubricant.viscosity_Pa_s;
-  ro.film_floor_m = options.numerics.film_floor_fraction * options.piston.clearance_m;
+  ro.film_floor_m = options.numerics.film_floor_fraction * running_clearance_m(options);
   ro.linear_solver = options.numerics.linear_solver;
   reynolds_ = std::make_unique<ReynoldsSolver>(*mesh_, factors_, ro);
   const int n = mesh_->node_count();
@@ -180,9 +180,7 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
     // theta from cos(theta): the relief depends on sin^2 only.
     const double cos_theta = mesh_->cos_theta()[ks];
     centred_film_[k] =
-        options_.piston.clearance_m +
-        options_.profile.relief_m(mesh_->node_xi()[ks], std::acos(std::clamp(cos_theta, -1.0, 1.0)),
-                                  options_.piston.length_m);
+        centred_film_m(options_, mesh_->node_xi()[ks], std::acos(std::clamp(cos_theta, -1.0, 1.0)));
   }
   h_.setZero(n);
   hdot_.setZero(n);
@@ -192,8 +190,7 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
 
 double PistonFilm::film(const Pose& q, double xi, double theta) const {
   const double x = q.x_cm_m + (xi - options_.piston.cm_from_skirt_m) * q.tilt_rad;
-  return options_.piston.clearance_m +
-         options_.profile.relief_m(xi, theta, options_.piston.length_m) - x * std::cos(theta);
+  return centred_film_m(options_, xi, theta) - x * std::cos(theta);
 }
 
 const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, double p_head,

@@ -1,6 +1,7 @@
 // Film, contact and friction loads on the piston at one pose (docs/model.md sections
-// 1, 4, 5): rigid-surface film h = c + r(xi, theta) - (x_cm + (xi - xi_cm) phi) cos(theta)
-// with the profile's relief r (ProfileOptions, 0 for a cylinder),
+// 1, 4, 5): rigid-surface film h = h_0(xi, theta) - (x_cm + (xi - xi_cm) phi) cos(theta)
+// with h_0 the centred piston's film (centred_film_m: the running clearance and
+// the profile's relief, c for a cold cylinder),
 // analytic squeeze rate dh/dt = -(x_cm' + (xi - xi_cm) phi') cos(theta).
 //
 // Generalised film load G = (F, M) about the centre of mass, both halves:
@@ -93,7 +94,7 @@ class PistonFilm {
   AsperityContact contact_;
   std::unique_ptr<ReynoldsSolver> reynolds_;
   Eigen::MatrixXd direction_;  // nodes x 2: dh/d(x_cm, phi) = dhdot/d(x_cm', phi')
-  Eigen::VectorXd centred_film_;  // per node: h of the centred piston, c + the profile's relief
+  Eigen::VectorXd centred_film_;  // per node: h_0, the film of the centred piston
   Eigen::VectorXd h_, hdot_, pc_, dpc_;
   Eigen::VectorXd change_dh_, change_dhdot_, change_dp_;  // system_pressure_change
   // Nodes x 2: the (F_h, M_h) weights of the nodal pressure, both halves (0 off

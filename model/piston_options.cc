@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -34,6 +35,27 @@ void require_int_range(const std::string& field, int value, int lower, int upper
   }
 }
 
+double round_to(double value, int digits) {
+  const double scale = std::pow(10.0, digits);
+  return std::round(value * scale) / scale;
+}
+
+// The thinnest film of the centred piston along the thrust line (the relief of
+// the ovality is 0 there), on 201 points: where a hot piston would touch first.
+struct CentredFilm {
+  double film_m = 0.0;
+  double xi_m = 0.0;
+};
+CentredFilm least_centred_film(const PistonModelOptions& o) {
+  CentredFilm least{std::numeric_limits<double>::infinity(), 0.0};
+  for (int i = 0; i <= 200; ++i) {
+    const double xi = o.piston.length_m * i / 200.0;
+    const double h = centred_film_m(o, xi, 0.0);
+    if (h < least.film_m) least = {h, xi};
+  }
+  return least;
+}
+
 using Relation = RelationOf<PistonModelOptions>;
 #define F(member) PISTONOPT_FIELD(PistonModelOptions, member)
 
@@ -58,6 +80,24 @@ const std::vector<Relation>& relations() {
                     .at_most(F(piston.length_m))
                     .when("when {profile.barrel_m} > 0",
                           [](const O& o) { return o.profile.barrel_m > 0.0; }));
+    // Thermal growth: the hot piston still fits the hot bore.
+    t.push_back(Relation::predicate(
+        F(thermal.piston_temperature_C),
+        {F(thermal.bore_temperature_C), F(thermal.reference_temperature_C),
+         F(thermal.piston_expansion_per_K), F(thermal.bore_expansion_per_K),
+         F(thermal.head_excess_K), F(piston.clearance_m)},
+        "low enough with {thermal.bore_temperature_C}, {thermal.reference_temperature_C}, "
+        "{thermal.piston_expansion_per_K}, {thermal.bore_expansion_per_K}, "
+        "{thermal.head_excess_K} and {piston.clearance_m} for the hot piston to fit the hot bore",
+        [](const O& o) { return !o.thermal.enabled || least_centred_film(o).film_m > 0.0; },
+        [](const O& o) {
+          const CentredFilm least = least_centred_film(o);
+          return "low enough for the hot piston to fit the hot bore (the running clearance is " +
+                 shortest(round_to(running_clearance_m(o) * 1e6, 4)) + " um; the centred film " +
+                 shortest(round_to(least.film_m * 1e6, 4)) + " um at " +
+                 shortest(round_to(least.xi_m * 1e3, 4)) +
+                 " mm from the skirt end: the clearance closes)";
+        }));
     // Groove: both lands must have positive length, so the groove touches neither end.
     t.push_back(Relation(F(groove.edge_from_skirt_m))
                     .above(0.0)
@@ -153,6 +193,25 @@ double ProfileOptions::relief_m(double xi, double theta, double length_m) const 
   return r;
 }
 
+double running_clearance_m(const PistonModelOptions& o) {
+  const ThermalOptions& t = o.thermal;
+  if (!t.enabled) return o.piston.clearance_m;
+  const double radius = 0.5 * o.piston.diameter_m;
+  return o.piston.clearance_m +
+         radius * (t.bore_expansion_per_K * (t.bore_temperature_C - t.reference_temperature_C) -
+                   t.piston_expansion_per_K * (t.piston_temperature_C - t.reference_temperature_C));
+}
+
+double centred_film_m(const PistonModelOptions& o, double xi, double theta) {
+  const double length = o.piston.length_m;
+  double h = running_clearance_m(o) + o.profile.relief_m(xi, theta, length);
+  if (o.thermal.enabled) {
+    h -= 0.5 * o.piston.diameter_m * o.thermal.piston_expansion_per_K * o.thermal.head_excess_K *
+         xi / length;
+  }
+  return h;
+}
+
 std::vector<FieldRelation> piston_model_relations() {
   std::vector<FieldRelation> statements;
   for (const auto& relation : relations()) statements.push_back(relation.statement());
@@ -178,6 +237,21 @@ void PistonModelOptions::validate() const {
   require_non_negative("profile.taper_m", profile.taper_m);
   require_non_negative("profile.barrel_m", profile.barrel_m);
   require_non_negative("profile.ovality_m", profile.ovality_m);
+  if (thermal.enabled) {
+    for (const auto& [field, value] :
+         {std::pair{"thermal.piston_temperature_C", thermal.piston_temperature_C},
+          std::pair{"thermal.bore_temperature_C", thermal.bore_temperature_C},
+          std::pair{"thermal.reference_temperature_C", thermal.reference_temperature_C}}) {
+      if (!std::isfinite(value) || !(value > -273.15)) {
+        throw_field(field, value, "finite and above absolute zero (-273.15 degC)");
+      }
+    }
+    require_non_negative("thermal.piston_expansion_per_K", thermal.piston_expansion_per_K);
+    require_non_negative("thermal.bore_expansion_per_K", thermal.bore_expansion_per_K);
+    if (!std::isfinite(thermal.head_excess_K)) {
+      throw_field("thermal.head_excess_K", thermal.head_excess_K, "finite");
+    }
+  }
   if (!std::isfinite(profile.barrel_from_skirt_m)) {
     throw_field("profile.barrel_from_skirt_m", profile.barrel_from_skirt_m, "finite");
   }

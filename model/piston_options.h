@@ -43,6 +43,23 @@ struct ProfileOptions {
   double relief_m(double xi, double theta, double length_m) const;
 };
 
+// Thermal growth of piston and bore. piston.clearance is measured at
+// reference_temperature_C; running, each part grows radially by
+// R alpha (T - T_ref), so the clearance becomes
+//   c_run = c + R (alpha_b (T_b - T_ref) - alpha_p (T_p - T_ref)),
+// and a head hotter than the skirt end by head_excess_K (linear along the
+// piston) grows by R alpha_p head_excess_K xi / L more: a hot piston is a
+// taper the other way. Off by default (the clearance as given).
+struct ThermalOptions {
+  bool enabled = false;
+  double piston_temperature_C = 20.0;     // T_p, of the skirt end [degC]
+  double bore_temperature_C = 20.0;       // T_b [degC]
+  double reference_temperature_C = 20.0;  // T_ref, at which the clearance is given [degC]
+  double piston_expansion_per_K = 0.0;    // alpha_p, linear [1/K]
+  double bore_expansion_per_K = 0.0;      // alpha_b, linear [1/K]
+  double head_excess_K = 0.0;             // the head end hotter than the skirt end by [K]
+};
+
 struct GrooveGeometry {
   bool enabled = true;
   double edge_from_skirt_m = 7.04e-3;  // skirt-side edge xi_g [m]
@@ -180,9 +197,17 @@ struct PistonModelOptions;
 // grid side). Measured: within 10 % at 129 x 81, 40 % high at 257 x 161.
 double simulation_memory_bytes(const PistonModelOptions& options);
 
+// The radial clearance at the running temperatures, c_run (ThermalOptions;
+// piston.clearance_m when thermal growth is off) [m].
+double running_clearance_m(const PistonModelOptions& options);
+// The film of the centred piston at axial position xi [m] and angle theta
+// [rad]: c_run + the profile's relief - the hot head's extra growth [m].
+double centred_film_m(const PistonModelOptions& options, double xi, double theta);
+
 struct PistonModelOptions {
   PistonGeometry piston;
   ProfileOptions profile;
+  ThermalOptions thermal;
   GrooveGeometry groove;
   SliderCrankOptions crank;
   LubricantOptions lubricant;

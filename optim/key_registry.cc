@@ -185,6 +185,9 @@ std::string iso_grades_text() {
 #define FIELD(path) #path, [](PistonModelOptions& o) -> auto& { return o.path; }
 // clang-format on
 
+// The thermal keys come together: any of them turns thermal growth on.
+constexpr const char* kThermal = "with any thermal.* key (thermal growth)";
+
 std::vector<KeySpec> make_registry() {
   using O = PistonModelOptions;
   (void)sizeof(O);
@@ -224,6 +227,30 @@ std::vector<KeySpec> make_registry() {
            "radial relief on the wristpin axis (90 deg from the thrust side), ovality "
            "sin^2(theta)",
            FIELD(profile.ovality_m)),
+      typical(
+          real("thermal.piston_temperature_C", "C", 1.0, closed(-100.0, 400.0), kThermal,
+               "running temperature of the piston (of its skirt end, see thermal.head_excess_K)",
+               FIELD(thermal.piston_temperature_C)),
+          -20, 200),
+      typical(real("thermal.bore_temperature_C", "C", 1.0, closed(-100.0, 400.0), kThermal,
+                   "running temperature of the bore", FIELD(thermal.bore_temperature_C)),
+              -20, 200),
+      real("thermal.reference_temperature_C", "C", 1.0, closed(-100.0, 400.0), kThermal,
+           "temperature at which piston.clearance_um is measured",
+           FIELD(thermal.reference_temperature_C)),
+      typical(real("thermal.piston_expansion_per_K", "per_K", 1.0, closed(0.0, 1e-3), kThermal,
+                   "linear thermal expansion coefficient of the piston (cast iron or steel about "
+                   "11e-6, aluminium alloys 20e-6 to 23e-6)",
+                   FIELD(thermal.piston_expansion_per_K)),
+              1e-6, 3e-5),
+      typical(real("thermal.bore_expansion_per_K", "per_K", 1.0, closed(0.0, 1e-3), kThermal,
+                   "linear thermal expansion coefficient of the bore (the cylinder block)",
+                   FIELD(thermal.bore_expansion_per_K)),
+              1e-6, 3e-5),
+      real("thermal.head_excess_K", "K", 1.0, closed(-200.0, 200.0), "",
+           "how much hotter the head end runs than the skirt end (linear between; the hot "
+           "piston's head grows more)",
+           FIELD(thermal.head_excess_K)),
       boolean("groove.enabled", "the piston has an oil groove", FIELD(groove.enabled)),
       real("groove.edge_from_skirt_mm", "mm", kMm, depends(), "when groove.enabled = true",
            "skirt-side edge of the groove from the skirt end", FIELD(groove.edge_from_skirt_m)),

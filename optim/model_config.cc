@@ -127,6 +127,27 @@ void check_piston(const Reader& r, PistonModelOptions& o) {
   }
 }
 
+// Any thermal key turns thermal growth on, and then every temperature and both
+// expansion coefficients must be given.
+void check_thermal(const Reader& r, PistonModelOptions& o) {
+  static const char* const kRequired[] = {
+      "thermal.piston_temperature_C", "thermal.bore_temperature_C",
+      "thermal.reference_temperature_C", "thermal.piston_expansion_per_K",
+      "thermal.bore_expansion_per_K"};
+  std::string given;
+  for (const char* key : kRequired) {
+    if (r.given(key) && given.empty()) given = key;
+  }
+  if (given.empty() && r.given("thermal.head_excess_K")) given = "thermal.head_excess_K";
+  if (given.empty()) return;
+  for (const char* key : kRequired) {
+    (void)r.required_real(key, "with " + given +
+                                   " (thermal growth needs every temperature and "
+                                   "both expansion coefficients)");
+  }
+  o.thermal.enabled = true;
+}
+
 void check_crank(const Reader& r, PistonModelOptions& o) {
   for (const char* key : {"crank.speed_rpm", "crank.radius_mm", "crank.rod_mass_kg",
                           "crank.offset_mm", "crank.rod_length_mm"}) {
@@ -384,6 +405,7 @@ PistonModelOptions build_options(const ModelConfig& config) {
   }
   const Reader r(config);
   check_piston(r, o);
+  check_thermal(r, o);
   check_crank(r, o);
   check_lubricant(r, o);
   check_surface(r, o);
