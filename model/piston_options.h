@@ -55,8 +55,8 @@ struct ThermalOptions {
   double piston_temperature_C = 20.0;     // T_p, of the skirt end [degC]
   double bore_temperature_C = 20.0;       // T_b [degC]
   double reference_temperature_C = 20.0;  // T_ref, at which the clearance is given [degC]
-  double piston_expansion_per_K = 0.0;    // alpha_p, linear [1/K]
-  double bore_expansion_per_K = 0.0;      // alpha_b, linear [1/K]
+  double piston_expansion_per_K = 11e-6;  // alpha_p, linear [1/K] (cast iron, steel)
+  double bore_expansion_per_K = 11e-6;    // alpha_b, linear [1/K] (a cast-iron block)
   double head_excess_K = 0.0;             // the head end hotter than the skirt end by [K]
 };
 

@@ -421,6 +421,8 @@ TEST_F(ConfigTest, BaseConfigStatesEveryKey) {
     if (spec.name.rfind("lubricant.", 0) == 0 && spec.name != "lubricant.viscosity_Pa_s") {
       continue;
     }
+    // Thermal growth: any key turns it on (in a comment there).
+    if (spec.name.rfind("thermal.", 0) == 0) continue;
     EXPECT_TRUE(base.at_path(spec.name)) << spec.name << " is not stated in configs/base.toml";
   }
 }

@@ -246,6 +246,32 @@ const std::vector<RelationCase>& cases() {
        "pressure.ideal.suction_valve_drop_Pa",
        {"pressure.ideal.suction_valve_drop_Pa = 70000 is invalid: must be in [0, "
         "pressure.ideal.suction_Pa = 62400)"}},
+      {"barrel crowned beyond the head end",
+       {{"profile.barrel_um", 2.0}, {"profile.barrel_from_skirt_mm", 20.0}},
+       "profile.barrel_from_skirt_mm",
+       {"profile.barrel_from_skirt_mm = 20 is out of range: must be in [0, piston.length_mm = "
+        "16.57] when profile.barrel_um > 0"},
+       [](O& o) {
+         o.profile.barrel_m = 2e-6;
+         o.profile.barrel_from_skirt_m = 20e-3;
+       },
+       "profile.barrel_from_skirt_m",
+       {"profile.barrel_from_skirt_m = 0.02 is invalid: must be in [0, piston.length_m = "
+        "0.01657]"}},
+      {"a piston too hot for its bore",
+       {{"thermal.piston_temperature_C", 265.0},
+        {"thermal.bore_temperature_C", 60.0},
+        {"thermal.reference_temperature_C", 20.0},
+        {"thermal.piston_expansion_per_K", 11e-6},
+        {"thermal.bore_expansion_per_K", 11e-6}},
+       "thermal.piston_temperature_C",
+       {"thermal.piston_temperature_C = 265 is out of range: must be low enough for the hot piston "
+        "to fit the hot bore (the running clearance is -25.6385 um"},
+       [](O& o) { o.thermal = {true, 265.0, 60.0, 20.0, 11e-6, 11e-6, 0.0}; },
+       "thermal.piston_temperature_C",
+       {"thermal.piston_temperature_C = 265 is invalid: must be low enough for the hot piston to "
+        "fit the hot bore",
+        "the clearance closes"}},
   };
   return list;
 }
