@@ -11,6 +11,8 @@
 //   pistonopt sample CONFIG [--set KEY=VALUE]... [--out DIR] [--jobs N] [--resume] [--plot]
 //                           [--json]
 //
+// -o is --out, optimize is optimise; a misspelt command names the closest one.
+//
 // Exit codes: 0 converged (every case of a study; optimise: a feasible optimum was
 // found); 1 unexpected error; 2 bad command line, configuration, study or
 // optimisation file (nothing written); 3 the run (or a case of the study) did not

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "tests/cli_fixture.h"
 
@@ -204,6 +205,53 @@ TEST_F(CliTest, PressureFieldsAreWrittenOnRequest) {
       run("simulate " + quote((kSourceDir / "configs/base.toml").string()) + " --pressure-at 90"),
       2)
       << "--pressure-at needs --out";
+}
+
+// "optimize" is "optimise": the same command, the same error for the same file.
+TEST_F(CliTest, OptimizeIsOptimise) {
+  const std::string config = quote((dir_ / "none.toml").string());
+  EXPECT_EQ(run("optimise " + config), 2);
+  const std::string optimise_error = stderr_;
+  EXPECT_NE(optimise_error.find("none.toml"), std::string::npos) << optimise_error;
+  EXPECT_EQ(run("optimize " + config), 2);
+  EXPECT_EQ(stderr_, optimise_error);
+}
+
+// A misspelt command is exit 2 naming it, the closest command and every one.
+TEST_F(CliTest, AnUnknownCommandNamesTheClosestOne) {
+  const std::string commands =
+      "; the commands are keys, simulate, study, optimise, pareto, sample\n";
+  EXPECT_EQ(run("optimse configs/optimise.toml"), 2);
+  EXPECT_EQ(stderr_, "error: unknown command optimse (did you mean optimise?)" + commands);
+  EXPECT_EQ(stdout_, "");
+  EXPECT_EQ(run("simulat --json"), 2);
+  EXPECT_EQ(stderr_, "error: unknown command simulat (did you mean simulate?)" + commands);
+  EXPECT_EQ(run("frobnicate"), 2);
+  EXPECT_EQ(stderr_, "error: unknown command frobnicate" + commands);
+  // Other command-line errors keep their own message.
+  EXPECT_EQ(run("--frobnicate"), 2);
+  EXPECT_EQ(stderr_.find("unknown command"), std::string::npos) << stderr_;
+}
+
+// -o is --out in every command that writes files: a regular file given as the
+// directory is refused before anything runs.
+TEST_F(CliTest, DashOIsOut) {
+  const fs::path file = dir_ / "a_file";
+  std::ofstream(file) << "not a directory\n";
+  const std::pair<const char*, const char*> commands[] = {{"simulate", "base.toml"},
+                                                          {"study", "study.toml"},
+                                                          {"optimise", "optimise.toml"},
+                                                          {"pareto", "pareto.toml"},
+                                                          {"sample", "sample.toml"}};
+  for (const auto& [command, config] : commands) {
+    EXPECT_EQ(run(std::string(command) + " " + quote((kSourceDir / "configs" / config).string()) +
+                  " -o " + quote(file.string())),
+              2)
+        << command;
+    EXPECT_NE(stderr_.find("error: --out " + file.string() + " exists and is not a directory"),
+              std::string::npos)
+        << command << ": " << stderr_;
+  }
 }
 
 }  // namespace

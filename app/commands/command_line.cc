@@ -5,6 +5,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/cluster/pool.h"
 #include "app/cluster/ranks.h"
@@ -17,11 +18,12 @@
 #include "app/commands/study_command.h"
 #include "app/commands/worker_command.h"
 #include "app/version.h"
+#include "optim/names.h"
 
 namespace pistonopt::cli {
 namespace {
 
-// Declares config, --set, --out, --jobs, --resume, --plot and --json on `command`.
+// Declares config, --set, -o/--out, --jobs, --resume, --plot and --json on `command`.
 void add_run_file_options(CLI::App& command, RunFileArgs& args, const RunFileHelp& help) {
   command.add_option("config", args.config, help.config)->required();
   command
@@ -30,7 +32,7 @@ void add_run_file_options(CLI::App& command, RunFileArgs& args, const RunFileHel
                   "(repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
-  command.add_option("--out", args.out, help.out);
+  command.add_option("-o,--out", args.out, help.out);
   command.add_option("--jobs", args.jobs, help.jobs)->check(CLI::Range(1, 4096))->type_name("N");
   command.add_flag("--resume", args.resume,
                    std::string("continue from DIR/") + help.history +
@@ -49,7 +51,7 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
                    "override a config key, e.g. --set piston.clearance_um=4 (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
-  simulate->add_option("--out", args.out,
+  simulate->add_option("-o,--out", args.out,
                        "write summary.json and cycle.csv (and the plots) into DIR");
   simulate->add_flag("--plot", args.plot, "draw PNG plots with gnuplot into the --out DIR");
   simulate->add_flag("--json", args.json, "print the summary as one JSON object on stdout");
@@ -74,7 +76,7 @@ CLI::App* add_study_command(CLI::App& app, StudyArgs& args) {
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
   study->add_option(
-      "--out", args.out,
+      "-o,--out", args.out,
       "write study.csv, study.md, study.json and <case>/{summary.json,cycle.csv} into DIR");
   study
       ->add_option("--jobs", args.jobs,
@@ -91,6 +93,7 @@ CLI::App* add_study_command(CLI::App& app, StudyArgs& args) {
 CLI::App* add_optimise_command(CLI::App& app, OptimiseArgs& args) {
   CLI::App* optimise = app.add_subcommand(
       "optimise", "search the design variables of an optimisation file for the least objective");
+  optimise->alias("optimize");
   add_run_file_options(
       *optimise, args,
       {"TOML optimisation file (see configs/optimise.toml)",
@@ -128,6 +131,22 @@ CLI::App* add_sample_command(CLI::App& app, SampleArgs& args) {
        "draw the sensitivity bars (sensitivity.png) with gnuplot into the --out DIR",
        "evaluations.csv"});
   return sample;
+}
+
+// When the command line failed to parse because its first word names no
+// command: the error naming it, the closest command and the commands there are.
+std::optional<std::string> unknown_command_error(const CLI::App& app) {
+  if (!app.get_subcommands().empty()) return std::nullopt;
+  const std::vector<std::string> rest = app.remaining();
+  if (rest.empty() || rest.front().starts_with('-')) return std::nullopt;
+  std::vector<std::string> commands;
+  std::string allowed;
+  for (const CLI::App* command : app.get_subcommands({})) {
+    commands.push_back(command->get_name());
+    allowed += (allowed.empty() ? "" : ", ") + command->get_name();
+  }
+  return "error: unknown command " + rest.front() + suggestion(rest.front(), commands) +
+         "; the commands are " + allowed + "\n";
 }
 
 }  // namespace
@@ -172,8 +191,12 @@ int run_command_line(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = cluster::rank() == 0 ? app.exit(e) : e.get_exit_code();  // rank 0 prints
-    return code == 0 ? kExitOk : kExitBadInput;
+    if (cluster::rank() > 0) return e.get_exit_code() == 0 ? kExitOk : kExitBadInput;
+    if (const std::optional<std::string> message = unknown_command_error(app)) {
+      std::cerr << *message;
+      return kExitBadInput;
+    }
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
 
   const bool spreads =
