@@ -47,6 +47,27 @@ function(pistonopt_fuzz_coverage target)
 endfunction()
 # --- end fuzzing ---
 
+# --- Install layout (cmake --install BUILD --prefix P): bin/pistonopt, the
+# static libraries, the headers under include/pistonopt (included as
+# "model/...", "optim/...", "app/..."), the CMake package (find_package(pistonopt):
+# pistonopt::model, pistonopt::optim, pistonopt::app), the gnuplot scripts and the
+# MPI plug-in. The executable finds the last two relative to its own directory
+# (app/install_dirs.h). ---
+include(GNUInstallDirs)
+set(PISTONOPT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/pistonopt)
+set(PISTONOPT_INSTALL_PLOTSDIR ${CMAKE_INSTALL_DATADIR}/pistonopt/plots)
+set(PISTONOPT_INSTALL_PLUGINDIR ${CMAKE_INSTALL_LIBDIR}/pistonopt)
+set(PISTONOPT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/pistonopt)
+# The path from the executable's directory to dir (relative to the prefix, or absolute).
+function(pistonopt_from_bindir dir out)
+  cmake_path(ABSOLUTE_PATH dir BASE_DIRECTORY ${CMAKE_INSTALL_PREFIX} OUTPUT_VARIABLE full)
+  file(RELATIVE_PATH relative ${CMAKE_INSTALL_FULL_BINDIR} ${full})
+  set(${out} ${relative} PARENT_SCOPE)
+endfunction()
+pistonopt_from_bindir(${PISTONOPT_INSTALL_PLOTSDIR} PISTONOPT_PLOTS_FROM_BINDIR)
+pistonopt_from_bindir(${PISTONOPT_INSTALL_PLUGINDIR} PISTONOPT_PLUGIN_FROM_BINDIR)
+# --- end install layout ---
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Boost (header-only): Boost.Math's Gauss-Kronrod quadrature (model/greenwood_tripp.cc),
 # Boost.Random's Sobol sequence (optim/design_sampling.cc).
@@ -95,7 +116,16 @@ endfunction()
 file(GLOB PISTONOPT_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cc)
 add_library(pistonopt_model ${PISTONOPT_MODEL_SOURCES})
 add_library(pistonopt::model ALIAS pistonopt_model)
-target_include_directories(pistonopt_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The headers of a library (every *.h under its directory), included from the
+# top of the source tree, or of include/pistonopt when installed; exported as
+# pistonopt::<layer>.
+function(pistonopt_public_headers target layer)
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.h)
+  target_sources(${target} PUBLIC FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                 FILES ${headers})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer})
+endfunction()
+pistonopt_public_headers(pistonopt_model model)
 target_compile_features(pistonopt_model PUBLIC cxx_std_20)
 target_link_libraries(pistonopt_model PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
 pistonopt_warnings(pistonopt_model)
@@ -107,6 +137,7 @@ pistonopt_precompile(pistonopt_model <Eigen/Core> <Eigen/SparseCore>)
 file(GLOB PISTONOPT_OPTIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/optim/*.cc)
 add_library(pistonopt_optim ${PISTONOPT_OPTIM_SOURCES})
 add_library(pistonopt::optim ALIAS pistonopt_optim)
+pistonopt_public_headers(pistonopt_optim optim)
 target_link_libraries(pistonopt_optim PUBLIC pistonopt::model
                                       PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres Pagmo::pagmo
                                               Boost::headers)
@@ -120,6 +151,7 @@ list(FILTER PISTONOPT_APP_SOURCES EXCLUDE REGEX ".*/app/main\\.cc$")
 list(FILTER PISTONOPT_APP_SOURCES EXCLUDE REGEX ".*/app/cluster/mpi_plugin\\.cc$")
 add_library(pistonopt_app ${PISTONOPT_APP_SOURCES})
 add_library(pistonopt::app ALIAS pistonopt_app)
+pistonopt_public_headers(pistonopt_app app)
 target_link_libraries(pistonopt_app PUBLIC pistonopt::optim PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11
                                               nlohmann_json::nlohmann_json)
 # The git commit of the build (app/version.h), written at every build into the
@@ -132,9 +164,13 @@ add_custom_target(pistonopt_build_commit
                   COMMENT "git commit of the build")
 add_dependencies(pistonopt_app pistonopt_build_commit)
 target_include_directories(pistonopt_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-# The gnuplot scripts of the plots, read at run time (app/output.h, plot_scripts_dir).
+# The gnuplot scripts of the plots, read at run time (app/output.h, plot_scripts_dir):
+# an installed executable's, else the source tree's; and where an installed
+# executable has the MPI plug-in (app/cluster/ranks.cc).
 target_compile_definitions(pistonopt_app PRIVATE
                            PISTONOPT_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app/plots"
+                           PISTONOPT_PLOTS_FROM_BINDIR="${PISTONOPT_PLOTS_FROM_BINDIR}"
+                           PISTONOPT_PLUGIN_FROM_BINDIR="${PISTONOPT_PLUGIN_FROM_BINDIR}"
                            PISTONOPT_VERSION="${PROJECT_VERSION}")
 pistonopt_warnings(pistonopt_app)
 pistonopt_fuzz_coverage(pistonopt_app)
@@ -168,6 +204,28 @@ if(PISTONOPT_MPI AND MPI_CXX_FOUND)
 else()
   message(STATUS "MPI not found (or PISTONOPT_MPI=OFF): no MPI plug-in, runs use threads only")
 endif()
+
+# --- Install (see the install layout above). The package's config finds the
+# libraries the static ones link (cmake/pistonoptConfig.cmake.in). ---
+install(TARGETS pistonopt_model pistonopt_optim pistonopt_app EXPORT pistonoptTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        FILE_SET HEADERS DESTINATION ${PISTONOPT_INSTALL_INCLUDEDIR})
+install(TARGETS pistonopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET pistonopt_mpi)
+  install(TARGETS pistonopt_mpi LIBRARY DESTINATION ${PISTONOPT_INSTALL_PLUGINDIR})
+endif()
+install(DIRECTORY app/plots/ DESTINATION ${PISTONOPT_INSTALL_PLOTSDIR})
+install(EXPORT pistonoptTargets NAMESPACE pistonopt:: DESTINATION ${PISTONOPT_INSTALL_CMAKEDIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/pistonoptConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/pistonoptConfig.cmake
+                              INSTALL_DESTINATION ${PISTONOPT_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pistonoptConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pistonoptConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/pistonoptConfigVersion.cmake
+        DESTINATION ${PISTONOPT_INSTALL_CMAKEDIR})
+# --- end install ---
 
 # Library examples: examples/NAME.cc -> build/examples/NAME.
 if(PISTONOPT_BUILD_EXAMPLES)
@@ -351,4 +409,16 @@ if(PISTONOPT_BUILD_TESTS AND PISTONOPT_BUILD_EXAMPLES)
                    groove.width_mm 2.82 3.82 2)
   set_tests_properties(example_groove_sweep PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "\n2\\.82 +2\\.68231 +2\\.29187")
+endif()
+# Installs into build/install-test/prefix and builds and runs examples/cpp
+# against it (cmake/install_test.cmake); not under the sanitizers, whose flags
+# the installed libraries would need in every program linking them.
+if(PISTONOPT_BUILD_TESTS AND NOT PISTONOPT_SANITIZE)
+  add_test(NAME install_example
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                   -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
+                   -DCXX=${CMAKE_CXX_COMPILER} -DPLOTS_DIR=${PISTONOPT_INSTALL_PLOTSDIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test.cmake)
+  set_tests_properties(install_example PROPERTIES LABELS install TIMEOUT 300)
 endif()

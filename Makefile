@@ -3,11 +3,15 @@
 #
 #   make run    build (Release) and optimise the base design (configs/optimise.toml) into
 #               out/optimise, with plots
-#   make test   build and run every test (ctest), then the unit tests again under
+#   make test   build and run every test (ctest; install_example installs into a temporary prefix
+#               and builds and runs examples/cpp against it), then the unit tests again under
 #               AddressSanitizer + UndefinedBehaviorSanitizer (clang, $(SAN_BUILD_DIR)) and
 #               each libFuzzer target for $(FUZZ_TIME) s (docs/robustness.md); make check is the same
 #   make check-sanitize   only the sanitizer build and its unit tests
 #   make fuzz   only the fuzzing (FUZZ_TIME=600 make fuzz for a longer session)
+#   make install   build and install into PREFIX (make install PREFIX=DIR; default /usr/local):
+#               bin/pistonopt, the libraries and headers, the CMake package (find_package(pistonopt)),
+#               the plot scripts and the MPI plug-in
 #   make bench  build and run every benchmark
 #   make baselines   run every benchmark and keep its raw results as
 #               bench/baselines/<benchmark>.json (Google Benchmark's JSON)
@@ -19,6 +23,7 @@ SHELL := /bin/bash
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+PREFIX ?= /usr/local
 
 # The sanitizer and fuzzing build: clang, ASan + UBSan (every UB report fatal),
 # libFuzzer coverage of the input-reading libraries, -O1 without debug info (quick to build, ~2x slower to run),
@@ -35,7 +40,7 @@ FUZZ_TIME ?= 10
 FUZZ_SEED ?= 1
 FUZZ_TARGETS = config pressure_table
 
-.PHONY: all deps configure build run test check check-sanitize san-build fuzz bench baselines clean
+.PHONY: all deps configure build install run test check check-sanitize san-build fuzz bench baselines clean
 
 all: build
 
@@ -47,6 +52,9 @@ configure: deps
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 run: build
 	$(BUILD_DIR)/pistonopt optimise configs/optimise.toml --out out/optimise --plot

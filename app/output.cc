@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "app/install_dirs.h"
 #include "app/report/json_output.h"
 #include "model/number_format.h"
 #include "optim/figures.h"
@@ -123,7 +124,11 @@ std::string gnuplot_part_name(const std::string& png_name) {
 
 bool gnuplot_available() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
-fs::path plot_scripts_dir() { return PISTONOPT_PLOTS_DIR; }
+fs::path plot_scripts_dir() {
+  const fs::path installed = beside_executable(PISTONOPT_PLOTS_FROM_BINDIR);
+  std::error_code ec;
+  return !installed.empty() && fs::is_directory(installed, ec) ? installed : PISTONOPT_PLOTS_DIR;
+}
 
 void GnuplotCall::text(const std::string& name, const std::string& value) {
   statements.push_back(name + " = " + gnuplot_quote(one_line(value)));

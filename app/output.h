@@ -89,8 +89,10 @@ PlotReport write_plots(const std::filesystem::path& dir, const SimulationResult&
 // The plots are drawn by the gnuplot scripts of app/plots (cycle.gp, study.gp,
 // optimise.gp, pareto.gp), which read the CSV outputs in the output directory;
 // each takes its parameters (titles, numbers, file names) as gnuplot variables,
-// described at its top. plot_scripts_dir is where they are read from: the
-// source tree's app/plots (PISTONOPT_PLOTS_DIR, set by CMake).
+// described at its top. plot_scripts_dir is where they are read from: those an
+// installed tree has beside the executable (share/pistonopt/plots,
+// app/install_dirs.h), else the source tree's app/plots (PISTONOPT_PLOTS_DIR,
+// set by CMake).
 std::filesystem::path plot_scripts_dir();
 
 // One run of a plot script: the parameters, then the script.

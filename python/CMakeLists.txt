@@ -40,22 +40,21 @@ set_target_properties(pistonopt_python PROPERTIES OUTPUT_NAME pistonopt
 target_link_libraries(pistonopt_python PRIVATE pistonopt::app)
 pistonopt_warnings(pistonopt_python)
 
-# Where the interpreter finds installed modules: the directory of the install
-# prefix on its sys.path (Debian: /usr/local/lib/python3.X/dist-packages); for a
-# prefix it does not search, <prefix>/lib/python3.X/site-packages (then on
-# PYTHONPATH).
+# Where cmake --install puts the module, relative to the install prefix (which
+# --prefix may change): the directory of the prefix on the interpreter's
+# sys.path (Debian: lib/python3.X/dist-packages of /usr/local); for a prefix it
+# does not search, lib/python3.X/site-packages (then on PYTHONPATH).
 execute_process(
   COMMAND ${Python3_EXECUTABLE} -c
-          "import os, sys; v = 'python%d.%d' % sys.version_info[:2]; print(next((p for p in (os.path.join(sys.argv[1], 'lib', v, d) for d in ('dist-packages', 'site-packages')) if p in sys.path), ''))"
+          "import os, sys; v = 'python%d.%d' % sys.version_info[:2]; print(next((os.path.join('lib', v, d) for d in ('dist-packages', 'site-packages') if os.path.join(sys.argv[1], 'lib', v, d) in sys.path), ''))"
           ${CMAKE_INSTALL_PREFIX}
   OUTPUT_VARIABLE prefix_site OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(NOT prefix_site)
-  set(prefix_site
-      ${CMAKE_INSTALL_PREFIX}/lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
+  set(prefix_site lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
 endif()
-set(PISTONOPT_PYTHON_INSTALL_DIR "${prefix_site}" CACHE PATH
-    "Directory cmake --install puts the Python module into")
-install(TARGETS pistonopt_python LIBRARY DESTINATION ${PISTONOPT_PYTHON_INSTALL_DIR})
+set(PISTONOPT_INSTALL_PYTHONDIR "${prefix_site}" CACHE STRING
+    "Directory cmake --install puts the Python module into (a relative one: in the prefix)")
+install(TARGETS pistonopt_python LIBRARY DESTINATION ${PISTONOPT_INSTALL_PYTHONDIR})
 
 if(PISTONOPT_BUILD_TESTS)
   # PYTHONDONTWRITEBYTECODE and no pytest cache: nothing is written into the

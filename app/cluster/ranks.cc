@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/cluster/mpi_plugin.h"
+#include "app/install_dirs.h"
 
 namespace pistonopt::cluster {
 namespace {
@@ -31,21 +32,15 @@ Job& job() {
   return j;
 }
 
-fs::path executable_dir() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : self.parent_path();
-}
-
-// PISTONOPT_MPI_PLUGIN, else beside the executable (the build tree), else in
-// ../lib/pistonopt of it (an installed tree).
+// PISTONOPT_MPI_PLUGIN, else beside the executable (the build tree), else
+// where an installed tree has it (LIBDIR/pistonopt, app/install_dirs.h).
 std::vector<fs::path> plugin_candidates() {
   std::vector<fs::path> paths;
   if (const char* given = std::getenv("PISTONOPT_MPI_PLUGIN")) paths.emplace_back(given);
-  const fs::path dir = executable_dir();
-  if (!dir.empty()) {
-    paths.push_back(dir / kPluginName);
-    paths.push_back(dir / ".." / "lib" / "pistonopt" / kPluginName);
+  for (const fs::path& path :
+       {beside_executable(kPluginName),
+        beside_executable(fs::path(PISTONOPT_PLUGIN_FROM_BINDIR) / kPluginName)}) {
+    if (!path.empty()) paths.push_back(path);
   }
   return paths;
 }

@@ -1,0 +1,15 @@
+// Where pistonopt finds the files it reads at run time (the gnuplot scripts,
+// the MPI plug-in). An installed executable finds them relative to its own
+// directory, where CMake installed them (PISTONOPT_*_FROM_BINDIR, set by
+// CMake); one in the build tree finds them where the build left them.
+#pragma once
+
+#include <filesystem>
+
+namespace pistonopt {
+
+// The directory of the running executable / relative, normalised; empty when
+// the executable's path cannot be read.
+std::filesystem::path beside_executable(const std::filesystem::path& relative);
+
+}  // namespace pistonopt
