@@ -308,11 +308,13 @@ if(PISTONOPT_BUILD_TESTS)
     get_filename_component(name ${source} NAME_WE)
     add_dependencies(${name} pistonopt)
   endforeach()
-  find_package(Python3 COMPONENTS Interpreter)
-  if(TARGET pistonopt_mpi AND PISTONOPT_MPIEXEC AND Python3_Interpreter_FOUND)
+  # Any python3 runs it (the standard library only): not find_package(Python3),
+  # which would choose the interpreter before python/ chooses the module's.
+  find_program(PISTONOPT_SCRIPT_PYTHON NAMES python3)
+  if(TARGET pistonopt_mpi AND PISTONOPT_MPIEXEC AND PISTONOPT_SCRIPT_PYTHON)
     # sample, pareto, optimise and study under mpiexec against the threaded runs.
     add_test(NAME mpi_matches_threads
-             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/mpi_matches_threads.py
+             COMMAND ${PISTONOPT_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/mpi_matches_threads.py
                      $<TARGET_FILE:pistonopt> ${PISTONOPT_MPIEXEC} ${CMAKE_CURRENT_SOURCE_DIR}
                      ${CMAKE_CURRENT_BINARY_DIR}/mpi-test)
     set_tests_properties(mpi_matches_threads PROPERTIES LABELS mpi TIMEOUT 600)
