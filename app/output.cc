@@ -267,12 +267,15 @@ std::vector<SummaryField> summary_fields(const SimulationSummary& s) {
   return fields;
 }
 
-std::string summary_json(const SimulationSummary& s, const std::vector<std::string>& warnings) {
+std::string summary_json(const SimulationSummary& s, const ModelConfig& inputs,
+                         const std::vector<std::string>& warnings) {
   OrderedJson document = OrderedJson::object();
+  document["version"] = version_json();
   for (const SummaryField& field : summary_fields(s)) {
     document[field.key] = json_field_value(field.value);
   }
   document["warnings"] = warnings;
+  document["inputs"] = inputs_json(inputs);
   return json_document(document);
 }
 
@@ -378,11 +381,12 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
 }
 
 std::vector<fs::path> write_results(const fs::path& dir, const SimulationResult& result,
+                                    const ModelConfig& inputs,
                                     const std::vector<std::string>& warnings) {
   fs::create_directories(dir);
   const fs::path summary = dir / "summary.json";
   const fs::path cycle = dir / "cycle.csv";
-  write_file_atomic(summary, summary_json(result.summary, warnings));
+  write_file_atomic(summary, summary_json(result.summary, inputs, warnings));
   write_file_atomic(cycle, cycle_csv(result.steps));
   return {summary, cycle};
 }

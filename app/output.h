@@ -17,6 +17,7 @@
 #include "model/number_format.h"
 #include "model/piston_options.h"
 #include "model/piston_simulation.h"
+#include "optim/model_config.h"
 
 namespace pistonopt {
 
@@ -25,9 +26,12 @@ namespace pistonopt {
 // min_film_crank_deg, min_film_xi_mm, min_film_theta_deg, contact_fraction,
 // head_land_flow_mm3_per_s, indicated_power_W, cycles, shooting_iterations, newton_iterations,
 // steps_per_cycle, converged, status, message, periodic_residual, wall_time_s.
-// Numbers round-trip exactly; non-finite values are written as null. Last, the
-// run's `warnings` (optim/plausibility.h), an array, empty when there are none.
-std::string summary_json(const SimulationSummary& summary,
+// Numbers round-trip exactly; non-finite values are written as null. First the
+// `version` of the program; then the figures, the run's `warnings`
+// (optim/plausibility.h), an array, empty when there are none, and last its
+// `inputs`, every key of the config with its value in the run (app/provenance.h).
+// Throws ConfigError when the config does not build.
+std::string summary_json(const SimulationSummary& summary, const ModelConfig& inputs,
                          const std::vector<std::string>& warnings = {});
 
 // The same summary as ordered fields: summary_json's keys but warnings, in its order, each
@@ -68,9 +72,10 @@ std::string pressure_field_csv(const PressureSnapshot& snapshot);
 std::filesystem::path write_pressure_field(const std::filesystem::path& dir,
                                            const PressureSnapshot& snapshot);
 
-// summary.json (with the warnings) and cycle.csv.
+// summary.json (with the inputs and the warnings) and cycle.csv.
 std::vector<std::filesystem::path> write_results(const std::filesystem::path& dir,
                                                  const SimulationResult& result,
+                                                 const ModelConfig& inputs,
                                                  const std::vector<std::string>& warnings = {});
 
 struct PlotReport {

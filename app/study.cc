@@ -224,16 +224,19 @@ Study load_study(const std::string& path, const std::vector<std::string>& extra_
   return load_study_string(text, parent.empty() ? "." : parent.string(), extra_overrides, path);
 }
 
+ModelConfig study_case_config(const Study& study, std::size_t i) {
+  // A copy of the base config (read once, by load_study) with the case's own
+  // overrides.
+  ModelConfig config = study.base;
+  apply_overrides(config, study.cases.at(i).overrides);
+  return config;
+}
+
 std::vector<StudyCaseInput> study_case_inputs(const Study& study) {
-  // Each case is a copy of the base config (read once, by load_study) with its
-  // own overrides.
-  const ModelConfig& base = study.base;
   std::vector<StudyCaseInput> inputs(study.cases.size());
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
     try {
-      ModelConfig config = base;
-      apply_overrides(config, study.cases[i].overrides);
-      inputs[i].options = build_options(config);
+      inputs[i].options = build_options(study_case_config(study, i));
     } catch (const ConfigError& e) {
       inputs[i].invalid_reason = e.what();
     }

@@ -100,6 +100,9 @@ using StudyProgressCallback = std::function<void(const StudyProgress&)>;
 // `simulator` as run_cases's (empty: simulate).
 StudyResult run_study(const Study& study, int jobs = 0, const StudyProgressCallback& progress = {},
                       const CaseSimulator& simulator = {});
+// The config of case i: the base with the case's own overrides. Throws
+// ConfigError when they do not apply.
+ModelConfig study_case_config(const Study& study, std::size_t i);
 // Each case's options (the base with its overrides), or why they do not load.
 std::vector<StudyCaseInput> study_case_inputs(const Study& study);
 

@@ -27,6 +27,8 @@ std::string program_version() { return PISTONOPT_VERSION; }
 
 std::string build_commit() { return PISTONOPT_BUILD_COMMIT; }
 
+std::string version_label() { return program_version() + ", commit " + build_commit(); }
+
 std::string version_text() {
   std::string text = "pistonopt " + program_version() + "\n";
   text += "commit: " + build_commit() + "\n";

@@ -118,19 +118,19 @@ KeySpec choice(const char* name, std::vector<std::pair<std::string, Enum>> optio
 }
 
 // A text key the options do not hold as such (a preset, a path): build_options
-// interprets it.
+// interprets it; read gives its default (empty: none).
 KeySpec text(const char* name, std::vector<std::string> choices, const char* required,
-             std::string default_text, const char* doc) {
+             const std::string& default_value, const char* doc) {
   KeySpec k;
   k.name = name;
   k.type = KeyType::text;
   k.unit = "-";
   k.choices = std::move(choices);
   k.required = required;
-  k.default_text = std::move(default_text);
+  if (!default_value.empty()) k.default_text = "\"" + default_value + "\"";
   k.doc = doc;
   k.write = [](PistonModelOptions&, const KeyValue&) {};
-  k.read = [](const PistonModelOptions&) -> KeyValue { return std::string(); };
+  k.read = [default_value](const PistonModelOptions&) -> KeyValue { return default_value; };
   return k;
 }
 
@@ -323,7 +323,7 @@ std::vector<KeySpec> make_registry() {
               FIELD(model.poiseuille_shear)),
       boolean("model.inertia", "piston inertia in the equations of motion (false: quasi-static)",
               FIELD(model.inertia)),
-      text("numerics.grid", {"custom", "thesis"}, "", "\"custom\"",
+      text("numerics.grid", {"custom", "thesis"}, "", "custom",
            "grid preset: \"custom\" (numerics.axial_nodes x numerics.circumferential_nodes) or "
            "\"thesis\" (17 x 11, the published mesh; not with the node keys in the same layer)"),
       integer("numerics.axial_nodes", depends(),

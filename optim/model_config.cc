@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <numbers>
 #include <optional>
 
@@ -105,6 +106,44 @@ class Reader {
   const ModelConfig& config_;
 };
 
+// The keys of the oil's data sheet, read with lubricant.temperature_C.
+constexpr const char* kSheet[] = {"lubricant.grade", "lubricant.viscosity_40C_mm2_s",
+                                  "lubricant.viscosity_100C_mm2_s", "lubricant.density_15C_kg_m3"};
+
+// Whether the viscosity follows from the oil temperature and its data sheet.
+// The later layer wins: a temperature given by an override (--set, a point's
+// or a study's set) replaces the file's viscosity, and the other way round;
+// both in the same layer contradict each other and are an error.
+bool viscosity_from_temperature(const Reader& r) {
+  const bool temperature = r.given("lubricant.temperature_C");
+  const bool viscosity = r.given("lubricant.viscosity_Pa_s");
+  if (temperature && viscosity &&
+      r.from_override("lubricant.temperature_C") == r.from_override("lubricant.viscosity_Pa_s")) {
+    r.fail("lubricant.viscosity_Pa_s",
+           "and lubricant.temperature_C are both given in the same layer: give the viscosity "
+           "or the temperature with the oil's data sheet, not both");
+  }
+  return temperature && !(viscosity && r.from_override("lubricant.viscosity_Pa_s"));
+}
+
+// Whether the thesis preset fixes the grid at 17 x 11 nodes. Like any value, a
+// --set wins over the file: --set numerics.grid=thesis replaces node counts
+// from the file, node counts given by --set replace a preset from the file;
+// both in the same layer contradict each other and are an error.
+bool thesis_grid(const Reader& r) {
+  const auto preset = r.text("numerics.grid");
+  bool use_preset = preset && *preset == "thesis";
+  for (const char* key : {"numerics.axial_nodes", "numerics.circumferential_nodes"}) {
+    if (!use_preset || !r.integer(key)) continue;
+    if (r.from_override(key) == r.from_override("numerics.grid")) {
+      r.fail("numerics.grid", std::string("fixes the grid at 17 x 11 nodes and contradicts ") +
+                                  key + " given alongside it; use numerics.grid = \"custom\"");
+    }
+    if (r.from_override(key)) use_preset = false;
+  }
+  return use_preset;
+}
+
 void check_piston(const Reader& r, PistonModelOptions& o) {
   for (const char* key :
        {"piston.diameter_mm", "piston.length_mm", "piston.mass_kg", "piston.cm_from_skirt_mm",
@@ -136,22 +175,9 @@ void check_crank(const Reader& r, PistonModelOptions& o) {
 
 // The viscosity: given, or from the oil's temperature and data sheet (ASTM D341).
 void check_lubricant(const Reader& r, PistonModelOptions& o) {
-  static const char* const kSheet[] = {"lubricant.grade", "lubricant.viscosity_40C_mm2_s",
-                                       "lubricant.viscosity_100C_mm2_s",
-                                       "lubricant.density_15C_kg_m3"};
-  // The later layer wins: a temperature given by an override (--set, a point's
-  // or a study's set) replaces the file's viscosity, and the other way round.
-  const bool temperature = r.given("lubricant.temperature_C");
-  const bool viscosity = r.given("lubricant.viscosity_Pa_s");
-  if (temperature && viscosity &&
-      r.from_override("lubricant.temperature_C") == r.from_override("lubricant.viscosity_Pa_s")) {
-    r.fail("lubricant.viscosity_Pa_s",
-           "and lubricant.temperature_C are both given in the same layer: give the viscosity "
-           "or the temperature with the oil's data sheet, not both");
-  }
-  if (!temperature || (viscosity && r.from_override("lubricant.viscosity_Pa_s"))) {
+  if (!viscosity_from_temperature(r)) {
     for (const char* key : kSheet) {
-      if (!temperature && r.given(key)) {
+      if (!r.given("lubricant.temperature_C") && r.given(key)) {
         r.fail(key, "needs lubricant.temperature_C (the oil temperature)");
       }
     }
@@ -214,21 +240,7 @@ void check_surface(const Reader& r, PistonModelOptions& o) {
 }
 
 void check_numerics(const Reader& r, PistonModelOptions& o) {
-  // The thesis preset fixes 17 x 11 nodes. Like any value, a --set wins over the
-  // file: --set numerics.grid=thesis replaces node counts from the file, node
-  // counts given by --set replace a preset from the file; both in the same layer
-  // contradict each other and are an error.
-  const auto preset = r.text("numerics.grid");
-  bool use_preset = preset && *preset == "thesis";
-  for (const char* key : {"numerics.axial_nodes", "numerics.circumferential_nodes"}) {
-    if (!use_preset || !r.integer(key)) continue;
-    if (r.from_override(key) == r.from_override("numerics.grid")) {
-      r.fail("numerics.grid", std::string("fixes the grid at 17 x 11 nodes and contradicts ") +
-                                  key + " given alongside it; use numerics.grid = \"custom\"");
-    }
-    if (r.from_override(key)) use_preset = false;
-  }
-  if (use_preset) {
+  if (thesis_grid(r)) {
     o.numerics.axial_nodes = 17;
     o.numerics.circumferential_nodes = 11;
   }
@@ -398,6 +410,81 @@ PistonModelOptions build_options(const ModelConfig& config) {
   }
   check_ideal_cycle(r, o);
   return o;
+}
+
+namespace {
+
+// The keys of a config that its run does not read because a later layer
+// replaced them, and pressure.table unless the pressure source is a table.
+std::vector<std::string> overridden_keys(const ModelConfig& config) {
+  const Reader r(config);
+  std::vector<std::string> keys;
+  if (thesis_grid(r)) {
+    keys = {"numerics.axial_nodes", "numerics.circumferential_nodes"};
+  } else if (r.text("numerics.grid") == "thesis") {
+    keys.emplace_back("numerics.grid");
+  }
+  if (r.given("lubricant.temperature_C")) {
+    if (viscosity_from_temperature(r)) {
+      keys.emplace_back("lubricant.viscosity_Pa_s");
+    } else {
+      keys.emplace_back("lubricant.temperature_C");
+      keys.insert(keys.end(), std::begin(kSheet), std::end(kSheet));
+    }
+  }
+  if (r.text("pressure.source") != "table") keys.emplace_back("pressure.table");
+  return keys;
+}
+
+// Whether a value the options hold is one the key could be given: a number in
+// the key's own range, a non-empty text (zero or empty stand for "none").
+bool is_key_value(const KeySpec& spec, const KeyValue& value) {
+  if (const auto* text = std::get_if<std::string>(&value)) return !text->empty();
+  double number = 0.0;
+  if (const auto* real = std::get_if<double>(&value)) number = *real;
+  if (const auto* integer = std::get_if<std::int64_t>(&value)) {
+    number = static_cast<double>(*integer);
+  }
+  if (std::holds_alternative<bool>(value)) return true;
+  return !spec.range.alone || spec.range.contains(number);
+}
+
+}  // namespace
+
+ModelConfig effective_config(const ModelConfig& config) {
+  const std::vector<std::string> dropped = overridden_keys(config);
+  ModelConfig one(config.source());
+  one.pressure_table = config.pressure_table;
+  one.pressure_table_path = config.pressure_table_path;
+  one.pressure_table_read_for = config.pressure_table_read_for;
+  one.source_dir = config.source_dir;
+  for (const auto& [key, given] : config.values()) {
+    if (std::find(dropped.begin(), dropped.end(), key) != dropped.end()) continue;
+    KeyValue value = given.value;
+    if (key == "pressure.table" && !config.pressure_table_path.empty()) {
+      value = std::filesystem::absolute(config.pressure_table_path).lexically_normal().string();
+    }
+    one.set(key, std::move(value), given.origin);
+  }
+  return one;
+}
+
+std::vector<ResolvedKey> resolved_keys(const ModelConfig& config) {
+  const PistonModelOptions options = build_options(config);
+  const ModelConfig one = effective_config(config);
+  std::vector<ResolvedKey> keys;
+  for (const KeySpec& spec : key_registry()) {
+    ResolvedKey key{&spec, std::nullopt, false};
+    if (const GivenValue* given = one.find(spec.name)) {
+      key.value = given->value;
+      key.given = true;
+    } else if (spec.required.empty() && !spec.default_text.starts_with("none")) {
+      KeyValue value = spec.read(options);
+      if (is_key_value(spec, value)) key.value = std::move(value);
+    }
+    keys.push_back(std::move(key));
+  }
+  return keys;
 }
 
 }  // namespace pistonopt

@@ -9,7 +9,9 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "model/piston_options.h"
 #include "optim/key_registry.h"
@@ -61,5 +63,30 @@ class ModelConfig {
 // fields, from the origin (file:line or --set) of the key; then the ideal
 // cycle's feasibility. Throws ConfigError.
 PistonModelOptions build_options(const ModelConfig& config);
+
+// The config as one layer that build_options turns into the same options: the
+// values a later layer overrides dropped (node counts under a grid preset given
+// later, a preset under node counts given later, the viscosity or the oil's
+// temperature and data sheet, whichever an override replaced), pressure.table
+// dropped unless pressure.source = "table" and then the absolute path of the
+// table read, and every value marked as given in the file. Throws ConfigError
+// for the contradictions build_options reports (both of a pair in one layer).
+ModelConfig effective_config(const ModelConfig& config);
+
+// A key with its value in a run.
+struct ResolvedKey {
+  const KeySpec* spec = nullptr;
+  // In the key's unit: the value given (effective_config), else the value the
+  // options of the run hold (a default, or one derived from other keys);
+  // nullopt for a key not given that has no value in the run (a required key
+  // whose condition does not hold, a "none" default, an oil data sheet that is
+  // not used).
+  std::optional<KeyValue> value;
+  bool given = false;
+};
+
+// Every key of the registry, in its order, with its value in the run of this
+// config. Throws ConfigError when the config does not build (build_options).
+std::vector<ResolvedKey> resolved_keys(const ModelConfig& config);
 
 }  // namespace pistonopt

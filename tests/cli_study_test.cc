@@ -66,6 +66,38 @@ TEST_F(CliStudyTest, OneCaseNotConvergedExitsWith3AndWritesEverything) {
   }
 }
 
+// Every case directory has a resolved.toml that `pistonopt simulate` runs to
+// the case's figures bit for bit; study.json and each summary.json say which
+// program wrote them and hold the inputs, the case's own set included.
+TEST_F(CliStudyTest, ResolvedTomlOfACaseReproducesIt) {
+  const fs::path study = write_study(kTwoCases);
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(run("study " + quote(study.string()) + " --jobs 2 --out " + quote(out.string())), 3)
+      << stderr_;
+  const nlohmann::json doc = nlohmann::json::parse(read(out / "study.json"));
+  EXPECT_NE(doc.at("version").get<std::string>().find(", commit "), std::string::npos);
+  EXPECT_EQ(doc.at("inputs").at("numerics.axial_nodes").get<int>(), 9);
+  EXPECT_EQ(doc.at("inputs").at("numerics.max_cycles").get<int>(), 60);
+  for (const char* name : {"base", "one_cycle"}) {
+    SCOPED_TRACE(name);
+    nlohmann::json summary = nlohmann::json::parse(read(out / name / "summary.json"));
+    EXPECT_EQ(summary.at("version"), doc.at("version"));
+    ASSERT_TRUE(fs::exists(out / name / "resolved.toml"));
+    const int code = run("simulate " + quote((out / name / "resolved.toml").string()) + " --json");
+    EXPECT_EQ(code, summary.at("converged").get<bool>() ? 0 : 3) << stderr_;
+    nlohmann::json simulated = nlohmann::json::parse(stdout_);
+    EXPECT_EQ(simulated.at("inputs"), summary.at("inputs"));
+    for (const char* key :
+         {"name", "group", "description", "set", "version", "inputs", "wall_time_s", "warnings"}) {
+      summary.erase(key);
+      simulated.erase(key);
+    }
+    EXPECT_EQ(simulated, summary);
+  }
+  const nlohmann::json one = nlohmann::json::parse(read(out / "one_cycle/summary.json"));
+  EXPECT_EQ(one.at("inputs").at("numerics.max_cycles").get<int>(), 1) << "the case's own set";
+}
+
 TEST_F(CliStudyTest, JsonParsesAndHasTheCases) {
   const fs::path study = write_study(kTwoCases);
   EXPECT_EQ(run("study " + quote(study.string()) + " --json"), 3) << stderr_;

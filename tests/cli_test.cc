@@ -110,6 +110,77 @@ TEST_F(CliTest, CoarseRunWritesSummaryAndCycle) {
   }
 }
 
+// The figures of a summary: every key but the wall time, the version and the inputs.
+nlohmann::json figures_of(nlohmann::json summary) {
+  for (const char* key : {"wall_time_s", "version", "inputs"}) summary.erase(key);
+  return summary;
+}
+
+const char* kCoarseSets =
+    " --set numerics.axial_nodes=9 --set numerics.circumferential_nodes=5"
+    " --set numerics.step_deg=2 --set numerics.max_cycles=8";
+
+// summary.json has the version and every key's value in the run: a key given
+// by --set with its value, one left out with its default, one a later layer
+// replaced as null; resolved.toml, run from anywhere, gives the same figures
+// and the same cycle.csv bit for bit.
+TEST_F(CliTest, ResolvedTomlReproducesTheRunBitForBit) {
+  const fs::path config = write_config("model.toml", "film_floor_fraction = 0.01\n", "");
+  const fs::path out = dir_ / "out";
+  const std::string oil =
+      " --set lubricant.temperature_C=60 --set lubricant.grade=10"
+      " --set lubricant.viscosity_100C_mm2_s=2.7 --set lubricant.density_15C_kg_m3=960";
+  const int code = run("simulate " + quote(config.string()) + kCoarseSets + oil + " --json --out " +
+                       quote(out.string()));
+  ASSERT_TRUE(code == 0 || code == 3) << stderr_;
+  const nlohmann::json first = nlohmann::json::parse(stdout_);
+  EXPECT_NE(first.at("version").get<std::string>().find(", commit "), std::string::npos);
+  const nlohmann::json& inputs = first.at("inputs");
+  EXPECT_EQ(inputs.at("numerics.axial_nodes").get<int>(), 9);
+  EXPECT_EQ(inputs.at("lubricant.temperature_C").get<double>(), 60.0);
+  EXPECT_EQ(inputs.at("numerics.film_floor_fraction").get<double>(), 0.01) << "the default";
+  EXPECT_TRUE(inputs.at("lubricant.viscosity_Pa_s").is_null()) << "replaced by the temperature";
+  ASSERT_TRUE(fs::exists(out / "resolved.toml")) << stderr_;
+  const std::string resolved = read(out / "resolved.toml");
+  EXPECT_NE(resolved.find("\naxial_nodes = 9\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("\n# film_floor_fraction = 0.01  (not given)\n"), std::string::npos);
+
+  // Moved elsewhere (nothing relative in it) and run without any --set.
+  const fs::path again = dir_ / "elsewhere" / "again";
+  fs::create_directories(again);
+  fs::copy_file(out / "resolved.toml", again / "resolved.toml");
+  EXPECT_EQ(run("simulate " + quote((again / "resolved.toml").string()) + " --json --out " +
+                quote((again / "out").string())),
+            code)
+      << stderr_;
+  const nlohmann::json second = nlohmann::json::parse(stdout_);
+  EXPECT_EQ(figures_of(second), figures_of(first));
+  EXPECT_EQ(second.at("inputs"), first.at("inputs"));
+  EXPECT_EQ(read(again / "out/cycle.csv"), read(out / "cycle.csv"));
+}
+
+// With a pressure table given relative to the config, resolved.toml finds it
+// from its own directory.
+TEST_F(CliTest, ResolvedTomlFindsARelativePressureTable) {
+  const fs::path cfg = dir_ / "cfg";
+  fs::create_directories(cfg);
+  fs::copy_file(kSourceDir / "configs/base_table.toml", cfg / "model.toml");
+  fs::copy_file(kSourceDir / "configs/pressure_r600a_lbp.csv", cfg / "pressure_r600a_lbp.csv");
+  const fs::path out = dir_ / "runs" / "one";
+  const int code = run("simulate " + quote((cfg / "model.toml").string()) + kCoarseSets +
+                       " --json --out " + quote(out.string()));
+  ASSERT_TRUE(code == 0 || code == 3) << stderr_;
+  const nlohmann::json first = nlohmann::json::parse(stdout_);
+  EXPECT_EQ(fs::path(first.at("inputs").at("pressure.table").get<std::string>()),
+            fs::absolute(cfg / "pressure_r600a_lbp.csv").lexically_normal());
+  EXPECT_NE(read(out / "resolved.toml").find("table = \"../../cfg/pressure_r600a_lbp.csv\""),
+            std::string::npos)
+      << read(out / "resolved.toml");
+  EXPECT_EQ(run("simulate " + quote((out / "resolved.toml").string()) + " --json"), code)
+      << stderr_;
+  EXPECT_EQ(figures_of(nlohmann::json::parse(stdout_)), figures_of(first));
+}
+
 TEST_F(CliTest, UnconvergedRunExitsWithCode3AndStillWritesItsSummary) {
   // One cycle is not enough for the periodic state (the start-up cycle alone).
   const fs::path out = dir_ / "out";

@@ -7,8 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+
+#include "app/config.h"
+#include "app/version.h"
 
 namespace pistonopt {
 namespace {
@@ -28,6 +32,12 @@ std::size_t count(const std::string& text, char c) {
   return n;
 }
 
+// The base config with one key set on the command line.
+ModelConfig sample_config() {
+  return load_model_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml",
+                           {"numerics.step_deg=2"});
+}
+
 SimulationSummary sample_summary() {
   SimulationSummary s;
   s.status = SimulationStatus::converged;
@@ -45,7 +55,7 @@ SimulationSummary sample_summary() {
 }
 
 TEST(OutputTest, SummaryJsonHasTheKeysInTheirUnits) {
-  const std::string json = summary_json(sample_summary());
+  const std::string json = summary_json(sample_summary(), sample_config());
   for (const char* key :
        {"power_hydrodynamic_W", "power_boundary_W", "power_total_W", "wear_rate_m3_per_s",
         "min_film_um", "min_film_crank_deg", "contact_fraction", "head_land_flow_mm3_per_s",
@@ -59,8 +69,43 @@ TEST(OutputTest, SummaryJsonHasTheKeysInTheirUnits) {
   EXPECT_NE(json.find("\"min_film_xi_mm\": 16.57,"), std::string::npos) << json;
   EXPECT_NE(json.find("\"converged\": true"), std::string::npos);
   EXPECT_NE(json.find("\"cycles\": 7,"), std::string::npos);
-  EXPECT_EQ(count(json, '{'), 1u);
-  EXPECT_EQ(count(json, '}'), 1u);
+  EXPECT_EQ(count(json, '{'), 2u) << "the summary and its inputs";
+  EXPECT_EQ(count(json, '}'), 2u);
+}
+
+// The summary says which program wrote it and every key's value in the run:
+// as given (the file's, then --set's), else the default, null where none applies.
+TEST(OutputTest, SummaryJsonHasTheVersionAndEveryInput) {
+  const nlohmann::json doc = nlohmann::json::parse(summary_json(sample_summary(), sample_config()));
+  EXPECT_EQ(doc.at("version").get<std::string>(), version_label());
+  const nlohmann::json& inputs = doc.at("inputs");
+  EXPECT_EQ(inputs.size(), key_registry().size());
+  for (const KeySpec& spec : key_registry()) EXPECT_TRUE(inputs.contains(spec.name)) << spec.name;
+  EXPECT_EQ(inputs.at("numerics.step_deg").get<double>(), 2.0) << "given by --set";
+  EXPECT_EQ(inputs.at("piston.clearance_um").get<double>(), 3.0) << "given in the file";
+  EXPECT_EQ(inputs.at("model.cavitation").get<std::string>(), "half_sommerfeld");
+  EXPECT_TRUE(inputs.at("lubricant.temperature_C").is_null()) << "the viscosity is given";
+  EXPECT_TRUE(inputs.at("lubricant.viscosity_100C_mm2_s").is_null());
+  EXPECT_TRUE(inputs.at("pressure.table").is_null()) << "the ideal cycle";
+}
+
+// A key not given has its default, one derived from other keys its derived value.
+TEST(OutputTest, SummaryJsonInputsHoldTheDefaultsOfKeysNotGiven) {
+  std::string text = read(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml");
+  for (const std::string line :
+       {"film_floor_fraction = 0.01\n", "inertia_kg_m2 = 1.959e-6\n", "grid = \"custom\"\n"}) {
+    const auto at = text.find(line);
+    ASSERT_NE(at, std::string::npos) << line;
+    text.erase(at, line.size());
+  }
+  const ModelConfig config = load_model_config_string(text);
+  ASSERT_EQ(config.find("numerics.film_floor_fraction"), nullptr);
+  const nlohmann::json inputs =
+      nlohmann::json::parse(summary_json(sample_summary(), config)).at("inputs");
+  EXPECT_EQ(inputs.at("numerics.film_floor_fraction").get<double>(), 0.01);
+  EXPECT_EQ(inputs.at("numerics.grid").get<std::string>(), "custom");
+  EXPECT_EQ(inputs.at("piston.inertia_kg_m2").get<double>(),
+            build_options(config).piston.inertia_kg_m2);
 }
 
 TEST(OutputTest, NonFiniteNumbersBecomeNullAndStringsAreEscaped) {
@@ -69,7 +114,7 @@ TEST(OutputTest, NonFiniteNumbersBecomeNullAndStringsAreEscaped) {
   s.periodic_residual = std::numeric_limits<double>::quiet_NaN();
   s.power_total_W = std::numeric_limits<double>::infinity();
   s.message = "Newton \"failed\"\nat 12 deg";
-  const std::string json = summary_json(s);
+  const std::string json = summary_json(s, sample_config());
   EXPECT_NE(json.find("\"periodic_residual\": null"), std::string::npos) << json;
   EXPECT_NE(json.find("\"power_total_W\": null"), std::string::npos) << json;
   EXPECT_EQ(json.find("nan"), std::string::npos) << json;
@@ -83,7 +128,7 @@ TEST(OutputTest, NonFiniteNumbersBecomeNullAndStringsAreEscaped) {
 TEST(OutputTest, NumbersRoundTrip) {
   SimulationSummary s = sample_summary();
   s.power_total_W = 0.1 + 0.2;
-  const std::string json = summary_json(s);
+  const std::string json = summary_json(s, sample_config());
   const std::string key = "\"power_total_W\": ";
   const auto at = json.find(key) + key.size();
   EXPECT_EQ(std::stod(json.substr(at)), 0.1 + 0.2);
@@ -135,9 +180,9 @@ TEST(OutputTest, FilesAreWrittenThroughATemporaryAndRenamed) {
   SimulationResult result;
   result.summary = sample_summary();
   result.steps.resize(2);
-  const auto files = write_results(dir, result);
+  const auto files = write_results(dir, result, sample_config());
   ASSERT_EQ(files.size(), 2u);
-  EXPECT_EQ(read(dir / "summary.json"), summary_json(result.summary));
+  EXPECT_EQ(read(dir / "summary.json"), summary_json(result.summary, sample_config()));
   EXPECT_EQ(read(dir / "cycle.csv"), cycle_csv(result.steps));
   write_file_atomic(dir / "summary.json", "{}\n");  // replaces an existing file
   EXPECT_EQ(read(dir / "summary.json"), "{}\n");

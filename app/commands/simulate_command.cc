@@ -9,6 +9,7 @@
 #include "app/commands/cli_common.h"
 #include "app/config.h"
 #include "app/output.h"
+#include "app/provenance.h"
 #include "model/piston_simulation.h"
 #include "optim/plausibility.h"
 
@@ -27,6 +28,13 @@ void remove_pressure_fields(const std::string& out) {
   }
 }
 
+// The command as it was given: "pistonopt simulate CONFIG --set KEY=VALUE ...".
+std::string command_text(const SimulateArgs& args) {
+  std::string text = "pistonopt simulate " + args.config;
+  for (const std::string& set : args.sets) text += " --set " + set;
+  return text;
+}
+
 }  // namespace
 
 int run_simulate_command(const SimulateArgs& args) {
@@ -43,9 +51,11 @@ int run_simulate_command(const SimulateArgs& args) {
     }
   }
 
+  pistonopt::ModelConfig config;
   pistonopt::PistonModelOptions options;
   try {
-    options = pistonopt::load_config(args.config, args.sets);
+    config = pistonopt::load_model_config(args.config, args.sets);
+    options = pistonopt::build_options(config);
   } catch (const pistonopt::ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
@@ -86,14 +96,16 @@ int run_simulate_command(const SimulateArgs& args) {
     warnings.push_back(w);
   }
   if (args.json) {
-    std::cout << pistonopt::summary_json(summary, warnings) << std::flush;
+    std::cout << pistonopt::summary_json(summary, config, warnings) << std::flush;
   } else {
     std::cout << pistonopt::summary_text(summary) << std::flush;
   }
 
   if (!args.out.empty()) {
     const fs::path dir(args.out);
-    for (const auto& file : pistonopt::write_results(dir, result, warnings)) {
+    std::vector<fs::path> files = pistonopt::write_results(dir, result, config, warnings);
+    files.push_back(pistonopt::write_resolved_config(dir, config, command_text(args)));
+    for (const auto& file : files) {
       if (!args.json) std::cerr << "wrote " << file.string() << "\n";
     }
     for (const auto& snap : result.snapshots) {

@@ -14,6 +14,7 @@ namespace pistonopt {
 
 struct Evaluation;
 struct OptimiseConfig;
+class ModelConfig;
 
 using OrderedJson = nlohmann::ordered_json;
 
@@ -29,6 +30,22 @@ OrderedJson json_field_value(const SummaryField::Value& value);
 // The text of a document: two-space indentation, UTF-8 as is (bytes that are not
 // valid UTF-8 become U+FFFD instead of an exception), and a final newline.
 std::string json_document(const OrderedJson& document);
+
+// The "version" of every document: the program's version and commit
+// (version_label, app/version.h).
+OrderedJson version_json();
+
+// The "inputs" of a document: every config key (its dotted name) with its value
+// in the run of config, null for a key without one (resolved_keys,
+// optim/model_config.h). Throws ConfigError when the config does not build.
+// Defined in provenance.cc.
+OrderedJson inputs_json(const ModelConfig& config);
+
+// The inputs of the runs of an optimisation file (optimise.json, pareto.json,
+// sample.json): "inputs" of the base config with the file's and the command
+// line's set and, when there are operating points, "operating_point_inputs":
+// {point: its inputs}. The design variables' values are each evaluation's.
+void add_run_inputs(OrderedJson& document, const OptimiseConfig& config);
 
 // One evaluation of an optimisation as a JSON object: every summary key (null
 // where it has none), "design" {key: value}, "feasible", "objective", "index"

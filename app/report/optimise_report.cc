@@ -1,7 +1,5 @@
 #include "app/report/optimise_report.h"
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -13,7 +11,9 @@
 #include <variant>
 
 #include "app/config.h"
+#include "app/provenance.h"
 #include "app/report/json_output.h"
+#include "app/version.h"
 #include "optim/figures.h"
 #include "optim/plausibility.h"
 
@@ -121,50 +121,6 @@ std::string constraint_state(const Evaluation& e, std::size_t i, double toleranc
   if (c > tolerance) return "violated";
   if (c >= -kActiveTolerance) return "active";
   return "inactive";
-}
-
-// A TOML value from the text of a --set value: TOML, or a bare word as a string.
-toml::table parse_assignment(const std::string& text) {
-  try {
-    toml::table parsed = toml::parse("x = " + text);
-    if (parsed.size() == 1 && parsed.contains("x")) return parsed;
-  } catch (const toml::parse_error&) {
-  }
-  toml::table parsed;
-  parsed.insert("x", text);
-  return parsed;
-}
-
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r\n");
-  return text.substr(first, last - first + 1);
-}
-
-toml::table& section_of(toml::table& root, const std::string& key) {
-  const std::string section = key.substr(0, key.find('.'));
-  if (!root.contains(section) || !root.get(section)->is_table()) {
-    root.insert_or_assign(section, toml::table{});
-  }
-  return *root.get(section)->as_table();
-}
-
-std::string name_of(const std::string& key) { return key.substr(key.find('.') + 1); }
-
-// A scalar as TOML text; floats in the shortest form that reads back exactly.
-std::string toml_value(const toml::node& node) {
-  if (const auto* f = node.as_floating_point()) {
-    std::string text = shortest(f->get());
-    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // stays a float
-    return text;
-  }
-  if (const auto* i = node.as_integer()) return std::to_string(i->get());
-  if (const auto* b = node.as_boolean()) return b->get() ? "true" : "false";
-  if (const auto* t = node.as_string()) return json_quote(t->get());  // valid TOML escapes
-  std::ostringstream other;
-  other << toml::toml_formatter(node);
-  return other.str();
 }
 
 }  // namespace
@@ -319,6 +275,7 @@ std::vector<std::string> sensitivity_lines(const OptimiseConfig& config,
 std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& outcome) {
   const OptimiserResult& r = outcome.result;
   OrderedJson document = OrderedJson::object();
+  document["version"] = version_json();
   document["baseline"] = evaluation_json(config, outcome.baseline);
   document["best"] = r.best ? evaluation_json(config, *r.best) : OrderedJson(nullptr);
   document["evaluations"] = outcome.simulations;
@@ -374,6 +331,7 @@ std::string optimise_json(const OptimiseConfig& config, const OptimiseOutcome& o
   }
   document["wall_time_s"] = json_number_value(outcome.wall_time_s);
   document["warnings"] = input_warnings(config.base_options);
+  add_run_inputs(document, config);
   return json_document(document);
 }
 
@@ -510,54 +468,6 @@ std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome&
 
 std::string best_config_toml(const OptimiseConfig& config, const std::vector<double>& x,
                              const fs::path& out_dir) {
-  toml::table root;
-  try {
-    root = toml::parse_file(config.base_config);
-  } catch (const toml::parse_error& e) {
-    throw OptimiseConfigError(config.base_config + ": " + std::string(e.description()));
-  }
-
-  // The overrides, then the design, as one layer over the file (the later wins).
-  std::vector<std::pair<std::string, toml::table>> layer;
-  for (const auto& entry : config.overrides) {
-    const auto equals = entry.find('=');
-    if (equals == std::string::npos) continue;
-    layer.emplace_back(trim(entry.substr(0, equals)),
-                       parse_assignment(trim(entry.substr(equals + 1))));
-  }
-  bool nodes_overridden = false;
-  for (const auto& [key, value] : layer) {
-    nodes_overridden = nodes_overridden || key == "numerics.axial_nodes" ||
-                       key == "numerics.circumferential_nodes";
-    section_of(root, key).insert_or_assign(name_of(key), *value.get("x"));
-  }
-  for (std::size_t i = 0; i < config.variables.size() && i < x.size(); ++i) {
-    section_of(root, config.variables[i].key)
-        .insert_or_assign(name_of(config.variables[i].key), x[i]);
-  }
-  // The grid preset: an overriding preset replaces the node counts of the file,
-  // overriding node counts replace a preset of the file (as the loader does).
-  if (const auto* numerics = root.get_as<toml::table>("numerics")) {
-    const auto* grid = numerics->get_as<std::string>("grid");
-    if (grid != nullptr && grid->get() == "thesis") {
-      toml::table& n = section_of(root, "numerics.grid");
-      if (nodes_overridden) {
-        n.insert_or_assign("grid", "custom");
-      } else {
-        n.erase("axial_nodes");
-        n.erase("circumferential_nodes");
-      }
-    }
-  }
-  // A pressure table relative to the base config (or the current directory) is
-  // made relative to where best.toml is written.
-  if (config.base_options.pressure.source == PressureSource::table) {
-    const fs::path table = fs::absolute(config.base_options.pressure.table_path).lexically_normal();
-    const fs::path dir = fs::absolute(out_dir).lexically_normal();
-    section_of(root, "pressure.table")
-        .insert_or_assign("table", table.lexically_proximate(dir).generic_string());
-  }
-
   std::ostringstream out;
   out << "# The optimum found by pistonopt optimise " << config.source << ":\n"
       << "# the base config " << config.base_config << " with";
@@ -569,21 +479,10 @@ std::string best_config_toml(const OptimiseConfig& config, const std::vector<dou
   for (std::size_t i = 0; i < x.size(); ++i) {
     out << (i == 0 ? " " : ", ") << config.variables[i].key << " = " << shortest(x[i]);
   }
-  out << ".\n# Run it with: pistonopt simulate best.toml\n";
-  // Sections and keys in the order of the config documentation (README, base.toml).
-  std::string section;
-  for (const auto& spec : key_registry()) {
-    const std::string& key = spec.name;
-    const toml::node* value = root.at_path(key).node();
-    if (value == nullptr) continue;
-    const std::string this_section = key.substr(0, key.find('.'));
-    if (this_section != section) {
-      section = this_section;
-      out << "\n[" << section << "]\n";
-    }
-    out << name_of(key) << " = " << toml_value(*value) << "\n";
-  }
-  return out.str();
+  out << ",\n# in one layer, by pistonopt " << version_label()
+      << "; a key not given shows the value\n# the run used in a comment.\n"
+      << "# Run it with: pistonopt simulate best.toml\n";
+  return config_toml(design_config(config.base_model, config.variables, x), out.str(), out_dir);
 }
 
 std::vector<fs::path> write_optimise_results(const fs::path& dir, const OptimiseConfig& config,
@@ -648,9 +547,11 @@ PlotReport write_optimise_plots(const fs::path& dir, const OptimiseConfig& confi
                      !best->simulation.steps.empty();
   call.integer("films", films ? 1 : 0);
   if (films) {
-    for (const auto& [name, run] : {std::pair{"baseline", baseline}, std::pair{"best", best}}) {
-      write_results(dir / name, run->simulation);
-    }
+    const auto design = [&config](const Evaluation& e) {
+      return design_config(config.base_model, config.variables, e.x);
+    };
+    write_results(dir / "baseline", baseline->simulation, design(outcome.baseline));
+    write_results(dir / "best", best->simulation, design(*outcome.result.best));
     const std::string objective_unit =
         figure_unit(config.objective).empty() ? "" : " " + figure_unit(config.objective);
     call.text(

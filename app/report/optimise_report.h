@@ -9,9 +9,10 @@
 //      {"baseline": {<summary keys>, "design": {key: value}, "feasible": bool},
 //       "best": {...} or null, "evaluations": N (simulations run by this process),
 //       "status": ..., "message": ..., and a few more (driver, designs, preloaded,
-//       wall_time_s, active_constraints)};
+//       wall_time_s, active_constraints), "version" and "inputs" (json_output.h)};
 //  - best.toml: a complete model config of the optimum that `pistonopt simulate`
-//    runs as is (the base config with the shared overrides and the design applied);
+//    runs as is (the base config with the shared overrides and the design
+//    applied, in one layer: app/provenance.h);
 //  - with --plot: the convergence history and the optimum's films against the
 //    baseline's (gnuplot, app/plots/optimise.gp).
 // Files are written atomically.
@@ -80,9 +81,9 @@ std::string format_number(const char* format, double value);
 std::string with_unit(const std::string& name, const std::string& unit);
 std::string report_markdown(const OptimiseConfig& config, const OptimiseOutcome& outcome);
 
-// The TOML text of best.toml for design x, to be written into out_dir (a relative
-// pressure table is made relative to it). Throws OptimiseConfigError if the base
-// config cannot be read.
+// The TOML text of best.toml for design x, to be written into out_dir: the base
+// model config with the design set, through config_toml (app/provenance.h).
+// Throws ConfigError when that config does not build.
 std::string best_config_toml(const OptimiseConfig& config, const std::vector<double>& x,
                              const std::filesystem::path& out_dir);
 

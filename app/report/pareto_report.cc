@@ -174,6 +174,7 @@ std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outco
   const ParetoFront& f = outcome.front;
   const ParetoOptions& p = config.pareto;
   OrderedJson document = OrderedJson::object();
+  document["version"] = version_json();
   document["method"] = to_string(f.method);
   document["objectives"] = {config.objective, p.figure};
   document["goals"] = {"min", p.maximise ? "max" : "min"};
@@ -215,6 +216,7 @@ std::string pareto_json(const OptimiseConfig& config, const ParetoOutcome& outco
   document["baseline"] = evaluation_json(config, outcome.baseline);
   document["front"] = OrderedJson::array();
   for (const Evaluation& e : f.front) document["front"].push_back(evaluation_json(config, e));
+  add_run_inputs(document, config);
   return json_document(document);
 }
 

@@ -82,6 +82,7 @@ std::string sensitivity_csv(const OptimiseConfig& config, const SampleOutcome& o
 
 std::string sample_json(const OptimiseConfig& config, const SampleOutcome& outcome) {
   OrderedJson doc = OrderedJson::object();
+  doc["version"] = version_json();
   doc["method"] = to_string(config.sample.method);
   doc["seed"] = config.sample.seed;
   OrderedJson variables = OrderedJson::array();
@@ -127,6 +128,7 @@ std::string sample_json(const OptimiseConfig& config, const SampleOutcome& outco
     figures.push_back(f);
   }
   doc["figures"] = figures;
+  add_run_inputs(doc, config);
   return json_document(doc);
 }
 

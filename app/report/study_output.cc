@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <system_error>
 
+#include "app/provenance.h"
 #include "app/report/json_output.h"
 #include "optim/figures.h"
 #include "optim/model_config.h"
@@ -42,6 +44,19 @@ std::vector<SummaryField> case_fields(const StudyCaseResult& r) {
   return fields;
 }
 
+// The config case i ran, when it builds.
+std::optional<ModelConfig> case_config(const Study& study, std::size_t i) {
+  try {
+    ModelConfig config = study_case_config(study, i);
+    (void)build_options(config);
+    return config;
+  } catch (const ConfigError&) {
+    return std::nullopt;
+  }
+}
+
+// Case i's name, group, description and set, its summary fields and its
+// inputs (null when its config does not build).
 OrderedJson case_object(const Study& study, const StudyResult& result, std::size_t i) {
   const StudyCase& c = study.cases.at(i);
   OrderedJson object = OrderedJson::object();
@@ -52,6 +67,8 @@ OrderedJson case_object(const Study& study, const StudyResult& result, std::size
   for (const auto& field : case_fields(result.cases.at(i))) {
     object[field.key] = json_field_value(field.value);
   }
+  const std::optional<ModelConfig> config = case_config(study, i);
+  object["inputs"] = config ? inputs_json(*config) : OrderedJson(nullptr);
   return object;
 }
 
@@ -266,6 +283,7 @@ std::string study_csv(const Study& study, const StudyResult& result) {
 
 std::string study_json(const Study& study, const StudyResult& result) {
   OrderedJson document = OrderedJson::object();
+  document["version"] = version_json();
   document["base"] = study.base_config;
   document["set"] = study.overrides;
   // The base config's implausible inputs (a case's own come with its figures
@@ -281,11 +299,18 @@ std::string study_json(const Study& study, const StudyResult& result) {
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
     document["cases"].push_back(case_object(study, result, i));
   }
+  try {
+    document["inputs"] = inputs_json(study.base);
+  } catch (const ConfigError&) {
+    document["inputs"] = nullptr;
+  }
   return json_document(document);
 }
 
 std::string study_case_json(const Study& study, const StudyResult& result, std::size_t i) {
-  return json_document(case_object(study, result, i));
+  OrderedJson document = {{"version", version_json()}};
+  document.update(case_object(study, result, i));
+  return json_document(document);
 }
 
 std::vector<fs::path> write_study_results(const fs::path& dir, const Study& study,
@@ -298,6 +323,14 @@ std::vector<fs::path> write_study_results(const fs::path& dir, const Study& stud
     const StudyCaseResult& r = result.cases.at(i);
     write_file_atomic(case_dir / "summary.json", study_case_json(study, result, i));
     written.push_back(case_dir / "summary.json");
+    if (const std::optional<ModelConfig> config = case_config(study, i)) {
+      written.push_back(write_resolved_config(
+          case_dir, *config,
+          "case " + study.cases[i].name + " of pistonopt study " + study.source));
+    } else {
+      std::error_code ignored;
+      fs::remove(case_dir / "resolved.toml", ignored);
+    }
     if (r.simulated()) {
       write_file_atomic(case_dir / "cycle.csv", cycle_csv(r.simulation.steps));
       written.push_back(case_dir / "cycle.csv");

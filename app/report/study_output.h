@@ -4,11 +4,13 @@
 //    h_min [um], its crank angle [deg], cycles, converged (with the status and
 //    the reason when not);
 //  - study.csv and the JSON document: per case its name, group, description and
-//    own overrides, then every key of summary_json (output.h) with the case's
-//    status and message; numbers of a case that was not simulated are null
+//    own overrides, then every key of summary_json (output.h) but `version`
+//    with the case's status and message, and the case's `inputs` (null when its
+//    config does not build); numbers of a case that was not simulated are null
 //    (JSON) or nan (CSV);
-//  - study.json (the JSON document), per case DIR/<case>/summary.json (that case's JSON object) and
-//  cycle.csv;
+//  - study.json (the JSON document, with `version` first and the base config's
+//    `inputs` last), per case DIR/<case>/summary.json (that case's JSON object
+//    after `version`), cycle.csv and resolved.toml (app/provenance.h);
 //  - per group overlay figures of the film thickness at the four corners and of
 //    the minimum film, every case of the group one line, against crank angle.
 // Files are written atomically (output.h, write_file_atomic).
@@ -28,16 +30,18 @@ std::string study_table_text(const Study& study, const StudyResult& result);
 std::string study_table_markdown(const Study& study, const StudyResult& result);
 std::string study_csv(const Study& study, const StudyResult& result);
 
-// {"base": ..., "set": [...], "cases": [{"name": ..., "group": ..., "description": ...,
-//  "set": [...], "status": ..., "converged": ..., "message": ..., <summary keys>}, ...]}
+// {"version": ..., "base": ..., "set": [...], "warnings": [...], "cases": [{"name": ...,
+//  "group": ..., "description": ..., "set": [...], "status": ..., "converged": ...,
+//  "message": ..., <summary keys>, "inputs": {...}}, ...], "inputs": {...}}
 std::string study_json(const Study& study, const StudyResult& result);
 // The JSON object of case i alone (the per-case summary.json).
 std::string study_case_json(const Study& study, const StudyResult& result, std::size_t i);
 
-// Writes study.csv, study.md, study.json (= study_json) and DIR/<case>/summary.json
-// and, for every case that
-// was simulated, DIR/<case>/cycle.csv (a stale cycle.csv of a case that was not
-// is removed). dir is created if missing. Returns the paths written.
+// Writes study.csv, study.md, study.json (= study_json) and DIR/<case>/summary.json,
+// for every case whose config builds DIR/<case>/resolved.toml and, for every
+// case that was simulated, DIR/<case>/cycle.csv (a stale resolved.toml or
+// cycle.csv of a case without one is removed). dir is created if missing.
+// Returns the paths written.
 std::vector<std::filesystem::path> write_study_results(const std::filesystem::path& dir,
                                                        const Study& study,
                                                        const StudyResult& result);
