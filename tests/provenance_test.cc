@@ -94,7 +94,8 @@ TEST_F(Provenance, EffectiveConfigDropsAPresetUnderLaterNodeCounts) {
   const ModelConfig one = effective_config(config);
   EXPECT_EQ(one.find("numerics.grid"), nullptr);
   EXPECT_EQ(build_options(one).numerics.axial_nodes, 9);
-  EXPECT_EQ(build_options(one).numerics.circumferential_nodes, 11);
+  EXPECT_EQ(build_options(one).numerics.circumferential_nodes,
+            build_options(config).numerics.circumferential_nodes);
 }
 
 // The oil: the temperature with its data sheet set later replaces the file's

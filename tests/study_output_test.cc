@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "app/config.h"
+
 namespace pistonopt {
 namespace {
 
@@ -62,6 +64,8 @@ Sample sample() {
   s.study.source = "sample.toml";
   s.study.base_config = "configs/base.toml";
   s.study.overrides = {"numerics.axial_nodes=9"};
+  s.study.base = load_model_config(std::string(PISTONOPT_SOURCE_DIR) + "/configs/base.toml",
+                                   s.study.overrides);
   s.study.groups = {{"base | first", "base_first"}, {"groove", "groove"}};
   s.study.cases = {
       {"base", 0, "the base, with a comma", {}},
@@ -102,9 +106,10 @@ TEST(StudyOutputTest, JsonHasEveryCaseWithTheSummaryKeysOfSimulate) {
   const auto& cases = doc.at("cases");
   ASSERT_EQ(cases.size(), 3u);
 
-  // Keys: the case's own, then exactly summary_json's, in its order.
+  // Keys: the case's own, then exactly summary_json's, in its order, then its inputs.
   std::vector<std::string> expected = {"name", "group", "description", "set"};
   for (const auto& field : summary_fields(SimulationSummary{})) expected.push_back(field.key);
+  expected.emplace_back("inputs");
   for (const auto& c : cases) {
     std::vector<std::string> keys;
     for (const auto& member : c.items()) keys.push_back(member.key());
@@ -128,11 +133,18 @@ TEST(StudyOutputTest, JsonHasEveryCaseWithTheSummaryKeysOfSimulate) {
   EXPECT_EQ(cases[2].at("power_total_W").get<double>(), 2.5) << "the last cycle's figures are kept";
   EXPECT_EQ(cases[2].at("set").size(), 2u);
 
-  // The per-case summary.json is the same object.
-  const nlohmann::ordered_json one =
-      nlohmann::ordered_json::parse(study_case_json(s.study, s.result, 2));
-  EXPECT_EQ(one.at("name").get<std::string>(), "short");
-  EXPECT_EQ(one.size(), expected.size());
+  // The per-case summary.json is the same object after the version.
+  nlohmann::ordered_json one = nlohmann::ordered_json::parse(study_case_json(s.study, s.result, 2));
+  EXPECT_EQ(one.begin().key(), "version");
+  EXPECT_EQ(one.at("version").get<std::string>(), doc.at("version").get<std::string>());
+  one.erase("version");
+  EXPECT_EQ(one, cases[2]);
+
+  // study.json says which program wrote it; the inputs: the base config's with
+  // the shared set, each case's its own (null when its config does not build).
+  EXPECT_EQ(doc.begin().key(), "version");
+  EXPECT_EQ(doc.at("inputs").size(), key_registry().size());
+  EXPECT_TRUE(cases[1].at("inputs").is_null()) << "clearance -1 does not load";
 }
 
 TEST(StudyOutputTest, TextTableIsAlignedAndGrouped) {
@@ -256,7 +268,11 @@ TEST_F(StudyFilesTest, WritesTablesAndPerCaseFilesAtomically) {
   EXPECT_TRUE(fs::exists(dir_ / "short" / "cycle.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "bad" / "summary.json"));
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "cycle.csv"));
-  EXPECT_EQ(written.size(), 3u + 2u + 1u + 2u);
+  // A resolved.toml for each case whose config builds, none for the bad one.
+  EXPECT_TRUE(fs::exists(dir_ / "base" / "resolved.toml"));
+  EXPECT_TRUE(fs::exists(dir_ / "short" / "resolved.toml"));
+  EXPECT_FALSE(fs::exists(dir_ / "bad" / "resolved.toml"));
+  EXPECT_EQ(written.size(), 3u + 2u + 2u + 1u + 2u);
   for (const auto& entry : fs::recursive_directory_iterator(dir_)) {
     EXPECT_NE(entry.path().filename().string().front(), '.') << "left behind: " << entry.path();
   }
