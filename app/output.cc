@@ -309,8 +309,14 @@ std::string summary_text(const SimulationSummary& s) {
       << "cycles               " << s.cycles << " (" << s.shooting_iterations
       << " shooting iterations, " << s.steps_per_cycle << " steps per cycle, "
       << s.newton_iterations << " Newton iterations)\n"
-      << work_text(s) << "periodic residual    " << fixed("%.3g", s.periodic_residual) << "\n"
-      << "wall time            " << fixed("%.3f", s.wall_time_s) << " s\n";
+      << work_text(s) << "periodic residual    " << fixed("%.3g", s.periodic_residual) << "\n";
+  if (std::isfinite(s.min_film_mesh_error) || std::isfinite(s.power_total_mesh_error)) {
+    out << "mesh extrapolation   Richardson, order 2, from the grid and its refinement; "
+           "estimated error h_min "
+        << fixed("%.2g", 100.0 * s.min_film_mesh_error) << " %, P_total "
+        << fixed("%.2g", 100.0 * s.power_total_mesh_error) << " %\n";
+  }
+  out << "wall time            " << fixed("%.3f", s.wall_time_s) << " s\n";
   return out.str();
 }
 

@@ -40,11 +40,11 @@
 #include <string>
 #include <vector>
 
+#include "app/config.h"
 #include "bench/bench_main.h"
 #include "model/banded_ldlt.h"
 #include "model/piston_film.h"
 #include "model/piston_simulation.h"
-#include "app/config.h"
 
 namespace {
 
@@ -342,6 +342,67 @@ BENCHMARK(BM_WarmStart)
     ->Args({33, 21})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
+
+// Mesh extrapolation (numerics.mesh_extrapolation) at the thesis grid: one
+// iteration is the extrapolated simulation (17 x 11 and its refinement 32 x 21).
+// Counters: plain_ms, the CPU time of the plain thesis-grid simulation in the
+// same run (median of 5, outside the timed loop); time_ratio, the extrapolated
+// simulation's CPU time over it; dh_min_limit, dP_total_limit (and the plain
+// grid's plain_dh_min_limit, plain_dP_total_limit), the relative deviation
+// from the mesh limit (Richardson from 49 x 31 and 97 x 61, docs/verification.md);
+// est_h_min, est_P_total, the extrapolation's own error estimates.
+constexpr double kMeshLimitMinFilm_m = 2.27927e-6;
+constexpr double kMeshLimitPowerTotal_W = 2.682961;
+
+void BM_MeshExtrapolation(benchmark::State& state) {
+  pistonopt::PistonModelOptions plain, extrapolated;
+  try {
+    plain = pistonopt::load_config(kBaseConfig, kThesisGrid);
+    std::vector<std::string> overrides = kThesisGrid;
+    overrides.push_back("numerics.mesh_extrapolation=true");
+    extrapolated = pistonopt::load_config(kBaseConfig, overrides);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  std::vector<double> plain_s;
+  pistonopt::SimulationSummary plain_summary;
+  for (int k = 0; k < 5; ++k) {
+    const std::clock_t t0 = std::clock();
+    plain_summary = pistonopt::simulate(plain).summary;
+    plain_s.push_back(static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC);
+  }
+  std::sort(plain_s.begin(), plain_s.end());
+  double cpu = 0.0;
+  int runs = 0, converged_runs = 0;
+  pistonopt::SimulationSummary last;
+  for (auto _ : state) {
+    const std::clock_t t0 = std::clock();
+    pistonopt::SimulationResult result = pistonopt::simulate(extrapolated);
+    cpu += static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
+    double p_total = result.summary.power_total_W;
+    benchmark::DoNotOptimize(p_total);
+    ++runs;
+    if (result.summary.converged()) ++converged_runs;
+    last = result.summary;
+    benchmark::ClobberMemory();
+  }
+  state.counters["plain_ms"] = 1e3 * plain_s[2];
+  state.counters["time_ratio"] = runs > 0 ? cpu / runs / plain_s[2] : 0.0;
+  state.counters["dh_min_limit"] = relative(last.min_film_m, kMeshLimitMinFilm_m);
+  state.counters["dP_total_limit"] = relative(last.power_total_W, kMeshLimitPowerTotal_W);
+  state.counters["plain_dh_min_limit"] = relative(plain_summary.min_film_m, kMeshLimitMinFilm_m);
+  state.counters["plain_dP_total_limit"] =
+      relative(plain_summary.power_total_W, kMeshLimitPowerTotal_W);
+  state.counters["est_h_min"] = last.min_film_mesh_error;
+  state.counters["est_P_total"] = last.power_total_mesh_error;
+  char label[200];
+  std::snprintf(label, sizeof label, "thesis grid, mesh extrapolation: %s (%d/%d)",
+                converged_runs == runs && plain_summary.converged() ? "converged" : "NOT CONVERGED",
+                converged_runs, runs);
+  state.SetLabel(label);
+}
+BENCHMARK(BM_MeshExtrapolation)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 

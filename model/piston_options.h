@@ -118,6 +118,9 @@ struct NumericsOptions {
   // Accept a crank step's first Newton update without another film evaluation
   // when it is provably small (StepNewtonOptions::accept_small_update).
   bool accept_small_newton_update = true;
+  // Richardson extrapolation of the cycle figures from this grid and its
+  // refinement with every spacing halved (model/mesh_extrapolation.h).
+  bool mesh_extrapolation = false;
 };
 
 enum class PressureSource { ideal, table };

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "model/mesh_extrapolation.h"
 #include "model/secondary_dynamics.h"
 
 namespace pistonopt {
@@ -446,6 +447,7 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
 }  // namespace
 
 SimulationResult simulate(const PistonModelOptions& options, const SimulationRequest& request) {
+  if (options.numerics.mesh_extrapolation) return simulate_mesh_extrapolated(options, request);
   SimulationResult result = simulate_level(options, request, Level{});
   // Of the pressure cycle alone: once per simulation, not per level.
   const SliderCrank crank(options.crank);

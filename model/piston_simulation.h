@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,11 @@ struct SimulationSummary {
   int newton_iterations = 0;  // total over all cycles
   long film_evaluations = 0;  // Reynolds solves (film load evaluations), all cycles
   long film_jacobians = 0;    // of which with the pose/rate Jacobian
+  // With NumericsOptions::mesh_extrapolation: the estimated relative error of
+  // the extrapolated h_min and P_total (model/mesh_extrapolation.h); NaN
+  // without the extrapolation.
+  double min_film_mesh_error = std::numeric_limits<double>::quiet_NaN();
+  double power_total_mesh_error = std::numeric_limits<double>::quiet_NaN();
 
   bool converged() const { return status == SimulationStatus::converged; }
   std::string brief() const;  // one-line report

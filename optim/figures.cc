@@ -1,5 +1,6 @@
 #include "optim/figures.h"
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -57,6 +58,12 @@ const std::vector<FigureSpec> kFigures = {
      [](const S& s) { return s.periodic_residual; }},
     {Figure::wall_time, "wall_time_s", "s", "wall time of the simulation", kSolver, false,
      [](const S& s) { return s.wall_time_s; }},
+    {Figure::min_film_mesh_error, "min_film_mesh_error", "-",
+     "estimated relative mesh error of the extrapolated h_min", kSolver, false,
+     [](const S& s) { return s.min_film_mesh_error; }},
+    {Figure::power_total_mesh_error, "power_total_mesh_error", "-",
+     "estimated relative mesh error of the extrapolated P_total", kSolver, false,
+     [](const S& s) { return s.power_total_mesh_error; }},
 };
 
 }  // namespace
@@ -97,9 +104,17 @@ double figure_value(Figure figure, const SimulationSummary& summary) {
   return spec.read(summary);
 }
 
+bool figure_optional(Figure figure) {
+  return figure == Figure::min_film_mesh_error || figure == Figure::power_total_mesh_error;
+}
+
 std::map<std::string, double> summary_figures(const SimulationSummary& summary) {
   std::map<std::string, double> figures;
-  for (const auto& spec : kFigures) figures[spec.name] = figure_value(spec.id, summary);
+  for (const auto& spec : kFigures) {
+    const double value = figure_value(spec.id, summary);
+    if (figure_optional(spec.id) && std::isnan(value)) continue;  // not reported by this run
+    figures[spec.name] = value;
+  }
   return figures;
 }
 

@@ -38,6 +38,8 @@ enum class Figure {
   film_jacobians,
   periodic_residual,
   wall_time,
+  min_film_mesh_error,
+  power_total_mesh_error,
 };
 
 // physical: a property of the design (can be optimised or constrained);
@@ -68,7 +70,11 @@ std::vector<std::string> physical_figure_names();
 bool has_cycle_figures(const SimulationSummary& summary);
 // The value of one figure in its unit (NaN for a physical figure without a cycle).
 double figure_value(Figure figure, const SimulationSummary& summary);
-// Every figure by name, in its unit.
+// Whether a figure is reported only by some runs (NaN in the others, which is
+// no fault): the mesh-error estimates, of numerics.mesh_extrapolation only.
+bool figure_optional(Figure figure);
+// Every figure by name, in its unit; an optional figure the run does not
+// report (NaN) is left out.
 std::map<std::string, double> summary_figures(const SimulationSummary& summary);
 
 }  // namespace pistonopt

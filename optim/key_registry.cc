@@ -380,6 +380,11 @@ std::vector<KeySpec> make_registry() {
               "accept a crank step's first Newton update without another film evaluation when "
               "it is provably small",
               FIELD(numerics.accept_small_newton_update)),
+      boolean("numerics.mesh_extrapolation",
+              "Richardson extrapolation (order 2) of the cycle figures from this grid and its "
+              "refinement with every spacing halved; the estimated errors of h_min and P_total "
+              "are figures of the summary",
+              FIELD(numerics.mesh_extrapolation)),
       // The shell pressure is the ideal cycle's suction pressure.
       also_writes(real("pressure.shell_bar", "bar", kBar, positive("> 0 (absolute pressure)"),
                        kAlways, "shell (= suction) pressure, absolute", FIELD(pressure.shell_Pa)),

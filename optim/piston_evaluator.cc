@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -103,7 +104,8 @@ DesignRun PistonEvaluator::simulate_design(const std::vector<double>& x,
       return run;
     }
     for (const auto& [figure, value] : r.figures) {
-      if (!std::isfinite(value)) {
+      const std::optional<Figure> id = find_figure(figure);
+      if (!std::isfinite(value) && !(id && figure_optional(*id))) {
         r.status = DesignStatus::non_finite;
         r.reason = figure + " is not finite (" + shortest(value) + ")";
         return run;

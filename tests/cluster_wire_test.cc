@@ -52,10 +52,11 @@ SimulationResult every_field_set() {
   m.status = SimulationStatus::not_converged;
   m.message = "cycle budget spent";
   double v = 1.0;
-  for (double* f : {&m.power_hydrodynamic_W, &m.power_boundary_W, &m.power_total_W,
-                    &m.wear_rate_m3_per_s, &m.min_film_m, &m.min_film_crank_deg, &m.min_film_xi_m,
-                    &m.min_film_theta_deg, &m.contact_fraction, &m.head_land_flow_m3_per_s,
-                    &m.indicated_power_W, &m.periodic_residual, &m.wall_time_s}) {
+  for (double* f :
+       {&m.power_hydrodynamic_W, &m.power_boundary_W, &m.power_total_W, &m.wear_rate_m3_per_s,
+        &m.min_film_m, &m.min_film_crank_deg, &m.min_film_xi_m, &m.min_film_theta_deg,
+        &m.contact_fraction, &m.head_land_flow_m3_per_s, &m.indicated_power_W, &m.periodic_residual,
+        &m.wall_time_s, &m.min_film_mesh_error, &m.power_total_mesh_error}) {
     *f = (v += 0.125);
   }
   m.cycles = 11;
@@ -107,6 +108,8 @@ TEST(ClusterWire, ASimulationComesBackWholeSummaryStepsSnapshotsAndStates) {
   EXPECT_EQ(n.indicated_power_W, m.indicated_power_W);
   EXPECT_EQ(n.periodic_residual, m.periodic_residual);
   EXPECT_EQ(n.wall_time_s, m.wall_time_s);
+  EXPECT_EQ(n.min_film_mesh_error, m.min_film_mesh_error);
+  EXPECT_EQ(n.power_total_mesh_error, m.power_total_mesh_error);
   EXPECT_EQ(n.cycles, m.cycles);
   EXPECT_EQ(n.coarse_cycles, m.coarse_cycles);
   EXPECT_EQ(n.coarse_steps_per_cycle, m.coarse_steps_per_cycle);

@@ -35,6 +35,8 @@ SimulationSummary distinct_summary() {
   s.film_jacobians = 1906;
   s.periodic_residual = 1.7e-6;
   s.wall_time_s = 0.068;
+  s.min_film_mesh_error = 0.0057;
+  s.power_total_mesh_error = 6.5e-5;
   return s;
 }
 
@@ -86,6 +88,26 @@ TEST(Figures, OnlyPhysicalFiguresCanBeOptimised) {
   for (const char* counter :
        {"newton_iterations", "film_jacobians", "wall_time_s", "cycles", "periodic_residual"}) {
     EXPECT_FALSE(set.count(counter)) << counter;
+  }
+}
+
+TEST(Figures, TheMeshErrorEstimatesAreOptionalSolverFigures) {
+  const SimulationSummary plain;  // not extrapolated: no estimate
+  for (const Figure f : {Figure::min_film_mesh_error, Figure::power_total_mesh_error}) {
+    EXPECT_TRUE(figure_optional(f));
+    EXPECT_EQ(figure_spec(f).kind, FigureKind::solver);
+    EXPECT_TRUE(std::isnan(figure_value(f, plain)));
+  }
+  // Without a value they are left out of the figures by name.
+  EXPECT_EQ(summary_figures(plain).count("min_film_mesh_error"), 0u);
+  EXPECT_EQ(summary_figures(plain).size(), figure_table().size() - 2);
+  const SimulationSummary s = distinct_summary();
+  EXPECT_EQ(figure_value(Figure::min_film_mesh_error, s), 0.0057);
+  EXPECT_EQ(figure_value(Figure::power_total_mesh_error, s), 6.5e-5);
+  for (const FigureSpec& spec : figure_table()) {
+    if (spec.id != Figure::min_film_mesh_error && spec.id != Figure::power_total_mesh_error) {
+      EXPECT_FALSE(figure_optional(spec.id)) << spec.name;
+    }
   }
 }
 

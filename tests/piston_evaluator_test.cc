@@ -12,6 +12,7 @@
 #include "app/config.h"
 #include "app/optimise_config.h"
 #include "model/piston_simulation.h"
+#include "optim/figures.h"
 
 namespace pistonopt {
 namespace {
@@ -58,8 +59,11 @@ TEST(PistonEvaluator, AConvergedDesignHasEverySummaryFigure) {
   ASSERT_TRUE(r.ok) << r.reason;
   EXPECT_EQ(r.status, DesignStatus::converged);
   EXPECT_TRUE(r.reason.empty());
-  for (const auto& figure : summary_figure_names())
-    EXPECT_EQ(r.figures.count(figure), 1u) << figure;
+  for (const auto& figure : summary_figure_names()) {
+    // The mesh-error estimates only with numerics.mesh_extrapolation.
+    const bool optional = figure_optional(*find_figure(figure));
+    EXPECT_EQ(r.figures.count(figure), optional ? 0u : 1u) << figure;
+  }
 
   std::vector<std::string> overrides = kCoarse;
   overrides.push_back("groove.edge_from_skirt_mm = 5.04");
