@@ -34,6 +34,11 @@ def test_summary_equals_cli_json(cli_run, base_config):
     result = pistonopt.simulate(base_config, set=overrides)
     cli_summary = dict(cli_summary)
     cli_warnings = cli_summary.pop("warnings")
+    # The JSON's provenance (the program and every input) is not a summary figure.
+    assert ", commit " in cli_summary.pop("version")
+    inputs = cli_summary.pop("inputs")
+    for key, value in overrides.items():
+        assert inputs[key] == value
     assert list(result.summary) == list(cli_summary)
     assert without_time(result.summary) == without_time(cli_summary)
     assert result.warnings[: len(cli_warnings)] == cli_warnings
