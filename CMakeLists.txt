@@ -18,6 +18,18 @@ if(PISTONOPT_BUILD_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries go into the module
 endif()
 
+# --- The linker: LLVM's lld when installed (Debian's lld, which make installs).
+# It links the ~60 programs of a build (tests, benchmarks, examples) in about
+# half of GNU ld's time. -DPISTONOPT_LLD=OFF keeps the compiler's default. ---
+option(PISTONOPT_LLD "Link with lld when it is installed" ON)
+if(PISTONOPT_LLD)
+  find_program(PISTONOPT_LLD_PROGRAM NAMES ld.lld)
+  if(PISTONOPT_LLD_PROGRAM)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
+# --- end linker ---
+
 # --- Sanitizers: `make test` runs the unit tests in such a build. ---
 option(PISTONOPT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 if(PISTONOPT_SANITIZE)

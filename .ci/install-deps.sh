@@ -12,7 +12,7 @@ packages=(
   nlohmann-json3-dev libboost-dev liblapack-dev
   gnuplot-nox
   libopenmpi-dev openmpi-bin
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev lld
   pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-matplotlib
 )
 
