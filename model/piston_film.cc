@@ -173,6 +173,12 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
     pressure_weights_(k, 1) = land_area2_[k] * direction_(k, 1);
   }
   weights_ = pressure_weights_;
+  full_land_area2_ = land_area2_;
+  full_groove_area2_.resize(n);
+  for (int k = 0; k < n; ++k)
+    full_groove_area2_[k] = 2.0 * mesh_->groove_area()[static_cast<size_t>(k)];
+  groove_area2_ = full_groove_area2_;
+  vented_.assign(static_cast<size_t>(n), 0);
   functional_.setZero(2, 4);
   centred_film_.resize(n);
   for (int k = 0; k < n; ++k) {
@@ -186,6 +192,51 @@ PistonFilm::PistonFilm(const PistonModelOptions& options, const MeshOptions& mes
   hdot_.setZero(n);
   pc_.setZero(n);
   dpc_.setZero(n);
+}
+
+void PistonFilm::set_uncovered_length(double uncovered_m) {
+  const PistonMesh& m = *mesh_;
+  const double edge = std::clamp(uncovered_m, 0.0, m.length_m());
+  if (edge == uncovered_m_) return;
+  uncovered_m_ = edge;
+  const int nx = m.axial_count();
+  const auto& xi = m.xi();
+  // The covered share of [lo, hi]: the part above the edge.
+  const auto covered = [edge](double lo, double hi) {
+    if (!(hi > lo)) return 1.0;
+    return std::clamp((hi - edge) / (hi - lo), 0.0, 1.0);
+  };
+  for (int p = 0; p < static_cast<int>(m.patches().size()); ++p) {
+    for (int i = 0; i < nx; ++i) {
+      const auto is = static_cast<size_t>(i);
+      const double lo = i > 0 ? 0.5 * (xi[is - 1] + xi[is]) : 0.0;
+      const double hi = i + 1 < nx ? 0.5 * (xi[is] + xi[is + 1]) : m.length_m();
+      // The control volume's land and groove parts (a groove edge node has both).
+      double land_lo = lo, land_hi = hi, groove_lo = xi[is], groove_hi = xi[is];
+      if (m.has_groove() && i == m.groove_low_index()) {
+        land_hi = xi[is];
+        groove_hi = hi;
+      } else if (m.has_groove() && i == m.groove_high_index()) {
+        land_lo = xi[is];
+        groove_lo = lo;
+      }
+      const double land_share = covered(land_lo, land_hi);
+      const double groove_share = covered(groove_lo, groove_hi);
+      const bool outside = xi[is] < edge;
+      for (int j = 0; j < m.patches()[static_cast<size_t>(p)].n_theta; ++j) {
+        const int k = m.node(p, i, j);
+        land_area2_[k] = land_share == 1.0 ? full_land_area2_[k] : land_share * full_land_area2_[k];
+        groove_area2_[k] =
+            groove_share == 1.0 ? full_groove_area2_[k] : groove_share * full_groove_area2_[k];
+        vented_[static_cast<size_t>(k)] = outside ? 1 : 0;
+        pressure_weights_(k, 0) = land_area2_[k] * direction_(k, 0);
+        pressure_weights_(k, 1) = land_area2_[k] * direction_(k, 1);
+      }
+    }
+  }
+  weights_ = pressure_weights_;
+  reynolds_->set_vented(vented_);
+  jacobian_ready_ = false;
 }
 
 double PistonFilm::film(const Pose& q, double xi, double theta) const {
@@ -214,7 +265,6 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   const Eigen::VectorXd& h_eff_d = reynolds_->effective_film_derivatives();
 
   const auto& area = m.land_area();
-  const auto& garea = m.groove_area();
   // Contact pressure first, in a pass of its own: its table lookups are calls
   // in the deep-overlap range. The passes with factor calls follow (average
   // model, Poiseuille shear), then the land integrals without branches or calls
@@ -224,6 +274,11 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
   int min_k = 0;
   for (int k = 0; k < n; ++k) {
     if (!(area[static_cast<size_t>(k)] > 0.0)) continue;
+    if (!(land_area2_[k] > 0.0)) {  // outside the bore: no film, no contact
+      pc_[k] = 0.0;
+      dpc_[k] = 0.0;
+      continue;
+    }
     if (h_[k] < min_h) {
       min_h = h_[k];
       min_k = k;
@@ -279,7 +334,7 @@ const FilmLoad& PistonFilm::evaluate(const Pose& q, const Pose& rate, double U, 
                : (poiseuille ? land_sums<false, true>(in, n) : land_sums<false, false>(in, n));
   // The groove: Couette shear over film plus depth.
   for (int k : groove_nodes_) {
-    const double ag = 2.0 * garea[static_cast<size_t>(k)];
+    const double ag = groove_area2_[k];
     const double he = h_eff[k] + depth;
     const double tau = -mu * U / he;
     sums.mf += arm_[k] * tau * ag;

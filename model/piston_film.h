@@ -61,6 +61,15 @@ class PistonFilm {
   // pressure p_head [Pa]. Jacobians only when `jacobian` is true.
   const FilmLoad& evaluate(const Pose& q, const Pose& rate, double U, double p_head, bool jacobian);
 
+  // The length of the piston from the skirt end that is outside the bore at
+  // the next evaluations [m] (0: the whole piston in the bore; clamped to
+  // [0, L]). Outside the bore there is no film: the land there carries no
+  // load, contact or shear, and the nodes there are held at p = 0 (the shell
+  // pressure) in the Reynolds problem. The land area of the control volume the
+  // bore's edge cuts counts with its covered part. Cheap when unchanged.
+  void set_uncovered_length(double uncovered_m);
+  double uncovered_length_m() const { return uncovered_m_; }
+
   // Adds the Jacobians d_pose, d_rate to the last evaluation (a no-op if it has
   // them): two adjoint back-substitutions with the factorisation of that pose.
   const FilmLoad& add_jacobian();
@@ -93,7 +102,7 @@ class PistonFilm {
   FilmFactorModel factors_;
   AsperityContact contact_;
   std::unique_ptr<ReynoldsSolver> reynolds_;
-  Eigen::MatrixXd direction_;  // nodes x 2: dh/d(x_cm, phi) = dhdot/d(x_cm', phi')
+  Eigen::MatrixXd direction_;     // nodes x 2: dh/d(x_cm, phi) = dhdot/d(x_cm', phi')
   Eigen::VectorXd centred_film_;  // per node: h_0, the film of the centred piston
   Eigen::VectorXd h_, hdot_, pc_, dpc_;
   Eigen::VectorXd change_dh_, change_dhdot_, change_dp_;  // system_pressure_change
@@ -111,6 +120,12 @@ class PistonFilm {
   // -R cos(theta) of an axial traction (sign of M_f); the nodes with groove area.
   Eigen::VectorXd land_area2_, arm_;
   std::vector<int> groove_nodes_;
+  // Both halves' land and groove areas of the whole piston in the bore;
+  // land_area2_, groove_area2_ and the pressure weights are their covered
+  // parts (set_uncovered_length).
+  Eigen::VectorXd full_land_area2_, full_groove_area2_, groove_area2_;
+  double uncovered_m_ = 0.0;
+  std::vector<char> vented_;  // per node: outside the bore (Reynolds p = 0)
   // Per node and evaluation, read by the vectorised load loop (0 where the land
   // area is 0): the Couette shear factor and its derivative (average model),
   // the Poiseuille shear and its moment derivative (poiseuille_shear).

@@ -56,6 +56,12 @@ CentredFilm least_centred_film(const PistonModelOptions& o) {
   return least;
 }
 
+// The stroke: the wristpin's travel between the dead centres [m].
+double stroke_m(const PistonModelOptions& o) {
+  const SliderCrank crank(o.crank);
+  return crank.z_top_m() - crank.z_bottom_m();
+}
+
 using Relation = RelationOf<PistonModelOptions>;
 #define F(member) PISTONOPT_FIELD(PistonModelOptions, member)
 
@@ -110,6 +116,22 @@ const std::vector<Relation>& relations() {
                     .below(F(piston.length_m))
                     .when("", groove)
                     .because("(the groove must not reach the head end)"));
+    // Bore: the whole piston in it at top dead centre, part of it at bottom
+    // dead centre.
+    const Relation::Test bore_given = [](const O& o) { return o.bore.length_m > 0.0; };
+    t.push_back(Relation(F(bore.length_m))
+                    .at_least(F(piston.length_m))
+                    .when("when given", bore_given)
+                    .because("(the whole piston is in the bore at top dead centre)"));
+    t.push_back(Relation::predicate(
+        F(bore.length_m), {F(crank.crank_radius_m), F(crank.rod_length_m), F(crank.offset_m)},
+        "longer than the stroke of {crank.crank_radius_m}, {crank.rod_length_m} and "
+        "{crank.offset_m} (part of the piston stays in the bore at bottom dead centre)",
+        [](const O& o) { return !(o.bore.length_m > 0.0) || o.bore.length_m > stroke_m(o); },
+        [](const O& o) {
+          return "longer than the stroke (" + shortest(round_to(stroke_m(o) * 1e3, 4)) +
+                 " mm: part of the piston stays in the bore at bottom dead centre)";
+        }));
     // Surface: sigma = sqrt(piston^2 + bore^2) when those are given.
     t.push_back(
         Relation(F(surface.roughness_m))
@@ -212,6 +234,14 @@ double centred_film_m(const PistonModelOptions& o, double xi, double theta) {
   return h;
 }
 
+double uncovered_length_m(const PistonModelOptions& o, double z_top_m, double z_m) {
+  if (!(o.bore.length_m > 0.0)) return 0.0;
+  // The skirt end at z - xi_pin, the bore's end at the crown's TDC position
+  // z_top + L - xi_pin less the bore's length.
+  const double uncovered = z_top_m + o.piston.length_m - o.bore.length_m - z_m;
+  return std::clamp(uncovered, 0.0, o.piston.length_m);
+}
+
 std::vector<FieldRelation> piston_model_relations() {
   std::vector<FieldRelation> statements;
   for (const auto& relation : relations()) statements.push_back(relation.statement());
@@ -252,6 +282,7 @@ void PistonModelOptions::validate() const {
       throw_field("thermal.head_excess_K", thermal.head_excess_K, "finite");
     }
   }
+  require_non_negative("bore.length_m", bore.length_m);
   if (!std::isfinite(profile.barrel_from_skirt_m)) {
     throw_field("profile.barrel_from_skirt_m", profile.barrel_from_skirt_m, "finite");
   }

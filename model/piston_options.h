@@ -67,6 +67,16 @@ struct GrooveGeometry {
   double depth_m = 0.3e-3;             // groove depth (only for its shear) [m]
 };
 
+// The bore's length from the crown's (the head end's) position at top dead
+// centre towards the crank [m]. Where the skirt end passes the bore's end near
+// bottom dead centre, the piston's surface below the bore's edge is open to
+// the crankcase: no film there, the shell pressure at the edge
+// (PistonFilm::set_uncovered_length). 0: unlimited, the piston never leaves
+// the bore.
+struct BoreOptions {
+  double length_m = 0.0;
+};
+
 struct LubricantOptions {
   double viscosity_Pa_s = 0.002;  // dynamic viscosity mu [Pa s]
   // The oil's data sheet, from which the loader derives viscosity_Pa_s at
@@ -207,11 +217,17 @@ double running_clearance_m(const PistonModelOptions& options);
 // [rad]: c_run + the profile's relief - the hot head's extra growth [m].
 double centred_film_m(const PistonModelOptions& options, double xi, double theta);
 
+// The length of the piston from its skirt end that is outside the bore with
+// the wristpin at z_m, z_top_m at top dead centre (SliderCrank::evaluate,
+// z_top_m) [m], in [0, L]; 0 with an unlimited bore.
+double uncovered_length_m(const PistonModelOptions& options, double z_top_m, double z_m);
+
 struct PistonModelOptions {
   PistonGeometry piston;
   ProfileOptions profile;
   ThermalOptions thermal;
   GrooveGeometry groove;
+  BoreOptions bore;
   SliderCrankOptions crank;
   LubricantOptions lubricant;
   SurfaceOptions surface;

@@ -218,6 +218,7 @@ ReynoldsSolver::ReynoldsSolver(const PistonMesh& mesh, const FilmFactorModel& fa
   cavitated_.assign(static_cast<size_t>(n), 0);
   active_.assign(static_cast<size_t>(nu), 0);
   new_active_.assign(static_cast<size_t>(nu), 0);
+  vented_.assign(static_cast<size_t>(nu), 0);
 }
 
 void ReynoldsSolver::renumber_fill_reducing() {
@@ -467,6 +468,15 @@ bool ReynoldsSolver::factorize_with_active_set() {
   double* values = matrix_.valuePtr();
   const bool lcp = options_.cavitation == CavitationModel::reynolds;
   if (!lcp) std::fill(active_.begin(), active_.end(), 0);
+  // Vented unknowns are held at p = 0 like cavitated ones, whatever the
+  // complementarity says, with the largest margin (no cavitation-set change).
+  auto hold_vented = [&] {
+    if (!any_vented_) return;
+    for (int u = 0; u < nu; ++u) {
+      if (vented_[static_cast<size_t>(u)]) active_[static_cast<size_t>(u)] = 1;
+    }
+  };
+  hold_vented();
   double fscale = 0.0;
   if (lcp) {
     for (int u = 0; u < nu; ++u) fscale = std::max(fscale, std::abs(full_rhs_[u]));
@@ -492,7 +502,10 @@ bool ReynoldsSolver::factorize_with_active_set() {
     solve_in_place(x_);
     last_iterations_ = it + 1;
     if (!lcp) {
-      for (int u = 0; u < nu; ++u) margin_[free_nodes_[static_cast<size_t>(u)]] = x_[u];
+      for (int u = 0; u < nu; ++u) {
+        margin_[free_nodes_[static_cast<size_t>(u)]] =
+            vented_[static_cast<size_t>(u)] ? std::numeric_limits<double>::max() : x_[u];
+      }
       return true;
     }
     double pscale = 0.0;
@@ -501,7 +514,10 @@ bool ReynoldsSolver::factorize_with_active_set() {
     bool changed = false;
     for (int u = 0; u < nu; ++u) {
       char next;
-      if (!active_[static_cast<size_t>(u)]) {
+      if (vented_[static_cast<size_t>(u)]) {
+        next = 1;
+        margin_[free_nodes_[static_cast<size_t>(u)]] = std::numeric_limits<double>::max();
+      } else if (!active_[static_cast<size_t>(u)]) {
         next = x_[u] < -ptol ? 1 : 0;
         margin_[free_nodes_[static_cast<size_t>(u)]] = x_[u];
       } else {
@@ -525,6 +541,7 @@ bool ReynoldsSolver::factorize_with_active_set() {
     if (!restarted && it + 1 == options_.max_active_set_iterations / 2) {
       // Warm start failed to settle: restart from the unconstrained solution.
       std::fill(active_.begin(), active_.end(), 0);
+      hold_vented();
       restarted = true;
     }
   }
@@ -548,6 +565,15 @@ void ReynoldsSolver::expand_solution(double p_head) {
     p_[k] = held ? 0.0 : x;
     p_system_[k] = x;
     cavitated[k] = held ? 1 : 0;
+  }
+}
+
+void ReynoldsSolver::set_vented(const std::vector<char>& vented_nodes) {
+  any_vented_ = false;
+  for (int u = 0; u < unknowns(); ++u) {
+    const char v = vented_nodes[static_cast<size_t>(free_nodes_[static_cast<size_t>(u)])] ? 1 : 0;
+    vented_[static_cast<size_t>(u)] = v;
+    any_vented_ = any_vented_ || v != 0;
   }
 }
 

@@ -67,6 +67,13 @@ class ReynoldsSolver {
   // Returns false if the active-set iteration did not converge.
   bool solve(const Eigen::VectorXd& h, const Eigen::VectorXd& hdot, double U, double p_head);
 
+  // Nodes held at p = 0 (gauge) at every later solve, besides the mesh's
+  // Dirichlet nodes: the surface outside the bore, open to the shell. They are
+  // eliminated like cavitated nodes inside the fixed pattern (cavitated() is
+  // true there, the margin the largest double, the derivatives 0). One entry
+  // per node; Dirichlet nodes ignored; all false: none.
+  void set_vented(const std::vector<char>& vented_nodes);
+
   const Eigen::VectorXd& pressure() const { return p_; }
   // Nodes held at p = 0 by cavitation (all nodes; false at Dirichlet nodes).
   const std::vector<char>& cavitated() const { return cavitated_; }
@@ -226,6 +233,8 @@ class ReynoldsSolver {
   Eigen::VectorXd rhs_, full_rhs_, squeeze_coef_, squeeze_rate_, x_, p_, face_hf_, face_k_,
       face_dk_, face_wedge_g_, face_wedge_d_, h_eff_, h_eff_d_;
   std::vector<char> cavitated_, active_, new_active_;
+  std::vector<char> vented_;  // per unknown: held at p = 0 (set_vented)
+  bool any_vented_ = false;
   mutable Eigen::MatrixXd work_rhs_, work_x_, work_lambda_;
   mutable Eigen::VectorXd work_change_node_, work_change_face_, work_change_x_;
   double U_ = 0.0;

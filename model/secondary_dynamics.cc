@@ -66,6 +66,7 @@ SecondaryDynamics::SecondaryDynamics(const PistonModelOptions& options, const Me
     in.p_head_Pa = in.p_cyl_Pa - options.pressure.shell_Pa;
     in.pin_force_N =
         crank_.lateral_pin_force_N(in.crank, in.p_head_Pa * area, options.piston.mass_kg);
+    in.uncovered_m = uncovered_length_m(options, crank_.z_top_m(), in.crank.z_m);
   }
   // Force scale of the residual: never below 1 % of the largest side force of
   // the cycle, so steps where F_pin crosses zero are not held to a vanishing
@@ -105,6 +106,7 @@ Eigen::Vector2d SecondaryDynamics::residual(int step, const Eigen::Vector2d& q,
   const StepInput& in = inputs_[static_cast<size_t>(step - 1)];
   const Eigen::Vector2d v = (c[0] * q + c[1] * seg(y, 1) + c[2] * seg(y, 0)) / dt_;
   const Eigen::Vector2d a = (c[0] * v + c[1] * seg(y, 3) + c[2] * seg(y, 2)) / dt_;
+  film_.set_uncovered_length(in.uncovered_m);
   const FilmLoad& load = film_.evaluate({q[0], q[1]}, {v[0], v[1]}, in.crank.velocity_m_s,
                                         in.p_head_Pa, jacobian != nullptr);
   if (jacobian) {
@@ -128,6 +130,7 @@ void SecondaryDynamics::film_jacobians(const StepInput& in, const Eigen::Vector2
   const double w = options_.crank.speed_rad_s;
   const double hq[2] = {1e-5 * cl, 1e-5 * cl / L};
   const double hv[2] = {hq[0] * w, hq[1] * w};
+  film_.set_uncovered_length(in.uncovered_m);
   auto load_at = [&](const Eigen::Vector2d& qq, const Eigen::Vector2d& vv) -> Eigen::Vector2d {
     return film_
         .evaluate({qq[0], qq[1]}, {vv[0], vv[1]}, in.crank.velocity_m_s, in.p_head_Pa, false)
@@ -210,6 +213,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
                     bool jacobian) -> const FilmLoad& {
       const Eigen::Vector2d v = (c[0] * q + c[1] * qn + c[2] * qp) / dt_;
       const Eigen::Vector2d a = (c[0] * v + c[1] * vn + c[2] * vp) / dt_;
+      film_.set_uncovered_length(in.uncovered_m);
       const FilmLoad& load =
           film_.evaluate({q[0], q[1]}, {v[0], v[1]}, in.crank.velocity_m_s, in.p_head_Pa, jacobian);
       q_evaluated = q;

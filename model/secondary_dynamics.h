@@ -120,6 +120,7 @@ class SecondaryDynamics {
     double p_cyl_Pa = 0.0;
     double p_head_Pa = 0.0;
     double pin_force_N = 0.0;
+    double uncovered_m = 0.0;  // the piston's length outside the bore [m]
   };
   // M a - F_pin - G: the unscaled residual of the equations of motion.
   Eigen::Vector2d raw_residual(const StepInput& in, const Eigen::Vector2d& a,

@@ -258,6 +258,12 @@ std::vector<KeySpec> make_registry() {
            FIELD(groove.width_m)),
       real("groove.depth_mm", "mm", kMm, positive(), "", "groove depth (for its shear only)",
            FIELD(groove.depth_m)),
+      with_default(real("bore.length_mm", "mm", kMm, positive(), "",
+                        "length of the bore from the crown's position at top dead centre "
+                        "towards the crank; below its end the piston has no film (docs/model.md "
+                        "section 1)",
+                        FIELD(bore.length_m)),
+                   "unlimited (the piston never leaves the bore)"),
       typical(real("crank.speed_rpm", "rpm", kRpm, positive(), kAlways, "crank speed",
                    FIELD(crank.speed_rad_s)),
               500, 10000),

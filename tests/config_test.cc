@@ -423,6 +423,8 @@ TEST_F(ConfigTest, BaseConfigStatesEveryKey) {
     }
     // Thermal growth: any key turns it on (in a comment there).
     if (spec.name.rfind("thermal.", 0) == 0) continue;
+    // The bore's length: omitted, the piston never leaves the bore (in a comment there).
+    if (spec.name == "bore.length_mm") continue;
     EXPECT_TRUE(base.at_path(spec.name)) << spec.name << " is not stated in configs/base.toml";
   }
 }

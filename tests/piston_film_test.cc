@@ -21,6 +21,7 @@ struct JacobianCase {
   bool unequal_roughness = false;  // piston 0.3 um, bore 0.2 um
   double U = 2.5;                  // sliding velocity [m/s]; 0: pure squeeze
   bool profiled = false;           // taper 1 um, barrel 0.5 um at 8 mm, ovality 0.5 um
+  double uncovered_m = 0.0;        // the skirt's length outside the bore [m]
 };
 
 class PistonFilmJacobian : public ::testing::TestWithParam<JacobianCase> {};
@@ -43,6 +44,7 @@ TEST_P(PistonFilmJacobian, MatchesFiniteDifferences) {
     o.profile.ovality_m = 0.5e-6;
   }
   PistonFilm film(o, MeshOptions{17, 11, 0});
+  film.set_uncovered_length(jc.uncovered_m);
   const Pose q{jc.x_cm_m, jc.tilt_rad};
   const Pose v{2e-4, -0.03};
   const double U = jc.U, p_head = 4e5;
@@ -105,7 +107,17 @@ INSTANTIATE_TEST_SUITE_P(
         // A profiled piston in contact at the head end: the relief enters every
         // film-dependent term.
         JacobianCase{CavitationModel::reynolds, 2.8e-6, 1.2e-4, true, ReynoldsModel::average, true,
-                     false, 2.5, true}));
+                     false, 2.5, true},
+        // The skirt partly outside the bore, its edge at 2.5 mm inside the
+        // control volume of the node at 2.64 mm (17 axial nodes: 0.88 mm on the
+        // skirt land): nodes below it vented, that node's area cut to 2/3; in
+        // contact on the skirt next to the edge with the head tilted away.
+        JacobianCase{CavitationModel::reynolds, 0.8e-6, 5e-5, false, ReynoldsModel::standard, false,
+                     false, 2.5, false, 2.5e-3},
+        JacobianCase{CavitationModel::half_sommerfeld, 1.9e-6, -1.2e-4, true,
+                     ReynoldsModel::average, true, false, 2.5, false, 2.5e-3},
+        JacobianCase{CavitationModel::reynolds, 1.9e-6, -1.2e-4, true, ReynoldsModel::average, true,
+                     true, 2.5, false, 2.5e-3}));
 
 // A centred piston carries no lateral load and its hydrodynamic loss is the
 // Couette value mu U^2 A / c over the lubricated land plus the groove's.
@@ -198,6 +210,41 @@ TEST(PistonFilm, FrictionMomentMatchesQuadrature) {
   ASSERT_GT(contact.contact_work_rate_N_m_s, 0.0);
   EXPECT_NEAR(contact.power_bdy_W, o.surface.boundary_friction * contact.contact_work_rate_N_m_s,
               1e-12 * contact.power_bdy_W);
+}
+
+// Outside the bore (PistonFilm::set_uncovered_length) there is no film: the
+// nodes below the edge are at p = 0, carry no contact, and the loads differ;
+// back in the bore the loads are bit-identical to a film never outside it.
+TEST(PistonFilm, OutsideTheBoreNoFilmAndBackInChangesNothing) {
+  PistonModelOptions o;
+  PistonFilm film(o, MeshOptions{17, 11, 0}), fresh(o, MeshOptions{17, 11, 0});
+  const Pose q{1.9e-6, -1.2e-4}, v{2e-4, -0.03};
+  const FilmLoad in_bore = fresh.evaluate(q, v, 2.5, 4e5, true);
+  film.set_uncovered_length(2.5e-3);
+  EXPECT_EQ(film.uncovered_length_m(), 2.5e-3);
+  const FilmLoad out = film.evaluate(q, v, 2.5, 4e5, true);
+  ASSERT_TRUE(out.ok);
+  const PistonMesh& m = film.mesh();
+  int outside = 0;
+  for (int k = 0; k < m.node_count(); ++k) {
+    if (m.node_xi()[static_cast<size_t>(k)] >= 2.5e-3) continue;
+    ++outside;
+    EXPECT_EQ(film.reynolds().pressure()[k], 0.0) << "node " << k;
+    EXPECT_EQ(film.contact_pressures()[k], 0.0) << "node " << k;
+    EXPECT_EQ(film.pressure_weights()(k, 0), 0.0) << "node " << k;
+  }
+  EXPECT_GT(outside, 0);
+  EXPECT_GT(std::abs(in_bore.contact_force_N), 1.0);
+  EXPECT_NE(out.contact_force_N, in_bore.contact_force_N);
+  EXPECT_NE(out.friction_hyd_N, in_bore.friction_hyd_N);
+  EXPECT_GE(out.min_film_xi_m, 2.5e-3 - 0.44e-3);  // at most the cut cell's node
+  film.set_uncovered_length(0.0);
+  const FilmLoad back = film.evaluate(q, v, 2.5, 4e5, true);
+  EXPECT_EQ(back.load, in_bore.load);
+  EXPECT_EQ(back.d_pose, in_bore.d_pose);
+  EXPECT_EQ(back.d_rate, in_bore.d_rate);
+  EXPECT_EQ(back.power_hyd_W, in_bore.power_hyd_W);
+  EXPECT_EQ(back.min_film_m, in_bore.min_film_m);
 }
 
 }  // namespace

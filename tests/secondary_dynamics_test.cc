@@ -5,10 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <numbers>
+#include <string>
 
 #include "app/config.h"
+#include "model/kinematics.h"
 #include "model/piston_simulation.h"
 
 namespace pistonopt {
@@ -149,6 +153,111 @@ TEST(StepProgress, ReportsEveryHundredthOfEachCycleAndChangesNothing) {
     EXPECT_EQ(seen[i].step, 3) << "a new cycle starts at its first report";
   }
   EXPECT_GE(seen.back().cycle, 2);
+}
+
+// A bore the skirt can leave (bore.length_mm). The crank angles in (0, 360)
+// deg where the piston's skirt end is outside a bore of this length [deg].
+struct Uncovered {
+  double first_deg = 360.0, last_deg = 0.0;
+};
+Uncovered uncovered_range(const PistonModelOptions& o) {
+  const SliderCrank crank(o.crank);
+  Uncovered range;
+  for (int k = 1; k < 3600; ++k) {
+    const double alpha = 2.0 * std::numbers::pi * k / 3600.0;
+    if (uncovered_length_m(o, crank.z_top_m(), crank.evaluate(alpha).z_m) > 0.0) {
+      range.first_deg = std::min(range.first_deg, 0.1 * k);
+      range.last_deg = std::max(range.last_deg, 0.1 * k);
+    }
+  }
+  return range;
+}
+
+bool same_step(const StepRecord& a, const StepRecord& b) {
+  return a.x_cm_m == b.x_cm_m && a.tilt_rad == b.tilt_rad && a.film_force_N == b.film_force_N &&
+         a.contact_force_N == b.contact_force_N && a.friction_moment_N_m == b.friction_moment_N_m &&
+         a.power_hyd_W == b.power_hyd_W && a.power_bdy_W == b.power_bdy_W &&
+         a.min_film_m == b.min_film_m && a.head_land_flow_m3_s == b.head_land_flow_m3_s;
+}
+
+// A bore longer than stroke + piston length (39.4 mm on the base case) is
+// never left: every figure and every step bit-identical to no bore.
+TEST(BoreLength, LongEnoughChangesNothing) {
+  const PistonModelOptions none = thesis_options({"numerics.step_deg=1"});
+  const PistonModelOptions long_bore = thesis_options({"numerics.step_deg=1", "bore.length_mm=40"});
+  EXPECT_EQ(uncovered_range(long_bore).first_deg, 360.0);
+  const SimulationResult a = simulate(none), b = simulate(long_bore);
+  ASSERT_TRUE(a.summary.converged());
+  ASSERT_TRUE(b.summary.converged());
+  EXPECT_EQ(a.summary.power_total_W, b.summary.power_total_W);
+  EXPECT_EQ(a.summary.wear_rate_m3_per_s, b.summary.wear_rate_m3_per_s);
+  EXPECT_EQ(a.summary.min_film_m, b.summary.min_film_m);
+  EXPECT_EQ(a.summary.head_land_flow_m3_per_s, b.summary.head_land_flow_m3_per_s);
+  EXPECT_EQ(a.summary.cycles, b.summary.cycles);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t k = 0; k < a.steps.size(); ++k) {
+    EXPECT_TRUE(same_step(a.steps[k], b.steps[k])) << "step " << k + 1;
+  }
+}
+
+// A short bore (30 mm: the skirt end leaves it from about 125 to 235 deg)
+// changes the cycle where the skirt is outside it: integrated from the same
+// state, every step before the skirt leaves the bore is bit-identical, the
+// steps in the uncovered range differ, and once the skirt is back in the bore
+// the difference decays. (The periodic orbits of the two differ a little
+// everywhere, the change at BDC carried round the cycle; comparing one cycle
+// from the same state isolates where the bore acts.)
+TEST(BoreLength, ShortChangesTheCycleAroundBottomDeadCentreOnly) {
+  const PistonModelOptions none = thesis_options({"numerics.step_deg=1"});
+  const PistonModelOptions short_bore =
+      thesis_options({"numerics.step_deg=1", "bore.length_mm=30"});
+  const Uncovered range = uncovered_range(short_bore);
+  EXPECT_GT(range.first_deg, 60.0) << range.first_deg << " to " << range.last_deg;
+  EXPECT_LT(range.last_deg, 300.0);
+  EXPECT_LT(range.first_deg, 180.0);
+  EXPECT_GT(range.last_deg, 180.0);
+  const SimulationResult periodic = simulate(none);
+  ASSERT_TRUE(periodic.summary.converged());
+  const DynamicsState start = Eigen::Map<const DynamicsState>(periodic.periodic_state.data());
+  SecondaryDynamics a(none, MeshOptions{17, 11, 0}), b(short_bore, MeshOptions{17, 11, 0});
+  const CycleResult ca = a.integrate_cycle(start, false, true, false);
+  const CycleResult cb = b.integrate_cycle(start, false, true, false);
+  ASSERT_TRUE(ca.ok);
+  ASSERT_TRUE(cb.ok);
+  ASSERT_EQ(ca.steps.size(), cb.steps.size());
+  const double c = none.piston.clearance_m;
+  double inside = 0.0, late = 0.0;
+  for (std::size_t k = 0; k < ca.steps.size(); ++k) {
+    const StepRecord &sa = ca.steps[k], &sb = cb.steps[k];
+    const double deg = sa.crank_deg;
+    const double dx = std::abs(sa.x_cm_m - sb.x_cm_m) / c;
+    if (deg < range.first_deg) {
+      EXPECT_TRUE(same_step(sa, sb)) << deg << " deg, before the skirt leaves the bore";
+    } else if (deg <= range.last_deg) {
+      inside = std::max(inside, dx);
+      EXPECT_FALSE(same_step(sa, sb)) << deg << " deg, the skirt outside the bore";
+    } else if (deg > 330.0) {
+      late = std::max(late, dx);
+    }
+  }
+  EXPECT_GT(inside, 1e-4);
+  EXPECT_LT(late, inside);
+  // And the periodic cycle's figures change.
+  const SimulationResult s = simulate(short_bore);
+  ASSERT_TRUE(s.summary.converged());
+  EXPECT_NE(s.summary.power_total_W, periodic.summary.power_total_W);
+}
+
+// A bore shorter than the piston is an error naming the key.
+TEST(BoreLength, ShorterThanThePistonIsAnError) {
+  try {
+    thesis_options({"bore.length_mm=15"});
+    FAIL() << "bore.length_mm = 15 accepted";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bore.length_mm = 15"), std::string::npos) << what;
+    EXPECT_NE(what.find("piston.length_mm = 16.57"), std::string::npos) << what;
+  }
 }
 
 }  // namespace
