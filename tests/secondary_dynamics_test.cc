@@ -200,13 +200,14 @@ TEST(BoreLength, LongEnoughChangesNothing) {
   }
 }
 
-// A short bore (30 mm: the skirt end leaves it from about 125 to 235 deg)
+// A short bore (30 mm: the skirt end leaves it from about 90 to 263 deg)
 // changes the cycle where the skirt is outside it: integrated from the same
 // state, every step before the skirt leaves the bore is bit-identical, the
 // steps in the uncovered range differ, and once the skirt is back in the bore
-// the difference decays. (The periodic orbits of the two differ a little
-// everywhere, the change at BDC carried round the cycle; comparing one cycle
-// from the same state isolates where the bore acts.)
+// the difference is smaller than while it was out. (The periodic orbits of the
+// two differ everywhere: the tilt, hardly damped over a cycle, carries the
+// change round the cycle; one cycle from the same state isolates where the
+// bore acts.)
 TEST(BoreLength, ShortChangesTheCycleAroundBottomDeadCentreOnly) {
   const PistonModelOptions none = thesis_options({"numerics.step_deg=1"});
   const PistonModelOptions short_bore =
