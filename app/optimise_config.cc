@@ -63,6 +63,16 @@ std::string figure_unit(const std::string& figure) {
   return id ? display_unit(figure_spec(*id).unit) : std::string();
 }
 
+std::string figure_axis_label(const std::string& figure) {
+  const auto at_point = split_point_figure(figure);
+  const std::optional<Figure> id = find_figure(at_point ? at_point->second : figure);
+  if (!id) return figure;
+  std::string label = figure_spec(*id).label;
+  if (at_point) label += " at " + at_point->first;
+  const std::string unit = display_unit(figure_spec(*id).unit);
+  return unit.empty() ? label : label + " [" + unit + "]";
+}
+
 double config_real_value(const PistonModelOptions& options, const std::string& key) {
   const KeySpec* spec = find_key(key);
   if (spec == nullptr || spec->type != KeyType::real) {

@@ -148,6 +148,11 @@ std::string display_unit(std::string_view unit);
 // is not a figure. A design variable's is DesignVariable::unit.
 std::string figure_unit(const std::string& figure);
 
+// An axis label of a figure in words with its unit, from the figure table:
+// "total friction power [W]", "total friction power at lbp [W]" for a
+// figure at an operating point; a name that is not a figure as it is.
+std::string figure_axis_label(const std::string& figure);
+
 // The value of a float config key in the config's unit (from the loaded options;
 // e.g. 7.04 for groove.edge_from_skirt_mm). Throws std::invalid_argument for a
 // key that is not a float key.

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "app/field_maps.h"
 #include "app/install_dirs.h"
 #include "app/report/json_output.h"
 #include "model/number_format.h"
@@ -402,15 +404,81 @@ std::vector<fs::path> write_results(const fs::path& dir, const SimulationResult&
   return {summary, cycle};
 }
 
+BoundaryPowerAxis boundary_power_axis(const std::vector<StepRecord>& steps) {
+  BoundaryPowerAxis axis;
+  double peak_hyd = 0.0;
+  double least = std::numeric_limits<double>::infinity();  // least positive boundary power
+  for (const StepRecord& step : steps) {
+    peak_hyd = std::max(peak_hyd, std::abs(step.power_hyd_W));
+    axis.peak_W = std::max(axis.peak_W, step.power_bdy_W);
+    if (step.power_bdy_W > 0.0) least = std::min(least, step.power_bdy_W);
+  }
+  axis.shown = axis.peak_W > 0.0 && axis.peak_W > kBoundaryPowerShown * peak_hyd;
+  if (!axis.shown) return axis;
+  const double top = std::max(axis.peak_W, peak_hyd);
+  axis.low_W = std::pow(10.0, std::floor(std::log10(std::max(least, kBoundaryPowerShown * top))));
+  axis.high_W = std::pow(10.0, std::ceil(std::log10(top)));
+  if (axis.high_W <= axis.low_W) axis.high_W = 10.0 * axis.low_W;
+  return axis;
+}
+
+namespace {
+
+// The call of app/plots/cycle.gp for the crank-angle plots.
+GnuplotCall cycle_plot_call(const SimulationResult& result, const PistonModelOptions& options,
+                            const std::string& title) {
+  const SimulationSummary& s = result.summary;
+  GnuplotCall call("cycle.gp");
+  call.text("run_title", gnuplot_enhanced_escape(title + " — " + to_string(s.status)));
+  call.text("power_total", fixed("%.4g", s.power_total_W));
+  call.text("min_film", fixed("%.3g", s.min_film_m * 1e6));
+  call.number("clearance", options.piston.clearance_m * 1e6);
+  call.number("contact", 3.0 * options.surface.roughness_m * 1e6);
+  call.text("mean_hyd", fixed("%.4g", cycle_mean(result.steps, &StepRecord::power_hyd_W)));
+  call.text("mean_bdy", fixed("%.4g", cycle_mean(result.steps, &StepRecord::power_bdy_W)));
+  double p_cyl_peak = 0.0;
+  for (const StepRecord& step : result.steps) {
+    p_cyl_peak = std::max(p_cyl_peak, step.cylinder_pressure_Pa);
+  }
+  // Head room above the peak at top dead centre, so that the trace stays inside its axis.
+  call.number("p_cyl_top", p_cyl_peak > 0.0 ? 1.1 * p_cyl_peak * 1e-5 : 1.0);
+  const BoundaryPowerAxis bdy = boundary_power_axis(result.steps);
+  call.integer("bdy_shown", bdy.shown ? 1 : 0);
+  call.number("bdy_low", bdy.low_W);
+  call.number("bdy_high", bdy.high_W);
+  call.text("bdy_peak", fixed("%.2g", bdy.peak_W));
+  call.output("film_corners_output", "film_corners.png");
+  call.output("motion_output", "motion.png");
+  call.output("min_film_output", "min_film.png");
+  call.output("forces_output", "forces.png");
+  call.output("power_output", "power.png");
+  return call;
+}
+
+// The maps of an earlier run in the same directory.
+void remove_field_maps(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("map_") && name.ends_with("deg.csv")) fs::remove(entry.path(), ec);
+  }
+  for (const std::string& name : field_map_pngs()) fs::remove(dir / name, ec);
+}
+
+}  // namespace
+
 PlotReport write_plots(const fs::path& dir, const SimulationResult& result,
-                       const PistonModelOptions& options, const std::string& title) {
+                       const PistonModelOptions& options, const std::string& title,
+                       const std::vector<MapAngle>& maps) {
   PlotReport report;
   // Plots of an earlier run in the same directory would not match its new
   // summary: they go first, whatever happens next.
   std::error_code ignored;
-  for (const char* name : {"film_corners.png", "motion.png", "min_film.png", "power.png"}) {
+  for (const char* name :
+       {"film_corners.png", "motion.png", "min_film.png", "forces.png", "power.png"}) {
     fs::remove(dir / name, ignored);
   }
+  remove_field_maps(dir);
   if (result.steps.empty()) {
     report.message = "no crank steps were recorded; plots skipped";
     return report;
@@ -421,20 +489,34 @@ PlotReport write_plots(const fs::path& dir, const SimulationResult& result,
   }
   fs::create_directories(dir);
   if (!fs::exists(dir / "cycle.csv")) write_file_atomic(dir / "cycle.csv", cycle_csv(result.steps));
-  const SimulationSummary& s = result.summary;
-  GnuplotCall call("cycle.gp");
-  call.text("run_title", gnuplot_enhanced_escape(title + " — " + to_string(s.status)));
-  call.text("power_total", fixed("%.4g", s.power_total_W));
-  call.text("min_film", fixed("%.3g", s.min_film_m * 1e6));
-  call.number("clearance", options.piston.clearance_m * 1e6);
-  call.number("contact", 3.0 * options.surface.roughness_m * 1e6);
-  call.text("mean_hyd", fixed("%.4g", cycle_mean(result.steps, &StepRecord::power_hyd_W)));
-  call.text("mean_bdy", fixed("%.4g", cycle_mean(result.steps, &StepRecord::power_bdy_W)));
-  call.output("film_corners_output", "film_corners.png");
-  call.output("motion_output", "motion.png");
-  call.output("min_film_output", "min_film.png");
-  call.output("power_output", "power.png");
-  return run_gnuplot(dir, "plots.gp", {call});
+  std::vector<GnuplotCall> calls = {cycle_plot_call(result, options, title)};
+  std::vector<fs::path> map_files;
+  if (!maps.empty()) {
+    try {
+      calls.push_back(field_map_call(dir, result, options, maps, title, map_files));
+    } catch (const std::runtime_error& e) {
+      report.message = std::string(e.what()) + "; maps skipped";
+    }
+  }
+  const std::string skipped = report.message;
+  report = run_gnuplot(dir, "plots.gp", calls);
+  report.files.insert(report.files.begin(), map_files.begin(), map_files.end());
+  if (report.ok && !skipped.empty()) {
+    report.ok = false;
+    report.message = skipped;
+  }
+  return report;
+}
+
+double corner_film_top_um(const std::vector<const SimulationResult*>& runs, double floor_um) {
+  double top = std::isfinite(floor_um) ? floor_um : 0.0;
+  for (const SimulationResult* run : runs) {
+    for (const StepRecord& step : run->steps) {
+      top = std::max({top, step.film_skirt_thrust_m * 1e6, step.film_skirt_anti_m * 1e6,
+                      step.film_head_thrust_m * 1e6, step.film_head_anti_m * 1e6});
+    }
+  }
+  return top > 0.0 && std::isfinite(top) ? 1.1 * top : 1.0;
 }
 
 std::string pressure_field_csv(const PressureSnapshot& snapshot) {

@@ -84,12 +84,41 @@ struct PlotReport {
   std::vector<std::filesystem::path> files;  // PNGs written
 };
 
-// Draws film_corners.png, motion.png, min_film.png and power.png into dir with
-// app/plots/cycle.gp from dir/cycle.csv (written if missing), and writes
-// plots.gp, which redraws them. A missing gnuplot or a failed plot is reported
-// in the result, never thrown. title labels the plots.
+// How power.png draws the boundary power: left out when its cycle peak is at
+// most kBoundaryPowerShown of the hydrodynamic power's (the round-off of a full
+// film), else on a log axis [low_W, high_W] of whole decades, from the least
+// positive boundary power (no lower than kBoundaryPowerShown of the larger
+// peak) up to the larger peak.
+inline constexpr double kBoundaryPowerShown = 1e-6;
+struct BoundaryPowerAxis {
+  bool shown = false;
+  double low_W = 0.0;   // when shown
+  double high_W = 0.0;  // when shown
+  double peak_W = 0.0;  // the cycle peak of the boundary power
+};
+BoundaryPowerAxis boundary_power_axis(const std::vector<StepRecord>& steps);
+
+// Draws film_corners.png, motion.png, min_film.png, forces.png and power.png
+// into dir with app/plots/cycle.gp from dir/cycle.csv (written if missing), and
+// with maps non-empty the maps of the film at those crank angles
+// (app/field_maps.h: map_<deg>deg.csv, film_map.png, pressure_map.png,
+// contact_map.png, from result's snapshots at them); writes plots.gp, which
+// redraws them all. A missing gnuplot or a failed plot is reported in the
+// result, never thrown. title labels the plots.
+// One map of the film: the crank angle [deg] it is drawn at and what it is
+// ("top dead centre").
+struct MapAngle {
+  double crank_deg = 0.0;
+  std::string label;
+};
 PlotReport write_plots(const std::filesystem::path& dir, const SimulationResult& result,
-                       const PistonModelOptions& options, const std::string& title);
+                       const PistonModelOptions& options, const std::string& title,
+                       const std::vector<MapAngle>& maps = {});
+
+// The top [µm] of one film axis for the four corner panels of runs (study and
+// optimise plots), so that the panels compare: a tenth above the largest corner
+// film of the runs and floor_um (the clearance line; NaN: none).
+double corner_film_top_um(const std::vector<const SimulationResult*>& runs, double floor_um);
 
 // The plots are drawn by the gnuplot scripts of app/plots (cycle.gp, study.gp,
 // optimise.gp, pareto.gp), which read the CSV outputs in the output directory;

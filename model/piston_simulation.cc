@@ -107,6 +107,7 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
     std::vector<int> snaps;
     for (const double a : request.snapshot_crank_deg) snaps.push_back(snapshot_step(a, N));
     dyn.set_snapshot_steps(snaps);
+    dyn.set_snapshot_extremes(request.snapshot_extremes);
   }
 
   SimulationResult result;

@@ -138,7 +138,14 @@ int snapshot_step(double crank_deg, int steps_per_cycle);
 
 struct SimulationRequest {
   std::vector<double> snapshot_crank_deg;  // crank angles for pressure snapshots
-  ProgressCallback progress;               // may be empty
+  // Whether SimulationResult::snapshots also holds, after those of
+  // snapshot_crank_deg (one per step asked for, in crank order), the snapshot at
+  // the step of the least film (SimulationSummary::min_film_crank_deg) and then
+  // the one at the step of the largest |pin force| (the peak side force), both
+  // of the reported cycle. Each costs a copy of the fields whenever the running
+  // extreme moves, no extra film evaluation.
+  bool snapshot_extremes = false;
+  ProgressCallback progress;  // may be empty
   // Every 1 % of each cycle (may be empty): for cycles long enough that the
   // per-cycle progress leaves minutes without a line.
   StepProgressCallback step_progress;

@@ -186,6 +186,9 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   CycleTotals& t = out.totals;
   t.min_film_m = std::numeric_limits<double>::infinity();
   int contact_steps = 0;
+  // set_snapshot_extremes: the snapshots at the least film and the largest |pin force| so far.
+  PressureSnapshot least_film_snapshot, peak_pin_snapshot;
+  double peak_pin_force = -1.0;
 
   // q_{n-2}, q_{n-3} for the predictor (valid from steps 3 and 4).
   Eigen::Vector2d qpp = seg(y, 0), qppp = qpp;
@@ -437,7 +440,8 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
     t.contact_work_rate_W += load->contact_work_rate_N_m_s;
     t.head_land_flow_m3_s += load->head_land_flow_m3_s;
     t.max_eom_residual = std::max(t.max_eom_residual, norm);
-    if (load->min_film_m < t.min_film_m) {
+    const bool least_film = load->min_film_m < t.min_film_m;
+    if (least_film) {
       t.min_film_m = load->min_film_m;
       t.min_film_crank_deg = crank_deg;
       t.min_film_xi_m = load->min_film_xi_m;
@@ -477,7 +481,16 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       if (std::find(snapshot_steps_.begin(), snapshot_steps_.end(), k) != snapshot_steps_.end()) {
         out.snapshots.push_back(snapshot(crank_deg));
       }
+      if (snapshot_extremes_ && least_film) least_film_snapshot = snapshot(crank_deg);
+      if (snapshot_extremes_ && std::abs(in.pin_force_N) > peak_pin_force) {
+        peak_pin_force = std::abs(in.pin_force_N);
+        peak_pin_snapshot = snapshot(crank_deg);
+      }
     }
+  }
+  if (record && snapshot_extremes_) {
+    out.snapshots.push_back(std::move(least_film_snapshot));
+    out.snapshots.push_back(std::move(peak_pin_snapshot));
   }
   const double n = static_cast<double>(steps_);
   t.power_hyd_W /= n;

@@ -106,6 +106,10 @@ class SecondaryDynamics {
 
   // Steps (1..N) at which recording cycles keep the pressure field.
   void set_snapshot_steps(std::vector<int> steps) { snapshot_steps_ = std::move(steps); }
+  // Recorded cycles then also hold, after those of set_snapshot_steps, the
+  // snapshot at the step of the least film (CycleTotals::min_film_crank_deg)
+  // and the one at the step of the largest |pin force|.
+  void set_snapshot_extremes(bool on) { snapshot_extremes_ = on; }
   // Called before step k of every cycle integrated, for each k divisible by
   // `every` (1 .. steps per cycle): progress of long cycles. Changes nothing
   // the integrator computes.
@@ -142,6 +146,7 @@ class SecondaryDynamics {
   Eigen::Matrix2d mass_ = Eigen::Matrix2d::Zero();
   StepNewtonOptions newton_;
   std::vector<int> snapshot_steps_;
+  bool snapshot_extremes_ = false;
   std::function<void(int, int)> step_observer_;
   int observe_every_ = 1;
   double force_floor_N_ = 0.0;

@@ -245,6 +245,8 @@ const std::vector<BadInput> kBadInputs = {
      kSim + "--out @D/out --pressure-at nan",
      {"--pressure-at", "nan", "finite"}},
     {"--plot without --out", {}, kSim + "--plot --out ''", {"--plot", "--out"}},
+    {"--map-at out of range", {}, kSim + "--plot --map-at 400", {"--map-at", "400", "[0, 360]"}},
+    {"--map-at without --plot", {}, kSim + "--map-at 90", {"--map-at", "--plot"}},
     {"unknown option", {}, kSim + "--sett x=1", {"--sett"}},
     // --- study ----------------------------------------------------------------------
     {"study: unknown key",

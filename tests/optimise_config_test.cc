@@ -416,6 +416,12 @@ upper = 6
   EXPECT_EQ(figure_unit("contact_fraction"), "");
   EXPECT_EQ(figure_unit("cycles"), "");
   EXPECT_EQ(figure_unit("groove.width_mm"), "");
+  // An axis label in words, not the key.
+  EXPECT_EQ(figure_axis_label("power_total_W"), "total friction power [W]");
+  EXPECT_EQ(figure_axis_label("min_film_um"), "minimum film thickness [µm]");
+  EXPECT_EQ(figure_axis_label("lbp.power_total_W"), "total friction power at lbp [W]");
+  EXPECT_EQ(figure_axis_label("contact_fraction").find("contact_fraction"), std::string::npos);
+  EXPECT_EQ(figure_axis_label("groove.width_mm"), "groove.width_mm");
   const auto names = summary_figure_names();
   EXPECT_NE(std::find(names.begin(), names.end(), "power_total_W"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "cycles"), names.end());

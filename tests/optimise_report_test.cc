@@ -293,6 +293,12 @@ TEST_F(OptimiseReport, PlotsTheConvergenceAndTheFilms) {
   for (const char* name : {"convergence.png", "films.png", "min_film.png"}) {
     EXPECT_GT(fs::file_size(dir_ / name), 1000u) << name;
   }
+  // The objective's axis in words with its unit; the corner panels on one range.
+  const std::string script = read(dir_ / "optimise_plots.gp");
+  EXPECT_NE(script.find("objective_label = 'total friction power [W]'"), std::string::npos)
+      << script;
+  EXPECT_NE(script.find("film_top = "), std::string::npos) << script;
+  EXPECT_EQ(script.find("film_top = NaN"), std::string::npos) << script;
 }
 
 }  // namespace

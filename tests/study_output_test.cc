@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -296,6 +297,19 @@ TEST_F(StudyFilesTest, DrawsOneOverlayPairPerGroup) {
   EXPECT_NE(script.find("base (reference)"), std::string::npos);
   EXPECT_NE(script.find("'short/cycle.csv'"), std::string::npos);
   EXPECT_EQ(script.find("'bad/cycle.csv'"), std::string::npos) << "bad was not simulated";
+  // The four corner panels of a group share one film axis above every corner film.
+  const auto at = script.find("film_top = ");
+  ASSERT_NE(at, std::string::npos) << script;
+  const double top = std::stod(script.substr(at + 11));
+  double corner = 0.0;
+  for (const auto& c : s.result.cases) {
+    for (const StepRecord& step : c.simulation.steps) {
+      corner = std::max({corner, step.film_skirt_thrust_m * 1e6, step.film_head_anti_m * 1e6,
+                         step.film_skirt_anti_m * 1e6, step.film_head_thrust_m * 1e6});
+    }
+  }
+  EXPECT_GT(corner, 0.0);
+  EXPECT_GE(top, corner);
   for (const auto& entry : fs::directory_iterator(dir_)) {
     EXPECT_NE(entry.path().filename().string().front(), '.') << "left behind: " << entry.path();
   }

@@ -62,6 +62,13 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
       ->check(CLI::Range(-3600.0, 3600.0))
       ->allow_extra_args(false)
       ->type_name("DEG");
+  simulate
+      ->add_option("--map-at", args.map_at_deg,
+                   "with --plot, draw the maps of the film on the unwrapped piston at this crank "
+                   "angle [deg] in [0, 360] (repeatable; default: top dead centre, the minimum "
+                   "film, the peak side force and mid-stroke)")
+      ->allow_extra_args(false)
+      ->type_name("DEG");
   return simulate;
 }
 

@@ -1,5 +1,6 @@
 #include "app/commands/simulate_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,8 +9,10 @@
 
 #include "app/commands/cli_common.h"
 #include "app/config.h"
+#include "app/field_maps.h"
 #include "app/output.h"
 #include "app/provenance.h"
+#include "model/number_format.h"
 #include "model/piston_simulation.h"
 #include "optim/plausibility.h"
 
@@ -28,6 +31,60 @@ void remove_pressure_fields(const std::string& out) {
   }
 }
 
+// The --pressure-at and --map-at angles: an error naming the first bad one, or "".
+std::string angle_error(const SimulateArgs& args) {
+  if (!args.pressure_at_deg.empty() && args.out.empty()) {
+    return "--pressure-at needs --out DIR (the fields are written there)";
+  }
+  for (const double deg : args.pressure_at_deg) {
+    if (!std::isfinite(deg)) {
+      return "--pressure-at " + shortest(deg) +
+             ": must be a finite crank angle in [-3600, 3600] deg";
+    }
+  }
+  if (!args.map_at_deg.empty() && !args.plot) {
+    return "--map-at needs --plot (the maps are drawn with the plots)";
+  }
+  for (const double deg : args.map_at_deg) {
+    if (!(deg >= 0.0 && deg <= 360.0)) {
+      return "--map-at " + shortest(deg) + ": out of range: must be a crank angle in [0, 360] deg";
+    }
+  }
+  return "";
+}
+
+// The crank angles of the snapshots: those of --pressure-at, and of the maps
+// with --plot (--map-at, or top dead centre and mid-stroke with the steps of
+// the least film and the peak side force, taken as the cycle goes:
+// SimulationRequest::snapshot_extremes).
+void request_snapshots(const SimulateArgs& args, pistonopt::SimulationRequest& request) {
+  request.snapshot_crank_deg = args.pressure_at_deg;
+  if (!args.plot) return;
+  if (args.map_at_deg.empty()) {
+    request.snapshot_crank_deg.push_back(0.0);
+    request.snapshot_crank_deg.push_back(90.0);
+    request.snapshot_extremes = true;
+  } else {
+    request.snapshot_crank_deg.insert(request.snapshot_crank_deg.end(), args.map_at_deg.begin(),
+                                      args.map_at_deg.end());
+  }
+}
+
+// Writes pressure_<deg>deg.csv of each --pressure-at angle.
+void write_pressure_fields(const SimulateArgs& args, const fs::path& dir,
+                           const pistonopt::SimulationResult& result) {
+  std::vector<const pistonopt::PressureSnapshot*> written;
+  for (const double deg : args.pressure_at_deg) {
+    const pistonopt::PressureSnapshot* snap = pistonopt::snapshot_near(result, deg);
+    if (snap == nullptr || std::find(written.begin(), written.end(), snap) != written.end()) {
+      continue;
+    }
+    written.push_back(snap);
+    const fs::path file = pistonopt::write_pressure_field(dir, *snap);
+    if (!args.json) std::cerr << "wrote " << file.string() << "\n";
+  }
+}
+
 // The command as it was given: "pistonopt simulate CONFIG --set KEY=VALUE ...".
 std::string command_text(const SimulateArgs& args) {
   std::string text = "pistonopt simulate " + args.config;
@@ -39,16 +96,9 @@ std::string command_text(const SimulateArgs& args) {
 
 int run_simulate_command(const SimulateArgs& args) {
   if (!check_out_dir(args.out, args.plot)) return kExitBadInput;
-  if (!args.pressure_at_deg.empty() && args.out.empty()) {
-    std::cerr << "error: --pressure-at needs --out DIR (the fields are written there)\n";
+  if (const std::string error = angle_error(args); !error.empty()) {
+    std::cerr << "error: " << error << "\n";
     return kExitBadInput;
-  }
-  for (const double deg : args.pressure_at_deg) {
-    if (!std::isfinite(deg)) {
-      std::cerr << "error: --pressure-at " << deg
-                << ": must be a finite crank angle in [-3600, 3600] deg\n";
-      return kExitBadInput;
-    }
   }
 
   pistonopt::ModelConfig config;
@@ -65,7 +115,7 @@ int run_simulate_command(const SimulateArgs& args) {
   if (!args.out.empty()) remove_pressure_fields(args.out);
 
   pistonopt::SimulationRequest request;
-  request.snapshot_crank_deg = args.pressure_at_deg;
+  request_snapshots(args, request);
   // Inside long cycles, a line at most every 10 s.
   const auto started = std::chrono::steady_clock::now();
   auto last_line = started;
@@ -108,13 +158,13 @@ int run_simulate_command(const SimulateArgs& args) {
     for (const auto& file : files) {
       if (!args.json) std::cerr << "wrote " << file.string() << "\n";
     }
-    for (const auto& snap : result.snapshots) {
-      const fs::path file = pistonopt::write_pressure_field(dir, snap);
-      if (!args.json) std::cerr << "wrote " << file.string() << "\n";
-    }
+    write_pressure_fields(args, dir, result);
     if (args.plot) {
       const std::string title = fs::path(args.config).stem().string();
-      const pistonopt::PlotReport plots = pistonopt::write_plots(dir, result, options, title);
+      const std::vector<pistonopt::MapAngle> maps =
+          args.map_at_deg.empty() ? pistonopt::default_map_angles(result)
+                                  : pistonopt::chosen_map_angles(args.map_at_deg);
+      const pistonopt::PlotReport plots = pistonopt::write_plots(dir, result, options, title, maps);
       if (!plots.ok) std::cerr << "warning: " << plots.message << "\n";
       for (const auto& file : plots.files) {
         if (!args.json) std::cerr << "wrote " << file.string() << "\n";

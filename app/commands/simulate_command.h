@@ -13,6 +13,9 @@ struct SimulateArgs {
   bool plot = false;
   bool json = false;
   std::vector<double> pressure_at_deg;
+  // Crank angles of the film maps of --plot; empty: the default maps
+  // (default_map_angles, app/field_maps.h).
+  std::vector<double> map_at_deg;
 };
 
 // Runs the parsed command; returns the exit code (cli_common.h).

@@ -1,8 +1,10 @@
 # The plots of `pistonopt simulate --plot`, drawn from cycle.csv in the current
 # directory (its column names are those of app/output.cc, cycle_csv):
 # film_corners.png (the film at the four corners), motion.png (lateral position
-# and tilt), min_film.png (minimum film with the cylinder pressure) and
-# power.png (hydrodynamic and boundary power loss).
+# and tilt), min_film.png (minimum film with the cylinder pressure),
+# forces.png (axial friction force; lateral pin force and the film's and the
+# contact's reactions) and power.png (friction power: total, hydrodynamic and
+# boundary).
 #
 # Parameters (gnuplot -e "name='value'; ..." before this file, or set by the
 # plots.gp that pistonopt writes next to the outputs):
@@ -13,8 +15,13 @@
 #   contact         contact onset, 3 sigma [µm]
 #   mean_hyd        cycle mean of the hydrodynamic power [W], as text
 #   mean_bdy        cycle mean of the boundary power [W], as text
-#   film_corners_output, motion_output, min_film_output, power_output
-#                   the files the four figures are written to
+#   p_cyl_top       top of the cylinder-pressure axis [bar]
+#   bdy_shown       1 when the boundary power is drawn (log axis), 0 when it is
+#                   below 1e-6 of the hydrodynamic power and left out
+#   bdy_low, bdy_high   the log axis of the boundary power [W] (bdy_shown = 1)
+#   bdy_peak        cycle peak of the boundary power [W], as text
+#   film_corners_output, motion_output, min_film_output, forces_output,
+#   power_output    the files the five figures are written to
 set encoding utf8
 if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
   set terminal pngcairo size 1200,900 enhanced font 'Sans,11'
@@ -73,7 +80,7 @@ set ylabel 'minimum film thickness [µm]'
 set y2label 'cylinder pressure [bar abs]'
 set y2tics
 set yrange [0:*]
-set y2range [0:*]
+set y2range [0:p_cyl_top]
 plot 'cycle.csv' using 'crank_deg':'h_min_um' with lines lw 2 title 'h_{min}', \
      contact with lines dt 2 lw 1.5 lc 'red' title 'contact onset 3σ', \
      'cycle.csv' using 'crank_deg':'p_cyl_bar' axes x1y2 with lines lw 1 lc 'gray50' title 'p_{cyl} (right axis)'
@@ -84,14 +91,48 @@ set key outside right top vertical
 set bmargin
 set rmargin at screen 0.75
 
-# Power losses: the boundary part can be orders of magnitude below the
-# hydrodynamic one, so each gets its own panel.
-set output power_output
+# Forces on the piston.
+set output forces_output
 set multiplot layout 2,1 title heading
-set ylabel 'power loss [W]'
-set title 'hydrodynamic (viscous shear)'
-plot 'cycle.csv' using 'crank_deg':'P_hyd_W' with lines lw 2 title 'P_{hyd}, mean ' . mean_hyd . ' W'
-set title 'boundary (asperity contact)'
-plot 'cycle.csv' using 'crank_deg':'P_bdy_W' with lines lw 2 lc 'dark-orange' title 'P_{bdy}, mean ' . mean_bdy . ' W'
+set title 'axial friction force on the piston' . \
+    (bdy_shown ? '' : ' (the boundary part, round-off like its power, not drawn)')
+set ylabel 'friction force [N]'
+boundary_force = bdy_shown ? \
+    ", 'cycle.csv' using 'crank_deg':'F_fric_bdy_N' with lines lw 1.5 lc 'dark-orange' title 'boundary'" : ""
+plot 'cycle.csv' using 'crank_deg':(column('F_fric_hyd_N') + column('F_fric_bdy_N')) with lines lw 2 lc 'black' title 'total', \
+     'cycle.csv' using 'crank_deg':'F_fric_hyd_N' with lines lw 1.5 dt 2 lc 'web-blue' title 'hydrodynamic' @boundary_force
+set title 'lateral forces: the side force at the wristpin and the reactions of the wall'
+set ylabel 'lateral force [N]'
+plot 'cycle.csv' using 'crank_deg':'F_pin_N' with lines lw 2 lc 'black' title 'pin force (side force)', \
+     'cycle.csv' using 'crank_deg':'F_h_N' with lines lw 2 lc 'web-blue' title 'film reaction F_h', \
+     'cycle.csv' using 'crank_deg':'F_c_N' with lines lw 1.5 lc 'red' title 'contact reaction F_c'
 unset multiplot
+
+# Friction power. The boundary part can be orders of magnitude below the
+# hydrodynamic one: on a log axis of its own, or, below 1e-6 of it (round-off
+# of a full film), left out and said so.
+set output power_output
+power_lines = "'cycle.csv' using 'crank_deg':(column('P_hyd_W') + column('P_bdy_W')) with lines lw 2 lc 'black' title 'total friction power', " . \
+    "'cycle.csv' using 'crank_deg':'P_hyd_W' with lines lw 1.5 dt 2 lc 'web-blue' title 'hydrodynamic, mean ' . mean_hyd . ' W'"
+if (bdy_shown) {
+  set multiplot layout 2,1 title heading
+  set title 'total and hydrodynamic (viscous shear)'
+  set ylabel 'friction power [W]'
+  plot @power_lines
+  set title 'boundary (asperity contact), log scale'
+  set ylabel 'friction power [W]'
+  set logscale y
+  set yrange [bdy_low:bdy_high]
+  set format y '10^{%L}'
+  plot 'cycle.csv' using 'crank_deg':'P_bdy_W' with lines lw 2 lc 'dark-orange' title 'boundary, mean ' . mean_bdy . ' W', \
+       'cycle.csv' using 'crank_deg':'P_hyd_W' with lines lw 1 lc 'gray50' title 'hydrodynamic'
+  unset multiplot
+  unset logscale y
+  set format y
+  set yrange [*:*]
+} else {
+  set title heading . "\n" . 'boundary power (peak ' . bdy_peak . ' W) below 10^{-6} of the hydrodynamic: not drawn'
+  set ylabel 'friction power [W]'
+  plot @power_lines
+}
 set output

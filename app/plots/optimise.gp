@@ -14,6 +14,8 @@
 #   baseline_title, best_title   their key entries
 #   clearance            radial clearance c [µm]
 #   contact              contact onset 3 sigma [µm]
+#   film_top             top of the film axis of the four corner panels [µm],
+#                        one range for all four so that they compare
 #   films_output, min_film_output   the files they are written to
 set encoding utf8
 set datafile separator ','
@@ -55,8 +57,7 @@ if (films) {
       margins 0.06,0.80,0.08,0.91 spacing 0.07,0.11
   set key at screen 0.815,0.91 top left Left reverse
   set ylabel 'film thickness [µm]'
-  set yrange [0:*]
-  set offsets 0, 0, graph 0.06, 0
+  set yrange [0:film_top]
   unset xlabel
   set title 'skirt end, thrust side (θ = 0)'
   plot 'baseline/cycle.csv' using 'crank_deg':'h_skirt_thrust_um' with lines lw 2 lc 'black' title baseline_title, \

@@ -14,6 +14,8 @@
 #                    then the same with dashes
 #   clearance        radial clearance c [µm] of every case, NaN when they differ
 #   contact          contact onset 3 sigma [µm] of every case, NaN when they differ
+#   film_top         top of the film axis of the four corner panels [µm], one
+#                    range for all four so that they compare
 #   films_output, min_film_output   the files the two figures are written to
 set encoding utf8
 set datafile separator ','
@@ -49,7 +51,7 @@ set multiplot layout 2,2 title group_title . ' — film thickness at the piston 
     margins 0.06,0.80,0.08,0.91 spacing 0.07,0.11
 set key at screen 0.815,0.91 top left Left reverse
 set ylabel 'film thickness [µm]'
-set yrange [0:*]
+set yrange [0:film_top]
 unset xlabel
 set title 'skirt end, thrust side (θ = 0)'
 clauses = plot_lines('h_skirt_thrust_um', 1)

@@ -537,8 +537,7 @@ PlotReport write_optimise_plots(const fs::path& dir, const OptimiseConfig& confi
                 "convergence: " + outcome.result.driver + ", " +
                 std::to_string(outcome.evaluations.size()) + " designs" +
                 (failed > 0 ? " (" + std::to_string(failed) + " failed, not drawn)" : "")));
-  call.text("objective_label",
-            gnuplot_enhanced_escape(with_unit(config.objective, figure_unit(config.objective))));
+  call.text("objective_label", gnuplot_enhanced_escape(figure_axis_label(config.objective)));
   call.number("baseline_objective", outcome.baseline.objective);
   call.output("convergence_output", "convergence.png");
 
@@ -564,6 +563,8 @@ PlotReport write_optimise_plots(const fs::path& dir, const OptimiseConfig& confi
                                       objective_unit + ")"));
     call.number("clearance", baseline->options.piston.clearance_m * 1e6);
     call.number("contact", 3e6 * baseline->options.surface.roughness_m);
+    call.number("film_top", corner_film_top_um({&baseline->simulation, &best->simulation},
+                                               baseline->options.piston.clearance_m * 1e6));
     call.output("films_output", "films.png");
     call.output("min_film_output", "min_film.png");
   }

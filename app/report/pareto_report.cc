@@ -322,9 +322,9 @@ PlotReport write_pareto_plot(const fs::path& dir, const OptimiseConfig& config,
             gnuplot_enhanced_escape("Pareto front (" + std::string(to_string(f.method)) +
                                     "): " + std::to_string(f.front.size()) + " designs of " +
                                     std::to_string(outcome.evaluations.size()) + " evaluated"));
-  call.text("first_label", gnuplot_enhanced_escape(labelled(config.objective)));
-  call.text("second_label",
-            gnuplot_enhanced_escape(labelled(p.figure) + (p.maximise ? " (maximised)" : "")));
+  call.text("first_label", gnuplot_enhanced_escape(figure_axis_label(config.objective)));
+  call.text("second_label", gnuplot_enhanced_escape(figure_axis_label(p.figure) +
+                                                    (p.maximise ? " (maximised)" : "")));
   call.integer("log_axis", log_axis ? 1 : 0);
   // The second axis frames the front and the baseline (other designs far
   // above are clipped): a factor 3 (log) or 10 % of the span (linear) around them.

@@ -169,10 +169,12 @@ std::vector<GnuplotCall> group_plot_calls(const Study& study, const StudyResult&
     if (members.empty() && !reference_here) continue;
     if (plotted(reference)) members.insert(members.begin(), reference);
     std::vector<const PistonModelOptions*> options;
+    std::vector<const SimulationResult*> runs;
     std::vector<std::string> files;
     std::vector<std::string> titles;
     for (const std::size_t i : members) {
       options.push_back(&result.cases[i].options);
+      runs.push_back(&result.cases[i].simulation);
       const StudyCase& c = study.cases[i];
       std::string label = c.name;
       if (i == reference && c.group != g) label += " (reference)";
@@ -189,9 +191,11 @@ std::vector<GnuplotCall> group_plot_calls(const Study& study, const StudyResult&
     call.texts("files", files);
     call.texts("titles", titles);
     call.integer("reference", members.front() == reference ? 1 : 0);
-    call.number("clearance", 1e6 * common_value(options, [](const PistonModelOptions& o) {
-                               return o.piston.clearance_m;
-                             }));
+    const double clearance_um = 1e6 * common_value(options, [](const PistonModelOptions& o) {
+                                  return o.piston.clearance_m;
+                                });
+    call.number("clearance", clearance_um);
+    call.number("film_top", corner_film_top_um(runs, clearance_um));
     call.number("contact", 3e6 * common_value(options, [](const PistonModelOptions& o) {
                              return o.surface.roughness_m;
                            }));
