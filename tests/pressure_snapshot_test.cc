@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,30 @@ TEST(PressureSnapshot, ContactIsGreatestWhereTheFilmIsThinnest) {
   }
   EXPECT_GT(greatest, 0.0);
   EXPECT_EQ(at_least_film, greatest);
+}
+
+// SimulationRequest::snapshot_extremes: after the snapshot asked for, the one
+// at the step of the least film (its film map holds the cycle's minimum) and
+// the one at the step of the largest |pin force|, of the same cycle.
+TEST(PressureSnapshot, ExtremesAreTheLeastFilmAndThePeakSideForce) {
+  SimulationRequest request;
+  request.snapshot_crank_deg = {90.0};
+  request.snapshot_extremes = true;
+  const SimulationResult result = simulate(
+      load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"), {"numerics.grid=thesis"}),
+      request);
+  ASSERT_TRUE(result.summary.converged());
+  ASSERT_EQ(result.snapshots.size(), 3u);
+  EXPECT_EQ(result.snapshots[0].crank_deg, 90.0);
+  const PressureSnapshot& least = result.snapshots[1];
+  EXPECT_EQ(least.crank_deg, result.summary.min_film_crank_deg);
+  EXPECT_DOUBLE_EQ(minimum(least.film_m), result.summary.min_film_m);
+  const auto peak = std::max_element(result.steps.begin(), result.steps.end(),
+                                     [](const StepRecord& a, const StepRecord& b) {
+                                       return std::abs(a.pin_force_N) < std::abs(b.pin_force_N);
+                                     });
+  EXPECT_EQ(result.snapshots[2].crank_deg, peak->crank_deg);
+  EXPECT_DOUBLE_EQ(minimum(result.snapshots[2].film_m), peak->min_film_m);
 }
 
 }  // namespace
