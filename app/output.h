@@ -2,7 +2,8 @@
 //  - the cycle summary as one JSON object and as a short text with units,
 //  - cycle.csv: one row per crank step (StepRecord), units in the column names,
 //  - PNG plots drawn by gnuplot from cycle.csv (film at the four corners, motion,
-//    minimum film, power).
+//    minimum film, forces, friction power) and the maps of the film on the
+//    unwrapped piston (app/field_maps.h).
 // Every file is written to a temporary name in its final directory and renamed
 // into place, so a reader never sees a half-written file.
 #pragma once
