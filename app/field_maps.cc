@@ -150,8 +150,11 @@ GnuplotCall field_map_call(const fs::path& dir, const SimulationResult& result,
                                " deg for its map");
     }
     const std::string file = field_map_file_name(snap->crank_deg);
-    write_file_atomic(dir / file, field_map_csv(*snap, map.label));
-    written.push_back(dir / file);
+    // Two maps on one crank step (the least film at top dead centre) share its file.
+    if (std::find(files.begin(), files.end(), file) == files.end()) {
+      write_file_atomic(dir / file, field_map_csv(*snap, map.label));
+      written.push_back(dir / file);
+    }
     snapshots.push_back(snap);
     files.push_back(file);
     titles.push_back(
