@@ -100,12 +100,13 @@ TEST(OperatingMapConfig, MistakesAreErrorsNamingThem) {
   EXPECT_THROW((void)load_optimise_config_string(no_map, kConfigDir.string()), OptimiseConfigError);
 }
 
-class OperatingMapRun : public CliFixture {};
+// A whole optimisation over three points: label slow (the release build runs it).
+class OperatingMapRunSlow : public CliFixture {};
 
 // The optimum's objective is the weighted mean of its power at the three
 // speeds, it is feasible at each, and its history holds every point's figures:
 // a resume simulates nothing and ends at the same design.
-TEST_F(OperatingMapRun, TheOptimumWeighsThePointsAndResumesFromItsHistory) {
+TEST_F(OperatingMapRunSlow, TheOptimumWeighsThePointsAndResumesFromItsHistory) {
   const OptimiseConfig config = coarse_map();
   OptimiseRunOptions options;
   options.history = dir_ / "history.csv";
