@@ -225,9 +225,8 @@ void PistonFilm::set_uncovered_length(double uncovered_m) {
       const bool outside = xi[is] < edge;
       for (int j = 0; j < m.patches()[static_cast<size_t>(p)].n_theta; ++j) {
         const int k = m.node(p, i, j);
-        land_area2_[k] = land_share == 1.0 ? full_land_area2_[k] : land_share * full_land_area2_[k];
-        groove_area2_[k] =
-            groove_share == 1.0 ? full_groove_area2_[k] : groove_share * full_groove_area2_[k];
+        land_area2_[k] = land_share * full_land_area2_[k];  // 1 x area is the area exactly
+        groove_area2_[k] = groove_share * full_groove_area2_[k];
         vented_[static_cast<size_t>(k)] = outside ? 1 : 0;
         pressure_weights_(k, 0) = land_area2_[k] * direction_(k, 0);
         pressure_weights_(k, 1) = land_area2_[k] * direction_(k, 1);

@@ -71,8 +71,14 @@ SecondaryDynamics::SecondaryDynamics(const PistonModelOptions& options, const Me
   // Force scale of the residual: never below 1 % of the largest side force of
   // the cycle, so steps where F_pin crosses zero are not held to a vanishing
   // absolute tolerance.
-  for (const StepInput& in : inputs_) {
+  for (int k = 1; k <= steps_; ++k) {
+    const StepInput& in = inputs_[static_cast<size_t>(k - 1)];
     force_floor_N_ = std::max(force_floor_N_, 0.01 * std::abs(in.pin_force_N));
+    // The first step of the largest |side force| (set_snapshot_extremes).
+    if (std::abs(in.pin_force_N) >
+        std::abs(inputs_[static_cast<size_t>(peak_pin_step_ - 1)].pin_force_N)) {
+      peak_pin_step_ = k;
+    }
   }
   force_floor_N_ = std::max(force_floor_N_, 1e-6);
   newton_.accept_small_update = options.numerics.accept_small_newton_update;
@@ -189,9 +195,9 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   CycleTotals& t = out.totals;
   t.min_film_m = std::numeric_limits<double>::infinity();
   int contact_steps = 0;
-  // set_snapshot_extremes: the snapshots at the least film and the largest |pin force| so far.
+  // set_snapshot_extremes: the snapshots at the least film so far and at the
+  // step of the largest |pin force| (known from the inputs).
   PressureSnapshot least_film_snapshot, peak_pin_snapshot;
-  double peak_pin_force = -1.0;
 
   // q_{n-2}, q_{n-3} for the predictor (valid from steps 3 and 4).
   Eigen::Vector2d qpp = seg(y, 0), qppp = qpp;
@@ -486,10 +492,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
         out.snapshots.push_back(snapshot(crank_deg));
       }
       if (snapshot_extremes_ && least_film) least_film_snapshot = snapshot(crank_deg);
-      if (snapshot_extremes_ && std::abs(in.pin_force_N) > peak_pin_force) {
-        peak_pin_force = std::abs(in.pin_force_N);
-        peak_pin_snapshot = snapshot(crank_deg);
-      }
+      if (snapshot_extremes_ && k == peak_pin_step_) peak_pin_snapshot = snapshot(crank_deg);
     }
   }
   if (record && snapshot_extremes_) {

@@ -148,6 +148,7 @@ class SecondaryDynamics {
   StepNewtonOptions newton_;
   std::vector<int> snapshot_steps_;
   bool snapshot_extremes_ = false;
+  int peak_pin_step_ = 1;  // the first step of the largest |pin force|
   std::function<void(int, int)> step_observer_;
   int observe_every_ = 1;
   double force_floor_N_ = 0.0;
