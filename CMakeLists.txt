@@ -9,6 +9,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(PISTONOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
+# The unit-label tests. The Makefile's release tree leaves them out: make test
+# runs them once, in the sanitizer build (make check-sanitize), and the release
+# tree the tests that need its speed or its programs (verification, slow, the
+# scripts, the examples, the installation).
+option(PISTONOPT_UNIT_TESTS "Build the unit-label tests" ON)
 option(PISTONOPT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(PISTONOPT_BUILD_EXAMPLES "Build the library examples (examples/)" ON)
 option(PISTONOPT_WERROR "Treat warnings as errors" OFF)
@@ -190,9 +195,14 @@ target_compile_definitions(pistonopt_app PRIVATE
 pistonopt_warnings(pistonopt_app)
 pistonopt_fuzz_coverage(pistonopt_app)
 # Files, text and the command line, no loops that matter: -O1 compiles them in
-# about 75 % of the time of -O3 (CLI11's file in 55 %); the simulator and the
-# design layer keep the build type's flags.
-target_compile_options(pistonopt_app PRIVATE $<$<CONFIG:Release>:-O1>)
+# about 75 % of the time of -O3 (CLI11's file in 55 %), and under the
+# sanitizers -O0 in half the time of -O1 with the unit tests' run time
+# unchanged; the simulator and the design layer keep the build type's flags.
+if(PISTONOPT_SANITIZE)
+  target_compile_options(pistonopt_app PRIVATE -O0)
+else()
+  target_compile_options(pistonopt_app PRIVATE $<$<CONFIG:Release>:-O1>)
+endif()
 
 target_link_libraries(pistonopt_app PRIVATE ${CMAKE_DL_LIBS})
 target_link_libraries(pistonopt_app PRIVATE ZLIB::ZLIB)
@@ -310,14 +320,24 @@ if(PISTONOPT_BUILD_TESTS)
     else()
       set(label unit)
     endif()
-    gtest_discover_tests(${name} TEST_FILTER "-*Slow.*" PROPERTIES LABELS ${label}
-                         DISCOVERY_TIMEOUT 60)
+    if(PISTONOPT_UNIT_TESTS OR label STREQUAL "verification")
+      gtest_discover_tests(${name} TEST_FILTER "-*Slow.*" PROPERTIES LABELS ${label}
+                           DISCOVERY_TIMEOUT 60)
+    endif()
     gtest_discover_tests(${name} TEST_FILTER "*Slow.*" PROPERTIES LABELS slow
                          DISCOVERY_TIMEOUT 60)
   endfunction()
   file(GLOB PISTONOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cc)
   if(PISTONOPT_SANITIZE)  # make check-sanitize runs the unit tests only
     list(FILTER PISTONOPT_TEST_SOURCES EXCLUDE REGEX ".*_verification_test\\.cc$")
+  endif()
+  if(NOT PISTONOPT_UNIT_TESTS)  # only the files with verification or slow tests
+    foreach(source ${PISTONOPT_TEST_SOURCES})
+      file(STRINGS ${source} slow_suites REGEX "^TEST(_F|_P)?\\([A-Za-z0-9_]*Slow,")
+      if(NOT slow_suites AND NOT source MATCHES "_verification_test\\.cc$")
+        list(REMOVE_ITEM PISTONOPT_TEST_SOURCES ${source})
+      endif()
+    endforeach()
   endif()
   foreach(source ${PISTONOPT_TEST_SOURCES})
     pistonopt_add_test(${source})
@@ -375,7 +395,8 @@ if(PISTONOPT_BUILD_TESTS)
   set(vtk_test ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk/vtk_series_matches_cycle.py
                $<TARGET_FILE:pistonopt> ${CMAKE_CURRENT_SOURCE_DIR}
                ${CMAKE_CURRENT_BINARY_DIR}/vtk-test)
-  if(PISTONOPT_VTK_PYTHON)
+  if(NOT PISTONOPT_UNIT_TESTS)  # a unit test: the sanitizer build's
+  elseif(PISTONOPT_VTK_PYTHON)
     add_test(NAME vtk_series_matches_cycle COMMAND ${PISTONOPT_VTK_PYTHON} ${vtk_test} --vtk-reader)
   elseif(PISTONOPT_SCRIPT_PYTHON)
     message(STATUS "vtk_series_matches_cycle without VTK's reader: no python3 imports vtk "
@@ -429,11 +450,11 @@ if(PISTONOPT_BUILD_BENCHMARKS)
   endif()
 endif()
 
-# --- Fuzz targets. In every build, <name>_replay runs a target once
+# --- Fuzz targets. In every build with the unit tests, <name>_replay runs a target once
 # on each seed and regression input (ctest fuzz_<name>_regressions, label unit);
 # with PISTONOPT_FUZZ the libFuzzer executable <name> too (make test runs it for
 # a bounded time, see the Makefile). ---
-if(PISTONOPT_BUILD_TESTS)
+if(PISTONOPT_BUILD_TESTS AND (PISTONOPT_UNIT_TESTS OR PISTONOPT_FUZZ))
   file(GLOB PISTONOPT_FUZZ_SOURCES CONFIGURE_DEPENDS
        ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/*_fuzzer.cc)
   foreach(source ${PISTONOPT_FUZZ_SOURCES})

@@ -25,6 +25,9 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 PREFIX ?= /usr/local
+# The unit-label tests are built and run in the sanitizer build only (each test
+# runs once in make test); UNIT_TESTS=ON builds them in $(BUILD_DIR) too.
+UNIT_TESTS ?= OFF
 
 # The sanitizer and fuzzing build: clang, ASan + UBSan (every UB report fatal),
 # libFuzzer coverage of the input-reading libraries, -O1 without debug info (quick to build, ~2x slower to run),
@@ -49,7 +52,7 @@ deps:
 	@bash .ci/install-deps.sh
 
 configure: deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPISTONOPT_UNIT_TESTS=$(UNIT_TESTS)
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
@@ -79,23 +82,33 @@ check-sanitize: san-build
 	cd $(SAN_BUILD_DIR) && $(SAN_ENV) ctest -L unit --output-on-failure -j $(JOBS)
 
 # Each fuzz target for FUZZ_TIME seconds from the seeds (configs/ and
-# tests/fuzz/seeds/); a crash stops make with the input saved as
+# tests/fuzz/seeds/), the targets side by side; a crash stops make with the input saved as
 # $(SAN_BUILD_DIR)/fuzz-<target>-crash-<hash>: add it to tests/fuzz/regressions/<target>/.
 fuzz: san-build
 	@for target in $(FUZZ_TARGETS); do \
 	  corpus=$(SAN_BUILD_DIR)/fuzz-corpus/$$target; log=$(SAN_BUILD_DIR)/fuzz-$$target.log; \
 	  mkdir -p $$corpus || exit 1; \
 	  echo "== fuzzing $$target for $(FUZZ_TIME) s (log: $$log)"; \
-	  if ! $(SAN_ENV) $(SAN_BUILD_DIR)/$${target}_fuzzer -max_total_time=$(FUZZ_TIME) \
+	  $(SAN_ENV) $(SAN_BUILD_DIR)/$${target}_fuzzer -max_total_time=$(FUZZ_TIME) \
 	      -seed=$(FUZZ_SEED) -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
 	      -artifact_prefix=$(SAN_BUILD_DIR)/fuzz-$$target- \
 	      $$corpus tests/fuzz/seeds/$$target configs tests/fuzz/regressions/$$target \
-	      > $$log 2>&1; then \
+	      > $$log 2>&1 & \
+	  pids="$$pids $$!"; \
+	done; \
+	failed=0; set -- $$pids; \
+	for target in $(FUZZ_TARGETS); do \
+	  log=$(SAN_BUILD_DIR)/fuzz-$$target.log; \
+	  if wait $$1; then \
+	    echo "== $$target:"; \
+	    grep -E '^(stat::number_of_executed_units|stat::new_units_added|#[0-9]+ +DONE)' $$log; \
+	  else \
 	    tail -n 60 $$log; echo "make fuzz: $$target failed: the input is $(SAN_BUILD_DIR)/fuzz-$$target-*"; \
-	    exit 1; \
+	    failed=1; \
 	  fi; \
-	  grep -E '^(stat::number_of_executed_units|stat::new_units_added|#[0-9]+ +DONE)' $$log; \
-	done
+	  shift; \
+	done; \
+	exit $$failed
 
 bench: build
 	@benches=$$(find $(BUILD_DIR) -maxdepth 1 -type f -name '*_benchmark' -perm -u+x | sort); \

@@ -39,6 +39,8 @@ set_target_properties(pistonopt_python PROPERTIES OUTPUT_NAME pistonopt
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(pistonopt_python PRIVATE pistonopt::app)
 pistonopt_warnings(pistonopt_python)
+# pybind11 parsed once for the module's files (most of each file's compile time).
+pistonopt_precompile(pistonopt_python <pybind11/pybind11.h>)
 
 # Where cmake --install puts the module, relative to the install prefix (which
 # --prefix may change): the directory of the prefix on the interpreter's
