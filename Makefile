@@ -3,10 +3,12 @@
 #
 #   make run    build (Release) and optimise the base design (configs/optimise.toml) into
 #               out/optimise, with plots
-#   make test   build and run every test (ctest; install_example installs into a temporary prefix
-#               and builds and runs examples/cpp against it), then the unit tests again under
-#               AddressSanitizer + UndefinedBehaviorSanitizer (clang, $(SAN_BUILD_DIR)) and
-#               each libFuzzer target for $(FUZZ_TIME) s (docs/robustness.md); make check is the same
+#   make test   build and run every test, each once: in the Release build the verification
+#               studies, the slow tests and the scripts (Python, MPI, browser; install_example
+#               installs into a temporary prefix and builds and runs examples/cpp against it),
+#               then the unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (clang,
+#               $(SAN_BUILD_DIR)) and each libFuzzer target for $(FUZZ_TIME) s
+#               (docs/robustness.md); make check is the same
 #   make check-sanitize   only the sanitizer build and its unit tests
 #   make fuzz   only the fuzzing (FUZZ_TIME=600 make fuzz for a longer session)
 #   make install   build and install into PREFIX (make install PREFIX=DIR; default /usr/local):
