@@ -108,7 +108,8 @@ find_package(Pagmo 2.18 REQUIRED)
 find_package(ZLIB 1.2 REQUIRED)
 
 # --- Precompiled headers: the standard library and Eigen for the simulator and
-# the design layer, GoogleTest for the tests, parsed once per target (for the
+# the design layer, pybind11 for the Python module, GoogleTest and Eigen for the
+# tests, parsed once per target (for the
 # tests once for all of them) instead of once per file. Not for pistonopt_app: a
 # precompiled CLI11, toml++ or nlohmann-json costs its files more to load than
 # they spend parsing what they include (gcc 12 and clang 14 alike).
@@ -304,14 +305,14 @@ if(PISTONOPT_BUILD_TESTS)
       PISTONOPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       PISTONOPT_BINARY="$<TARGET_FILE:pistonopt>")
     pistonopt_warnings(${name})
-    # One precompiled header (GoogleTest) for every test program: the first one
+    # One precompiled header (GoogleTest, Eigen) for every test program: the first one
     # builds it, the others (same compile flags) reuse it.
     get_property(pch_owner GLOBAL PROPERTY PISTONOPT_TEST_PCH_OWNER)
     if(NOT PISTONOPT_PCH)
     elseif(pch_owner)
       target_precompile_headers(${name} REUSE_FROM ${pch_owner})
     else()
-      pistonopt_precompile(${name} <gtest/gtest.h>)
+      pistonopt_precompile(${name} <gtest/gtest.h> <Eigen/Core> <Eigen/SparseCore>)
       set_property(GLOBAL PROPERTY PISTONOPT_TEST_PCH_OWNER ${name})
     endif()
     target_compile_options(${name} PRIVATE ${PISTONOPT_TEST_OPT})
