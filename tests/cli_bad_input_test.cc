@@ -1,4 +1,4 @@
-// Issue #7, part 1: bad input to every command of the real executable. Each case
+// Bad input to every command of the real executable. Each case
 // must exit with code 2 within a time limit (no crash, no hang), print
 // "error: ..." naming the key (or the file and line), the value and what is
 // allowed, print nothing on stdout and leave no file behind (no --out directory,
@@ -42,8 +42,11 @@ std::string replace_all(std::string text, const std::string& from, const std::st
 }
 
 // configs/base.toml with one piece of text replaced (which must be there).
+// Called while the case table below is initialised, which clang with the
+// precompiled header does before it initialises kSourceDir (an inline variable
+// of cli_fixture.h): the path from the macro.
 std::string base_with(const std::string& from, const std::string& to) {
-  const std::string text = read(kSourceDir / "configs/base.toml");
+  const std::string text = read(fs::path(PISTONOPT_SOURCE_DIR) / "configs/base.toml");
   const auto at = text.find(from);
   if (at == std::string::npos) return "missing text in base.toml: " + from;
   return text.substr(0, at) + to + text.substr(at + from.size());

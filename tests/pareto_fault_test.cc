@@ -1,4 +1,4 @@
-// Issue #7 for `pistonopt pareto`, with the real executable as a child process
+// Killed and interrupted runs of `pistonopt pareto`, the real executable as a child process
 // (two jobs, so rows are appended from two threads): a run killed with SIGKILL
 // at a random moment leaves a valid evaluations.csv whose every complete row is
 // a design of the uninterrupted run with its figures bit for bit; --resume

@@ -1,4 +1,4 @@
-// Issue #7, part 3: the same input gives bit-identical results — summary
+// The same input gives bit-identical results — summary
 // figures, cycle tables, study tables, optimisation histories and optima — in
 // two runs of the executable and for 1 and 2 threads. Only the wall times may
 // differ (wall_time_s, evaluation_time_s), and with 2 threads the order of a
