@@ -171,7 +171,8 @@ bool MassConservingReynolds::factorize_and_solve() {
     analysed_ = true;
   }
   lu_.factorize(matrix_);
-  if (lu_.info() != Eigen::Success) return false;
+  factored_ = lu_.info() == Eigen::Success;
+  if (!factored_) return false;
   x_ = lu_.solve(rhs_);
   return lu_.info() == Eigen::Success && x_.allFinite();
 }
@@ -370,6 +371,10 @@ void MassConservingReynolds::derivative_functionals(const Eigen::MatrixXd& weigh
   const int nu = unknowns();
   const double mu = options_.viscosity_Pa_s;
   const Eigen::Index ng = dh.cols(), ns = dhdot.cols();
+  if (!factored_) {
+    out.setConstant(weights.cols(), ng + ns, std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   work_.setZero(nu, ng + ns);
   auto row_of = [&](int u) { return u >= 0 && !fixed(u) ? u : -1; };
   for (Eigen::Index c = 0; c < ng; ++c) {

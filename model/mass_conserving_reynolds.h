@@ -107,7 +107,8 @@ class MassConservingReynolds {
   // Linear functionals of the pressure derivatives at the last solve's split,
   // as ReynoldsSolver::derivative_functionals: out(i, c) = sum_k W(k, i)
   // dp_k/d(direction c), directions the dh columns (pose, the time term held)
-  // then the dhdot columns (rate: the time term's film coefficient).
+  // then the dhdot columns (rate: the time term's film coefficient). NaN when
+  // the last solve had no factorisation (failed, or none yet).
   void derivative_functionals(const Eigen::MatrixXd& weights, const Eigen::MatrixXd& dh,
                               const Eigen::MatrixXd& dhdot, Eigen::MatrixXd& out) const;
 
@@ -149,6 +150,7 @@ class MassConservingReynolds {
   double U_ = 0.0, p_head_ = 0.0, kappa_ = 0.0;
   int last_iterations_ = 0;
   bool analysed_ = false;
+  bool factored_ = false;              // the last factorisation succeeded
   mutable Eigen::MatrixXd work_, dz_;  // derivative right-hand sides and solutions
 };
 

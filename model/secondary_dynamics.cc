@@ -114,6 +114,16 @@ double SecondaryDynamics::scaled_norm(const StepInput& in, const Eigen::Vector2d
   return std::max(std::abs(r[0]) / scale, std::abs(r[1]) / (scale * L));
 }
 
+Eigen::Vector2d SecondaryDynamics::free_flight_start(const Eigen::Vector2d& q,
+                                                     const Eigen::Vector2d& r, double c0) const {
+  Eigen::Vector2d dq = -(mass_ * (c0 * c0 / (dt_ * dt_))).inverse() * r;
+  // No further than a Newton update may go.
+  const double c = options_.piston.clearance_m, L = options_.piston.length_m;
+  const double size = std::max(std::abs(dq[0]) / c, std::abs(dq[1]) * L / c);
+  if (size > newton_.max_step) dq *= newton_.max_step / size;
+  return q + dq;
+}
+
 Eigen::Vector2d SecondaryDynamics::residual(int step, const Eigen::Vector2d& q,
                                             const DynamicsState& y, bool backward_euler,
                                             Eigen::Matrix2d* jacobian) {
@@ -290,14 +300,21 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       return mass_ * (c[0] * c[0] / (dt_ * dt_)) - Gq - Gv * (c[0] / dt_);
     };
     // Newton from the predictor (polynomial extrapolation of the pose); if that
-    // fails, once more from the previous pose. Trial points of the line search
-    // are evaluated without the Jacobian; it is added only where it is used.
+    // fails, once more from the previous pose; if that fails too, from the best
+    // iterate moved by the inertia alone (free_flight_start). Trial points of
+    // the line search are evaluated without the Jacobian; it is added only
+    // where it is used.
     Eigen::Vector2d q, r, q_jacobian = Eigen::Vector2d::Zero();
     Eigen::Matrix2d J;
     double norm = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d q_best = qn, r_best = Eigen::Vector2d::Zero();
+    double norm_best = std::numeric_limits<double>::infinity();
     bool converged = false, jacobian_current = false;
-    for (int attempt = 0; attempt < 2 && !converged; ++attempt) {
-      if (attempt == 1 || from_rest) {
+    for (int attempt = 0; attempt < 3 && !converged; ++attempt) {
+      if (attempt == 2) {
+        if (!std::isfinite(norm_best)) break;
+        q = free_flight_start(q_best, r_best, c[0]);
+      } else if (attempt == 1 || from_rest) {
         q = qn;
       } else if (k >= 4) {
         // Cubic extrapolation: its first Newton update is ~10x smaller than the
@@ -312,9 +329,11 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
         q = 2.0 * qn - qp;
       }
       eval(q, r, norm, false);
-      J = jacobian_at(q);
-      q_jacobian = q;
-      jacobian_current = true;
+      if (std::isfinite(norm)) {  // a failed evaluation has no Newton matrix
+        J = jacobian_at(q);
+        q_jacobian = q;
+        jacobian_current = true;
+      }
       converged = norm < newton_.residual_tolerance;
       // Reference of the small-update test: for the first update the previous
       // step's last iterate, for later ones this step's previous iterate.
@@ -445,6 +464,11 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
         }
       }
       out.newton_iterations += it + 1;
+      if (norm < norm_best) {
+        norm_best = norm;
+        q_best = q;
+        r_best = r;
+      }
     }
     if (!converged) {
       std::ostringstream msg;

@@ -153,6 +153,12 @@ class SecondaryDynamics {
   void film_jacobians(const StepInput& in, const Eigen::Vector2d& q, const Eigen::Vector2d& v,
                       Eigen::Matrix2d& Gq, Eigen::Matrix2d& Gv);
   double scaled_norm(const StepInput& in, const Eigen::Vector2d& r, const FilmLoad& load) const;
+  // The pose at which pose q's residual r would vanish if the film carried no
+  // load change (the Newton step of the inertia alone, M c0 / dt^2). Where the
+  // film ruptures completely its load drops to zero at a kink, and the Newton
+  // matrix of the loaded side points the wrong way; this start is on the other.
+  Eigen::Vector2d free_flight_start(const Eigen::Vector2d& q, const Eigen::Vector2d& r,
+                                    double c0) const;
 
   PistonModelOptions options_;
   SliderCrank crank_;

@@ -38,6 +38,20 @@ TEST(MassConservingCycle, OilBalanceClosesOverTheCycle) {
   EXPECT_GT(second.totals.head_land_flow_m3_s, 0.0);
 }
 
+// At 4 mPa s the film ruptures completely after bottom dead centre (near 194
+// deg): its load drops to zero at a kink, the Newton matrix of the loaded side
+// points the wrong way, and the step is found from the start the inertia alone
+// gives (SecondaryDynamics::free_flight_start). The cycle then completes with
+// its oil balance closed.
+TEST(MassConservingCycle, AStepThroughCompleteRuptureIsIntegrated) {
+  const PistonModelOptions o = coarse_mass_conserving({"lubricant.viscosity_Pa_s=0.004"});
+  SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
+  const CycleResult first = dyn.integrate_cycle(DynamicsState::Zero(), true, false, false);
+  ASSERT_TRUE(first.ok) << first.message;
+  EXPECT_LT(std::abs(first.totals.mass_balance_error), 1e-9);
+  EXPECT_LT(first.totals.max_eom_residual, 1e-7);
+}
+
 // The periodic orbit of the coarse base case: the poses and the node contents
 // are both periodic to the tolerance (the film fractions are part of the
 // periodic state), and the last cycle's oil balance closes. A whole orbit

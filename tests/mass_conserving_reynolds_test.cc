@@ -160,6 +160,25 @@ TEST(MassConservingReynolds, TransientStepConservesMassInEveryControlVolume) {
 // The load derivatives at the converged split against central differences of
 // whole solves, on a piston mesh (groove, double patch) with a tilted
 // eccentric film that ruptures and reforms, in a time step.
+// Without a factorisation (before the first solve, or after one that failed)
+// the derivatives are NaN, so a Newton matrix built from them is rejected: the
+// solver never solves with a factorisation it does not have.
+TEST(MassConservingReynolds, DerivativesWithoutAFactorisationAreNaN) {
+  PistonGeometry piston;
+  GrooveGeometry groove;
+  ModelOptions model;
+  PistonMesh mesh(piston, groove, model, MeshOptions{9, 5, 0});
+  FilmFactorModel factors(ReynoldsModel::standard, SurfaceOptions{});
+  MassConservingReynolds jfo(mesh, factors, ReynoldsOptions{});
+  const int n = mesh.node_count();
+  Eigen::MatrixXd out;
+  jfo.derivative_functionals(Eigen::MatrixXd::Ones(n, 2), Eigen::MatrixXd::Ones(n, 2),
+                             Eigen::MatrixXd::Ones(n, 1), out);
+  ASSERT_EQ(out.rows(), 2);
+  ASSERT_EQ(out.cols(), 3);
+  EXPECT_TRUE(out.array().isNaN().all()) << out;
+}
+
 TEST(MassConservingReynolds, DerivativesMatchFiniteDifferences) {
   PistonGeometry piston;
   GrooveGeometry groove;
