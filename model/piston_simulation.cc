@@ -85,6 +85,9 @@ constexpr double kCoarseStepTolerance = 1e-6;
 // Mass-conserving cavitation: the Anderson memory of the joint iteration on
 // the poses and the film fractions (cycle pairs kept).
 constexpr int kContentAndersonMemory = 5;
+// A trial of the accelerated orbit search whose residual exceeds the current
+// one by this factor is rejected.
+constexpr double kContentRejectGrowth = 10.0;
 
 // The joint iterate of the mass-conserving periodic search: the scaled
 // multistep state (8) and the film fractions (PistonFilm::fraction_previous,
@@ -396,6 +399,15 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
         if (fallback == 2) {
           return finish(SimulationStatus::numerical_failure, c.message, nullptr, NAN);
         }
+        fallback = mixer.depth() > 1 ? 1 : 2;
+        continue;
+      }
+      // An accelerated trial whose residual grows tenfold is rejected as a
+      // failed one would be (its state would mislead the mixer's history); the
+      // plain cycle's end is always taken.
+      const double trial_res =
+          std::max(pose_residual(scaled_residual(c, trial)), c.totals.content_periodic_residual);
+      if (fallback != 2 && trial_res > kContentRejectGrowth * std::max(res, content_res)) {
         fallback = mixer.depth() > 1 ? 1 : 2;
         continue;
       }
