@@ -46,7 +46,7 @@ FUZZ_TIME ?= 10
 FUZZ_SEED ?= 1
 FUZZ_TARGETS = config pressure_table
 
-.PHONY: all deps configure build install run test check check-sanitize san-build fuzz bench baselines clean
+.PHONY: all deps configure build install run test check check-sanitize san-build fuzz fuzz-run bench baselines clean
 
 all: build
 
@@ -68,7 +68,7 @@ run: build
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 	@$(MAKE) check-sanitize
-	@$(MAKE) fuzz
+	@$(MAKE) fuzz-run
 
 check: test
 
@@ -87,6 +87,10 @@ check-sanitize: san-build
 # tests/fuzz/seeds/), the targets side by side; a crash stops make with the input saved as
 # $(SAN_BUILD_DIR)/fuzz-<target>-crash-<hash>: add it to tests/fuzz/regressions/<target>/.
 fuzz: san-build
+	@$(MAKE) fuzz-run
+
+# The fuzzing of an existing sanitizer build (make test's last part).
+fuzz-run:
 	@for target in $(FUZZ_TARGETS); do \
 	  corpus=$(SAN_BUILD_DIR)/fuzz-corpus/$$target; log=$(SAN_BUILD_DIR)/fuzz-$$target.log; \
 	  mkdir -p $$corpus || exit 1; \
