@@ -124,6 +124,16 @@ function(pistonopt_precompile target)
 endfunction()
 # --- end precompiled headers ---
 
+# In a find_program VALIDATOR function(result candidate): the candidate python3
+# is rejected unless it imports `module`.
+macro(pistonopt_require_python_module result candidate module)
+  execute_process(COMMAND ${candidate} -c "import ${module}" RESULT_VARIABLE status
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(NOT status EQUAL 0)
+    set(${result} FALSE PARENT_SCOPE)
+  endif()
+endmacro()
+
 function(pistonopt_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                            -Wno-sign-conversion)
@@ -364,11 +374,7 @@ if(PISTONOPT_BUILD_TESTS)
   # it, else any (the test then says what is missing, as it does without
   # Chromium; make deps installs both).
   function(pistonopt_python_has_matplotlib result candidate)
-    execute_process(COMMAND ${candidate} -c "import matplotlib.image" RESULT_VARIABLE status
-                    OUTPUT_QUIET ERROR_QUIET)
-    if(NOT status EQUAL 0)
-      set(${result} FALSE PARENT_SCOPE)
-    endif()
+    pistonopt_require_python_module(${result} ${candidate} matplotlib.image)
   endfunction()
   find_program(PISTONOPT_BROWSER_TEST_PYTHON NAMES python3
                VALIDATOR pistonopt_python_has_matplotlib)
@@ -383,26 +389,25 @@ if(PISTONOPT_BUILD_TESTS)
                      ${CMAKE_CURRENT_BINARY_DIR}/browser-test)
     set_tests_properties(report_in_browser PROPERTIES LABELS browser TIMEOUT 300)
   endif()
-  # simulate --vtk read back (tests/vtk): with VTK's own XML reader when a
-  # python3 imports vtk (Debian: python3-vtk9), else by its XML and base64 only.
+  # simulate --vtk read back (tests/vtk; a unit test, so not in a tree without
+  # them): with VTK's own XML reader when a python3 imports vtk (Debian:
+  # python3-vtk9), else by its XML and base64 only.
   function(pistonopt_python_has_vtk result candidate)
-    execute_process(COMMAND ${candidate} -c "import vtk" RESULT_VARIABLE status
-                    OUTPUT_QUIET ERROR_QUIET)
-    if(NOT status EQUAL 0)
-      set(${result} FALSE PARENT_SCOPE)
-    endif()
+    pistonopt_require_python_module(${result} ${candidate} vtk)
   endfunction()
-  find_program(PISTONOPT_VTK_PYTHON NAMES python3 VALIDATOR pistonopt_python_has_vtk)
   set(vtk_test ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk/vtk_series_matches_cycle.py
                $<TARGET_FILE:pistonopt> ${CMAKE_CURRENT_SOURCE_DIR}
                ${CMAKE_CURRENT_BINARY_DIR}/vtk-test)
-  if(NOT PISTONOPT_UNIT_TESTS)  # a unit test: the sanitizer build's
-  elseif(PISTONOPT_VTK_PYTHON)
-    add_test(NAME vtk_series_matches_cycle COMMAND ${PISTONOPT_VTK_PYTHON} ${vtk_test} --vtk-reader)
-  elseif(PISTONOPT_SCRIPT_PYTHON)
-    message(STATUS "vtk_series_matches_cycle without VTK's reader: no python3 imports vtk "
-                   "(Debian: python3-vtk9)")
-    add_test(NAME vtk_series_matches_cycle COMMAND ${PISTONOPT_SCRIPT_PYTHON} ${vtk_test})
+  if(PISTONOPT_UNIT_TESTS)
+    find_program(PISTONOPT_VTK_PYTHON NAMES python3 VALIDATOR pistonopt_python_has_vtk)
+    if(PISTONOPT_VTK_PYTHON)
+      add_test(NAME vtk_series_matches_cycle
+               COMMAND ${PISTONOPT_VTK_PYTHON} ${vtk_test} --vtk-reader)
+    elseif(PISTONOPT_SCRIPT_PYTHON)
+      message(STATUS "vtk_series_matches_cycle without VTK's reader: no python3 imports vtk "
+                     "(Debian: python3-vtk9)")
+      add_test(NAME vtk_series_matches_cycle COMMAND ${PISTONOPT_SCRIPT_PYTHON} ${vtk_test})
+    endif()
   endif()
   if(TEST vtk_series_matches_cycle)
     set_tests_properties(vtk_series_matches_cycle PROPERTIES LABELS unit TIMEOUT 120)

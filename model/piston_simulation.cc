@@ -405,9 +405,11 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
       // An accelerated trial whose residual grows tenfold is rejected as a
       // failed one would be (its state would mislead the mixer's history); the
       // plain cycle's end is always taken.
-      const double trial_res =
-          std::max(pose_residual(scaled_residual(c, trial)), c.totals.content_periodic_residual);
-      if (fallback != 2 && trial_res > kContentRejectGrowth * std::max(res, content_res)) {
+      const DynamicsState r_trial = scaled_residual(c, trial);
+      const double res_trial = pose_residual(r_trial);
+      const double content_trial = c.totals.content_periodic_residual;
+      if (fallback != 2 &&
+          std::max(res_trial, content_trial) > kContentRejectGrowth * std::max(res, content_res)) {
         fallback = mixer.depth() > 1 ? 1 : 2;
         continue;
       }
@@ -415,9 +417,9 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
       x = next;
       y = trial;
       current = std::move(c);
-      r = scaled_residual(current, y);
-      res = pose_residual(r);
-      content_res = current.totals.content_periodic_residual;
+      r = r_trial;
+      res = res_trial;
+      content_res = content_trial;
       report("anderson", std::max(res, content_res));
     }
     result.periodic_state.assign(y.data(), y.data() + 8);

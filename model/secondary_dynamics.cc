@@ -114,14 +114,19 @@ double SecondaryDynamics::scaled_norm(const StepInput& in, const Eigen::Vector2d
   return std::max(std::abs(r[0]) / scale, std::abs(r[1]) / (scale * L));
 }
 
+double SecondaryDynamics::update_size(const Eigen::Vector2d& dq) const {
+  const double c = options_.piston.clearance_m, L = options_.piston.length_m;
+  return std::max(std::abs(dq[0]) / c, std::abs(dq[1]) * L / c);
+}
+
+Eigen::Vector2d SecondaryDynamics::limited_update(const Eigen::Vector2d& dq) const {
+  const double size = update_size(dq);
+  return size > newton_.max_step ? Eigen::Vector2d(dq * (newton_.max_step / size)) : dq;
+}
+
 Eigen::Vector2d SecondaryDynamics::free_flight_start(const Eigen::Vector2d& q,
                                                      const Eigen::Vector2d& r, double c0) const {
-  Eigen::Vector2d dq = -(mass_ * (c0 * c0 / (dt_ * dt_))).inverse() * r;
-  // No further than a Newton update may go.
-  const double c = options_.piston.clearance_m, L = options_.piston.length_m;
-  const double size = std::max(std::abs(dq[0]) / c, std::abs(dq[1]) * L / c);
-  if (size > newton_.max_step) dq *= newton_.max_step / size;
-  return q + dq;
+  return q + limited_update(-(mass_ * (c0 * c0 / (dt_ * dt_))).inverse() * r);
 }
 
 Eigen::Vector2d SecondaryDynamics::residual(int step, const Eigen::Vector2d& q,
@@ -344,7 +349,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       int it = 0;
       for (; !converged && it < newton_.max_iterations && std::isfinite(norm); ++it) {
         Eigen::Vector2d dq = -J.partialPivLu().solve(r);
-        const double size = std::max(std::abs(dq[0]) / cl, std::abs(dq[1]) * L / cl);
+        const double size = update_size(dq);
         if (!std::isfinite(size)) break;
         if (newton_.accept_small_update && have_ref && size < kSmallUpdate) {
           // Residual left by the full Newton update, <= (1/2) |dJ/dq| |dq|^2 in the
@@ -417,7 +422,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
             break;
           }
         }
-        if (size > newton_.max_step) dq *= newton_.max_step / size;
+        dq = limited_update(dq);
         // This iterate (the film was last evaluated at q), the reference of the
         // next update's small-update test.
         const Eigen::Matrix2d J_iterate = J;
@@ -483,8 +488,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
     // first trial converged) but was that small: the Newton matrix of the
     // iterate before it serves (no extra Jacobian).
     if (!jacobian_current && sensitivity) {
-      const double moved =
-          std::max(std::abs(q[0] - q_jacobian[0]) / cl, std::abs(q[1] - q_jacobian[1]) * L / cl);
+      const double moved = update_size(q - q_jacobian);
       if (!(newton_.accept_small_update && moved < kSmallUpdate)) {
         J = jacobian_at(q);
         q_jacobian = q;

@@ -153,6 +153,10 @@ class SecondaryDynamics {
   void film_jacobians(const StepInput& in, const Eigen::Vector2d& q, const Eigen::Vector2d& v,
                       Eigen::Matrix2d& Gq, Eigen::Matrix2d& Gv);
   double scaled_norm(const StepInput& in, const Eigen::Vector2d& r, const FilmLoad& load) const;
+  // A pose change in clearances: max(|dx| / c, |dphi| L / c).
+  double update_size(const Eigen::Vector2d& dq) const;
+  // dq, shortened to StepNewtonOptions::max_step if it is longer.
+  Eigen::Vector2d limited_update(const Eigen::Vector2d& dq) const;
   // The pose at which pose q's residual r would vanish if the film carried no
   // load change (the Newton step of the inertia alone, M c0 / dt^2). Where the
   // film ruptures completely its load drops to zero at a kink, and the Newton

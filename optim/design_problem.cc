@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "model/number_format.h"
+#include "optim/names.h"
 #include "optim/nearest_start.h"
 
 namespace pistonopt {
@@ -38,10 +39,7 @@ const char* to_string(DesignStatus status) {
 }
 
 std::optional<DesignStatus> parse_design_status(std::string_view text) {
-  for (const DesignStatus status : design_statuses()) {
-    if (text == to_string(status)) return status;
-  }
-  return std::nullopt;
+  return value_named<DesignStatus>(text, design_statuses());
 }
 
 const std::vector<DesignStatus>& design_statuses() {
@@ -87,11 +85,7 @@ const char* to_string(WarmStartMode mode) {
 }
 
 std::optional<WarmStartMode> parse_warm_start_mode(std::string_view text) {
-  for (const WarmStartMode mode :
-       {WarmStartMode::nearest, WarmStartMode::baseline, WarmStartMode::none}) {
-    if (text == to_string(mode)) return mode;
-  }
-  return std::nullopt;
+  return value_named(text, {WarmStartMode::nearest, WarmStartMode::baseline, WarmStartMode::none});
 }
 
 DesignProblem::DesignProblem(std::vector<DesignVariable> variables, std::string objective_figure,

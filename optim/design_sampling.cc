@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "optim/names.h"
+
 namespace pistonopt {
 namespace {
 
@@ -39,11 +41,8 @@ const char* to_string(SamplingMethod method) {
 }
 
 std::optional<SamplingMethod> parse_sampling_method(std::string_view text) {
-  for (const SamplingMethod m : {SamplingMethod::sobol, SamplingMethod::lhs, SamplingMethod::grid,
-                                 SamplingMethod::saltelli, SamplingMethod::morris}) {
-    if (text == to_string(m)) return m;
-  }
-  return std::nullopt;
+  return value_named(text, {SamplingMethod::sobol, SamplingMethod::lhs, SamplingMethod::grid,
+                            SamplingMethod::saltelli, SamplingMethod::morris});
 }
 
 UnitPoints sobol_points(int dimension, int count, std::uint64_t seed) {

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "optim/driver_internal.h"
+#include "optim/names.h"
 
 namespace pistonopt {
 namespace driver_detail {
@@ -180,10 +181,7 @@ const char* to_string(Algorithm algorithm) {
 }
 
 std::optional<Algorithm> parse_algorithm(std::string_view text) {
-  for (const Algorithm algorithm : driver_algorithms()) {
-    if (text == to_string(algorithm)) return algorithm;
-  }
-  return std::nullopt;
+  return value_named<Algorithm>(text, driver_algorithms());
 }
 
 // A function-local static: safe to use during static initialisation (e.g. by a

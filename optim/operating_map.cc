@@ -7,6 +7,7 @@
 
 #include "model/number_format.h"
 #include "optim/figures.h"
+#include "optim/names.h"
 
 namespace pistonopt {
 namespace {
@@ -30,10 +31,7 @@ const char* to_string(PointAggregate aggregate) {
 }
 
 std::optional<PointAggregate> parse_point_aggregate(std::string_view text) {
-  for (const PointAggregate a : {PointAggregate::weighted_mean, PointAggregate::max}) {
-    if (text == to_string(a)) return a;
-  }
-  return std::nullopt;
+  return value_named(text, {PointAggregate::weighted_mean, PointAggregate::max});
 }
 
 std::string point_figure(std::string_view point, std::string_view figure) {

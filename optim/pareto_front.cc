@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "model/number_format.h"
+#include "optim/names.h"
 #include "optim/pareto.h"
 #include "optim/pareto_internal.h"
 
@@ -54,10 +55,7 @@ const char* to_string(ParetoMethod method) {
 }
 
 std::optional<ParetoMethod> parse_pareto_method(std::string_view text) {
-  for (const ParetoMethod method : pareto_methods()) {
-    if (text == to_string(method)) return method;
-  }
-  return std::nullopt;
+  return value_named<ParetoMethod>(text, pareto_methods());
 }
 
 const std::vector<ParetoMethod>& pareto_methods() {

@@ -8,11 +8,7 @@
 # the PATH that imports NumPy (a pyenv or virtualenv python without it is passed
 # over for the system's).
 function(pistonopt_python_has_numpy result candidate)
-  execute_process(COMMAND ${candidate} -c "import numpy" RESULT_VARIABLE status
-                  OUTPUT_QUIET ERROR_QUIET)
-  if(NOT status EQUAL 0)
-    set(${result} FALSE PARENT_SCOPE)
-  endif()
+  pistonopt_require_python_module(${result} ${candidate} numpy)
 endfunction()
 if(NOT Python3_EXECUTABLE)
   find_program(PISTONOPT_PYTHON3 NAMES python3 VALIDATOR pistonopt_python_has_numpy)

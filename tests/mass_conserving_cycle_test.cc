@@ -67,6 +67,20 @@ TEST(MassConservingCycleSlow, TheBaseOrbitIsPeriodicInPosesAndContents) {
   EXPECT_LE(s.cycles, 20);
 }
 
+// At 1 mPa s an accelerated trial of the orbit search runs through complete
+// rupture to a cycle far from the orbit (residual 0.41 against 8.5e-3). Taken
+// into the mixer's history it derails the search (34 cycles); rejected, as
+// the search does with a trial whose residual grows tenfold, the orbit is
+// found in 13, the figures the same.
+TEST(MassConservingCycleSlow, AFarOffTrialCycleDoesNotDerailTheOrbitSearch) {
+  const PistonModelOptions o =
+      coarse_mass_conserving({"numerics.grid=thesis", "lubricant.viscosity_Pa_s=0.001"});
+  const SimulationSummary s = simulate(o).summary;
+  ASSERT_TRUE(s.converged()) << s.message;
+  EXPECT_LE(s.content_periodic_residual, o.numerics.periodic_tolerance);
+  EXPECT_LE(s.cycles, 20);
+}
+
 // The film load's Jacobian at a step (film, contact and friction, the
 // cavitation split held) against central differences of whole evaluations:
 // the step's Newton matrix uses d_pose + (c0 / dt) d_rate.
