@@ -152,6 +152,7 @@ add_library(pistonopt::model ALIAS pistonopt_model)
 # pistonopt::<layer>.
 function(pistonopt_public_headers target layer)
   file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.h)
+  list(FILTER headers EXCLUDE REGEX ".*/optim/plugin/.*")  # the drivers plug-in's own
   target_sources(${target} PUBLIC FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                  FILES ${headers})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer})
@@ -165,16 +166,37 @@ pistonopt_precompile(pistonopt_model <Eigen/Core> <Eigen/SparseCore>)
 # pistonopt_optim: key registry, figures, design problem, drivers, Pareto,
 # designs of experiments and sensitivity indices (Boost.Random's Sobol); the
 # optimisation libraries are private, no file format is read or written here.
+# Ceres and pagmo2 are not linked: they are in the drivers plug-in below,
+# loaded at first use (optim/driver_library.h).
 file(GLOB PISTONOPT_OPTIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/optim/*.cc)
 add_library(pistonopt_optim ${PISTONOPT_OPTIM_SOURCES})
 add_library(pistonopt::optim ALIAS pistonopt_optim)
 pistonopt_public_headers(pistonopt_optim optim)
 target_link_libraries(pistonopt_optim PUBLIC pistonopt::model
-                                      PRIVATE ${PISTONOPT_NLOPT_TARGET} Ceres::ceres Pagmo::pagmo
-                                              Boost::headers)
+                                      PRIVATE ${PISTONOPT_NLOPT_TARGET} Boost::headers
+                                              ${CMAKE_DL_LIBS})
+# Where the drivers plug-in is looked for after the host's places: the install
+# tree's LIBDIR/pistonopt, then this build tree.
+target_compile_definitions(pistonopt_optim PRIVATE
+    PISTONOPT_DRIVERS_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/pistonopt"
+    PISTONOPT_DRIVERS_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 pistonopt_warnings(pistonopt_optim)
 pistonopt_precompile(pistonopt_optim <Eigen/Core> <Eigen/SparseCore>)
 pistonopt_fuzz_coverage(pistonopt_optim)
+
+# The drivers plug-in, libpistonopt_drivers.so beside the executable: Ceres and
+# pagmo2 behind plain callbacks (optim/plugin/), so that a process that does not
+# run them does not load them. Only its entry is exported.
+file(GLOB PISTONOPT_DRIVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/optim/plugin/*.cc)
+add_library(pistonopt_drivers MODULE ${PISTONOPT_DRIVERS_SOURCES})
+target_include_directories(pistonopt_drivers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pistonopt_drivers PRIVATE Ceres::ceres Pagmo::pagmo)
+set_target_properties(pistonopt_drivers PROPERTIES PREFIX "lib" OUTPUT_NAME pistonopt_drivers
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+pistonopt_warnings(pistonopt_drivers)
+# Everything that links the design layer finds the plug-in built.
+add_dependencies(pistonopt_optim pistonopt_drivers)
 
 # pistonopt_app: TOML, CSV and JSON, reports and plots, the commands of the CLI.
 file(GLOB_RECURSE PISTONOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
@@ -248,6 +270,7 @@ install(TARGETS pistonopt_model pistonopt_optim pistonopt_app EXPORT pistonoptTa
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         FILE_SET HEADERS DESTINATION ${PISTONOPT_INSTALL_INCLUDEDIR})
 install(TARGETS pistonopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS pistonopt_drivers LIBRARY DESTINATION ${PISTONOPT_INSTALL_PLUGINDIR})
 if(TARGET pistonopt_mpi)
   install(TARGETS pistonopt_mpi LIBRARY DESTINATION ${PISTONOPT_INSTALL_PLUGINDIR})
 endif()
@@ -514,6 +537,7 @@ if(PISTONOPT_BUILD_TESTS AND NOT PISTONOPT_SANITIZE)
                    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
                    -DCXX=${CMAKE_CXX_COMPILER} -DPLOTS_DIR=${PISTONOPT_INSTALL_PLOTSDIR}
+                   -DPLUGIN_DIR=${PISTONOPT_INSTALL_PLUGINDIR} -DREADELF=${CMAKE_READELF}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test.cmake)
   set_tests_properties(install_example PROPERTIES LABELS install TIMEOUT 300)
 endif()

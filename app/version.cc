@@ -7,6 +7,7 @@
 
 #include "app/build_commit.h"  // generated at every build (CMakeLists.txt)
 #include "app/cluster/ranks.h"
+#include "optim/driver_library.h"
 #include "optim/library_versions.h"
 
 namespace pistonopt {
@@ -46,6 +47,8 @@ std::string version_text() {
   // Loaded under an MPI launcher only (app/cluster/ranks.h), so named, not asked.
   const std::optional<std::string> mpi = cluster::mpi_plugin_file();
   text += "MPI plug-in: " + mpi.value_or(std::string("none (built without MPI)")) + "\n";
+  const std::optional<std::filesystem::path> drivers = driver_library_file();
+  text += "drivers plug-in: " + (drivers ? drivers->string() : std::string("not found")) + "\n";
   return text;
 }
 

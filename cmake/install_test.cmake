@@ -1,11 +1,13 @@
 # The install test (ctest install_example): installs the build into a fresh
 # prefix (and nothing outside it), builds examples/cpp against the installed package and runs it on
 # configs/base.toml, then runs the installed pistonopt with --plot, which must
-# read the installed gnuplot scripts.
+# read the installed gnuplot scripts, and checks that it links neither Ceres nor
+# pagmo2 and finds the installed drivers plug-in that has them.
 #
 #   cmake -DBUILD_DIR=build -DSOURCE_DIR=. -DWORK_DIR=build/install-test -DCXX=c++
-#         -DPLOTS_DIR=share/pistonopt/plots -P cmake/install_test.cmake
-foreach(var BUILD_DIR SOURCE_DIR WORK_DIR CXX PLOTS_DIR)
+#         -DPLOTS_DIR=share/pistonopt/plots -DPLUGIN_DIR=lib/pistonopt
+#         -DREADELF=/usr/bin/readelf -P cmake/install_test.cmake
+foreach(var BUILD_DIR SOURCE_DIR WORK_DIR CXX PLOTS_DIR PLUGIN_DIR READELF)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "install_test.cmake: -D${var}= is required")
   endif()
@@ -52,5 +54,22 @@ string(FIND "${redraw}" "load '${prefix}/${PLOTS_DIR}/cycle.gp'" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "the installed pistonopt did not plot with ${prefix}/${PLOTS_DIR}:\n"
                       "${redraw}")
+endif()
+
+# Only the drivers plug-in loads Ceres and pagmo2 (optim/driver_library.h): the
+# executable does not need them, and finds the installed plug-in.
+run(${READELF} --dynamic ${prefix}/bin/pistonopt)
+string(REGEX MATCHALL "\\(NEEDED\\)[^\n]*" needed "${out}")
+if(NOT needed)
+  message(FATAL_ERROR "readelf --dynamic ${prefix}/bin/pistonopt listed no NEEDED library:\n${out}")
+endif()
+if(needed MATCHES "ceres|pagmo|glog|cholmod")
+  message(FATAL_ERROR "the installed pistonopt links the drivers' libraries itself:\n${needed}")
+endif()
+# The build tree is not consulted first: the installed one is beside the executable.
+run(${prefix}/bin/pistonopt --version)
+if(NOT out MATCHES "drivers plug-in: ${prefix}/${PLUGIN_DIR}/libpistonopt_drivers.so\n")
+  message(FATAL_ERROR "the installed pistonopt did not load ${prefix}/${PLUGIN_DIR}/"
+                      "libpistonopt_drivers.so:\n${out}")
 endif()
 message(STATUS "installed into ${prefix}: the example and the installed pistonopt ran")

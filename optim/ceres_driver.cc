@@ -30,9 +30,8 @@
 // 2n for the Jacobian per iteration), function_tolerance = ftol_rel,
 // parameter_tolerance = xtol_rel; an IterationCallback ends the run on `stop`
 // or the deadline, and the residual functor refuses to evaluate beyond the
-// evaluation budget.
-
-#include <ceres/ceres.h>
+// evaluation budget. Ceres itself is called in the drivers plug-in
+// (optim/driver_library.h, optim/plugin/least_squares.cc).
 
 #include <algorithm>
 #include <cmath>
@@ -43,6 +42,7 @@
 #include <vector>
 
 #include "optim/driver_internal.h"
+#include "optim/driver_library.h"
 
 namespace pistonopt::driver_detail {
 namespace {
@@ -81,6 +81,8 @@ class DesignScaling {
   std::vector<double> lower_, range_, start_, u0_;
 };
 
+// r_0 = sqrt(f / f_ref), r_i = sqrt(w) softplus(c_i); false for a design that
+// cannot be evaluated (a failed tracker, the budget used, an interruption).
 class CeresResiduals {
  public:
   CeresResiduals(Tracker& tracker, const DesignScaling& scaling, double reference, double weight)
@@ -89,11 +91,11 @@ class CeresResiduals {
         reference_(reference),
         sqrt_weight_(std::sqrt(weight)) {}
 
-  bool operator()(double const* const* parameters, double* residuals) const {
+  bool operator()(const double* u, double* residuals) const {
     Tracker& t = tracker_;
     try {
       if (t.failed()) return false;
-      const std::vector<double> design = scaling_.design(parameters[0]);
+      const std::vector<double> design = scaling_.design(u);
       if (t.over_budget(design)) t.interrupt(OptimiserStatus::max_evaluations);
       if (t.interrupted()) return false;
       const Evaluation e = t.evaluate(design);
@@ -121,18 +123,6 @@ class CeresResiduals {
   double sqrt_weight_;
 };
 
-class CeresMonitor : public ceres::IterationCallback {
- public:
-  explicit CeresMonitor(Tracker& tracker) : tracker_(tracker) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    if (tracker_.failed() || tracker_.interrupted()) return ceres::SOLVER_ABORT;
-    return ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  Tracker& tracker_;
-};
-
 // The reference objective f_ref (positive: the residual is sqrt(f / f_ref)),
 // set as the tracker's reference.
 double positive_reference(const DriverOptions& options, Tracker& t, std::string& note) {
@@ -146,92 +136,71 @@ double positive_reference(const DriverOptions& options, Tracker& t, std::string&
   return reference;
 }
 
-ceres::Solver::Options solver_options(const DriverOptions& options, const Tracker& t, std::size_t n,
-                                      CeresMonitor* monitor) {
-  ceres::Solver::Options solver;
-  solver.minimizer_type = ceres::TRUST_REGION;
-  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.min_lm_diagonal = 1.0;  // D = I: Levenberg damping (see above)
-  solver.max_lm_diagonal = 1.0;
-  solver.max_num_iterations = std::max(1, options.max_evaluations / (2 * static_cast<int>(n) + 1));
-  solver.function_tolerance = options.ftol_rel;
-  solver.parameter_tolerance = options.xtol_rel;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
-  solver.minimizer_progress_to_stdout = false;
-  if (t.has_deadline()) solver.max_solver_time_in_seconds = std::max(t.remaining_time_s(), 1e-3);
-  solver.callbacks.push_back(monitor);
-  return solver;
+LeastSquaresProblem least_squares_problem(const DriverOptions& options, const Tracker& t,
+                                          std::vector<double> u0, std::size_t m) {
+  LeastSquaresProblem p;
+  const std::size_t n = u0.size();
+  p.start = std::move(u0);
+  p.residuals = static_cast<int>(m + 1);
+  p.lower = 1.0;
+  p.upper = 2.0;
+  p.relative_step = options.ceres_relative_step;
+  p.max_iterations = std::max(1, options.max_evaluations / (2 * static_cast<int>(n) + 1));
+  p.function_tolerance = options.ftol_rel;
+  p.parameter_tolerance = options.xtol_rel;
+  if (t.has_deadline()) p.time_limit_s = std::max(t.remaining_time_s(), 1e-3);
+  return p;
 }
 
-OptimiserStatus ceres_status(const Tracker& t, const ceres::Solver::Summary& summary) {
+OptimiserStatus ceres_status(const Tracker& t, const LeastSquaresOutcome& outcome) {
   if (t.interruption()) return *t.interruption();
   if (t.has_deadline() && t.remaining_time_s() <= 0.0) return OptimiserStatus::max_time;
-  switch (summary.termination_type) {
-    case ceres::CONVERGENCE:
-    case ceres::USER_SUCCESS:
+  switch (outcome.end) {
+    case LeastSquaresOutcome::End::converged:
       return OptimiserStatus::converged;
-    case ceres::NO_CONVERGENCE:
+    case LeastSquaresOutcome::End::iteration_limit:
       return OptimiserStatus::max_evaluations;
-    default:
-      return OptimiserStatus::failure;
+    case LeastSquaresOutcome::End::failure:
+      break;
   }
+  return OptimiserStatus::failure;
 }
 
 std::string ceres_message(OptimiserStatus status, const Tracker& t,
-                          const ceres::Solver::Summary& summary, const std::string& note) {
+                          const LeastSquaresOutcome& outcome, const std::string& note) {
   std::ostringstream msg;
   msg << "Ceres: ";
   if (status == OptimiserStatus::forced_stop || status == OptimiserStatus::max_time ||
       (status == OptimiserStatus::max_evaluations && t.interruption())) {
     msg << interruption_text(status);  // Ceres' own message says "callback aborted"
   } else {
-    msg << summary.message;
+    msg << outcome.message;
   }
-  msg << "; " << std::max(0, summary.num_successful_steps) << " successful and "
-      << std::max(0, summary.num_unsuccessful_steps) << " unsuccessful steps, " << t.requested()
-      << " designs" << note;
+  msg << "; " << outcome.successful_steps << " successful and " << outcome.unsuccessful_steps
+      << " unsuccessful steps, " << t.requested() << " designs" << note;
   return msg.str();
 }
 
 }  // namespace
 
 void run_ceres(const DriverOptions& options, Tracker& t, OptimiserResult& result) {
+  const DriverLibrary& library = driver_library();
   DesignProblem& problem = t.problem();
-  const std::size_t n = problem.dimension();
-  const std::size_t m = problem.constraint_count();
-
   std::string note;
   const double reference = positive_reference(options, t, note);
   const DesignScaling scaling(problem, t.start());
-  std::vector<double> u = scaling.u0();
-
-  ceres::NumericDiffOptions diff;
-  diff.relative_step_size = options.ceres_relative_step;
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<CeresResiduals, ceres::CENTRAL>(
-      new CeresResiduals(t, scaling, reference, options.penalty_weight), ceres::TAKE_OWNERSHIP,
-      diff);
-  cost->AddParameterBlock(static_cast<int>(n));
-  cost->SetNumResiduals(static_cast<int>(m + 1));
-
-  ceres::Problem least_squares;
-  least_squares.AddResidualBlock(cost, nullptr, u.data());
-  for (std::size_t j = 0; j < n; ++j) {
-    least_squares.SetParameterLowerBound(u.data(), static_cast<int>(j), 1.0);
-    least_squares.SetParameterUpperBound(u.data(), static_cast<int>(j), 2.0);
-  }
-
-  CeresMonitor monitor(t);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(options, t, n, &monitor), &least_squares, &summary);
+  const CeresResiduals residuals(t, scaling, reference, options.penalty_weight);
+  const std::function<bool()> keep_going = [&t] { return !(t.failed() || t.interrupted()); };
+  const LeastSquaresOutcome outcome = library.least_squares(
+      least_squares_problem(options, t, scaling.u0(), problem.constraint_count()),
+      [&residuals](const double* u, double* r) { return residuals(u, r); }, keep_going);
   t.rethrow_if_failed();
 
-  result.status = ceres_status(t, summary);
+  result.status = ceres_status(t, outcome);
   // Re-check the returned point (only if evaluated).
-  const std::vector<double> x = scaling.design(u.data());
+  const std::vector<double> x = scaling.design(outcome.solution.data());
   if (t.was_visited(x)) t.evaluate_only(x);
-  result.message = ceres_message(result.status, t, summary, note);
+  result.message = ceres_message(result.status, t, outcome, note);
 }
 
 }  // namespace pistonopt::driver_detail

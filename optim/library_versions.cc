@@ -1,11 +1,11 @@
 #include "optim/library_versions.h"
 
-#include <ceres/version.h>
-
 #include <Eigen/Core>
 #include <boost/version.hpp>
 #include <nlopt.hpp>
-#include <pagmo/config.hpp>
+#include <stdexcept>
+
+#include "optim/driver_library.h"
 
 namespace pistonopt {
 
@@ -15,12 +15,19 @@ std::vector<std::pair<std::string, std::string>> design_library_versions() {
   const auto dotted = [](int a, int b, int c) {
     return std::to_string(a) + "." + std::to_string(b) + "." + std::to_string(c);
   };
+  // Without the plug-in the drivers cannot run; --version still answers.
+  std::string ceres = "unknown (no drivers plug-in)", pagmo = ceres;
+  try {
+    ceres = driver_library().ceres_version;
+    pagmo = driver_library().pagmo_version;
+  } catch (const std::runtime_error&) {
+  }
   return {
       {"Eigen", dotted(EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
       {"Boost", dotted(BOOST_VERSION / 100000, BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100)},
       {"NLopt", dotted(major, minor, bugfix)},
-      {"Ceres", CERES_VERSION_STRING},
-      {"pagmo2", PAGMO_VERSION}};
+      {"Ceres", ceres},
+      {"pagmo2", pagmo}};
 }
 
 }  // namespace pistonopt

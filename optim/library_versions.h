@@ -9,7 +9,8 @@
 namespace pistonopt {
 
 // {name, version} of Eigen, Boost, NLopt (the library linked, at run time),
-// Ceres and pagmo2, in that order.
+// Ceres and pagmo2 (those of the drivers plug-in, which this loads:
+// optim/driver_library.h), in that order.
 std::vector<std::pair<std::string, std::string>> design_library_versions();
 
 }  // namespace pistonopt

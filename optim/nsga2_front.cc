@@ -1,15 +1,11 @@
-// NSGA-II (pagmo2) for the Pareto front of optim/pareto_front.h.
+// NSGA-II (pagmo2, in the drivers plug-in: optim/driver_library.h) for the
+// Pareto front of optim/pareto_front.h.
 #include <cmath>
 #include <optional>
-#include <pagmo/algorithms/nsga2.hpp>
-#include <pagmo/bfe.hpp>
-#include <pagmo/population.hpp>
-#include <pagmo/problem.hpp>
-#include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
+#include "optim/driver_library.h"
 #include "optim/parallel.h"
 #include "optim/pareto_internal.h"
 
@@ -36,77 +32,55 @@ std::vector<double> penalised(const ParetoOptions& options, const Evaluation& e,
   return {f, f};
 }
 
-struct NsgaProblem {
-  DesignProblem* problem = nullptr;
-  const ParetoOptions* options = nullptr;
-
-  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    return penalised(*options, problem->evaluate(x), problem->feasibility_tolerance());
-  }
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    return {problem->lower(), problem->upper()};
-  }
-  pagmo::vector_double::size_type get_nobj() const { return 2; }
-  std::string get_name() const { return "pistonopt design problem"; }
-};
-
-// Batch evaluation on `jobs` threads of our own (not TBB's pool), so --jobs
-// means what it says; the values do not depend on the thread that computes them.
-struct JobsBfe {
-  int jobs = 1;
-  pagmo::vector_double operator()(const pagmo::problem& p, const pagmo::vector_double& dvs) const {
-    const NsgaProblem* udp = p.extract<NsgaProblem>();
-    if (udp == nullptr) throw std::invalid_argument("JobsBfe: not a pistonopt problem");
-    const std::size_t dim = p.get_nx();
-    const int n = static_cast<int>(dvs.size() / dim);
-    pagmo::vector_double out(static_cast<std::size_t>(n) * 2);
-    parallel_for(n, jobs, [&](int i) {
-      const auto first = dvs.begin() + static_cast<std::ptrdiff_t>(i * dim);
-      const pagmo::vector_double f =
-          udp->fitness(pagmo::vector_double(first, first + static_cast<std::ptrdiff_t>(dim)));
-      out[static_cast<std::size_t>(2 * i)] = f[0];
-      out[static_cast<std::size_t>(2 * i + 1)] = f[1];
-    });
-    return out;
-  }
-  std::string get_name() const { return "pistonopt threads"; }
-};
+// The penalised objectives of designs stacked row by row, on `jobs` threads of
+// our own (not TBB's pool), so --jobs means what it says; the values do not
+// depend on the thread that computes them.
+std::vector<double> batch_fitness(DesignProblem& problem, const ParetoOptions& options,
+                                  const std::vector<double>& designs) {
+  const std::size_t dim = problem.dimension();
+  const int n = static_cast<int>(designs.size() / dim);
+  std::vector<double> out(static_cast<std::size_t>(n) * 2);
+  parallel_for(n, options.jobs, [&](int i) {
+    const auto first = designs.begin() + static_cast<std::ptrdiff_t>(i * dim);
+    const std::vector<double> x(first, first + static_cast<std::ptrdiff_t>(dim));
+    const std::vector<double> f =
+        penalised(options, problem.evaluate(x), problem.feasibility_tolerance());
+    out[static_cast<std::size_t>(2 * i)] = f[0];
+    out[static_cast<std::size_t>(2 * i + 1)] = f[1];
+  });
+  return out;
+}
 
 }  // namespace
 
 void run_nsga2(DesignProblem& problem, const ParetoOptions& options, const ParetoRunHooks& hooks,
                ParetoFront& out) {
-  NsgaProblem udp;
-  udp.problem = &problem;
-  udp.options = &options;
-  const pagmo::problem prob{udp};
-  const pagmo::bfe batch{JobsBfe{options.jobs}};
-  const double dim = static_cast<double>(problem.dimension());
-  // Deb's usual settings: crossover 0.9 with index 20, one mutated variable per
-  // design on average with index 20.
-  pagmo::nsga2 algorithm(1u, 0.9, 20.0, 1.0 / dim, 20.0, options.seed);
-  algorithm.set_bfe(batch);
-  pagmo::population population(
-      prob, batch, static_cast<pagmo::population::size_type>(options.population), options.seed);
+  const DriverLibrary& library = driver_library();
+  Nsga2Problem spec;
+  spec.lower = problem.lower();
+  spec.upper = problem.upper();
+  spec.population = options.population;
+  spec.generations = options.generations;
+  spec.seed = options.seed;
   // The baseline design replaces the first random one, so the front is at least
   // as good as the starting design.
-  const std::vector<double> initial = problem.initial();
-  population.set_xf(0, initial, udp.fitness(initial));
-  for (int g = 0; g < options.generations; ++g) {
-    if (hooks.stop && hooks.stop()) {
-      out.stopped = true;
-      break;
-    }
-    population = algorithm.evolve(population);
-    out.generations = g + 1;
-    if (hooks.progress) {
-      const auto front = feasible_front(problem.evaluations(), options);
-      hooks.progress("generation " + std::to_string(g + 1) + "/" +
-                     std::to_string(options.generations) + ": " +
-                     std::to_string(problem.simulations()) + " simulations, " +
-                     std::to_string(front.size()) + " non-dominated feasible designs");
-    }
-  }
+  spec.first_design = problem.initial();
+  Nsga2Hooks nsga_hooks;
+  nsga_hooks.stop = hooks.stop;
+  nsga_hooks.generation = [&](int generations) {
+    out.generations = generations;
+    if (!hooks.progress) return;
+    const auto front = feasible_front(problem.evaluations(), options);
+    hooks.progress("generation " + std::to_string(generations) + "/" +
+                   std::to_string(options.generations) + ": " +
+                   std::to_string(problem.simulations()) + " simulations, " +
+                   std::to_string(front.size()) + " non-dominated feasible designs");
+  };
+  const Nsga2Outcome outcome = library.nsga2(
+      spec,
+      [&](const std::vector<double>& designs) { return batch_fitness(problem, options, designs); },
+      nsga_hooks);
+  out.stopped = outcome.stopped;
 }
 
 }  // namespace pistonopt::pareto_detail

@@ -1,11 +1,11 @@
 #include "optim/pareto_front.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
-#include <pagmo/utils/hypervolume.hpp>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "model/number_format.h"
+#include "optim/driver_library.h"
 #include "optim/names.h"
 #include "optim/pareto.h"
 #include "optim/pareto_internal.h"
@@ -182,14 +183,13 @@ std::vector<Evaluation> feasible_front(const std::vector<Evaluation>& evaluation
 double hypervolume_2d(const std::vector<std::vector<double>>& points,
                       const std::vector<double>& ref) {
   if (ref.size() != 2) throw std::invalid_argument("hypervolume_2d: the reference needs 2 values");
-  std::vector<pagmo::vector_double> inside;
+  std::vector<std::array<double, 2>> inside;
   for (const auto& p : points) {
     if (p.size() != 2) throw std::invalid_argument("hypervolume_2d: points need 2 values");
-    if (p[0] < ref[0] && p[1] < ref[1]) inside.push_back(p);
+    if (p[0] < ref[0] && p[1] < ref[1]) inside.push_back({p[0], p[1]});
   }
   if (inside.empty()) return 0.0;
-  const pagmo::hypervolume hv(inside, true);
-  return hv.compute(ref);
+  return driver_library().hypervolume(inside, {ref[0], ref[1]});
 }
 
 std::vector<double> default_reference(const std::vector<std::vector<double>>& points) {

@@ -1,6 +1,5 @@
 #include "app/cluster/ranks.h"
 
-#include <dlfcn.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -13,6 +12,7 @@
 
 #include "app/cluster/mpi_plugin.h"
 #include "app/install_dirs.h"
+#include "optim/plugin_loading.h"
 
 namespace pistonopt::cluster {
 namespace {
@@ -37,40 +37,31 @@ Job& job() {
 std::vector<fs::path> plugin_candidates() {
   std::vector<fs::path> paths;
   if (const char* given = std::getenv("PISTONOPT_MPI_PLUGIN")) paths.emplace_back(given);
-  for (const fs::path& path :
-       {beside_executable(kPluginName),
-        beside_executable(fs::path(PISTONOPT_PLUGIN_FROM_BINDIR) / kPluginName)}) {
-    if (!path.empty()) paths.push_back(path);
-  }
+  const std::vector<fs::path> places = plugin_places(kPluginName);
+  paths.insert(paths.end(), places.begin(), places.end());
   return paths;
 }
 
-std::optional<fs::path> plugin_path() {
-  std::error_code ec;
-  for (const fs::path& path : plugin_candidates()) {
-    if (fs::is_regular_file(path, ec)) return path;
-  }
-  return std::nullopt;
-}
+std::optional<fs::path> plugin_path() { return first_existing(plugin_candidates()); }
 
 const PistonoptMpiPlugin* load_plugin() {
   const std::optional<fs::path> path = plugin_path();
   if (!path) {
-    std::string looked;
-    for (const fs::path& p : plugin_candidates())
-      looked += (looked.empty() ? "" : ", ") + p.string();
     throw ClusterError("started by an MPI launcher (" + launcher_variable().value_or("?") +
-                       ") but this pistonopt has no MPI plug-in (looked for " + looked +
+                       ") but this pistonopt has no MPI plug-in (looked for " +
+                       joined(plugin_candidates()) +
                        "): build it with Open MPI installed (libopenmpi-dev) or run without "
                        "mpirun");
   }
-  void* handle = ::dlopen(path->c_str(), RTLD_NOW | RTLD_GLOBAL);
-  if (handle == nullptr) {
-    throw ClusterError("cannot load the MPI plug-in " + path->string() + ": " + ::dlerror());
-  }
   using Entry = const PistonoptMpiPlugin* (*)();
-  const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "pistonopt_mpi_plugin"));
-  const PistonoptMpiPlugin* plugin = entry != nullptr ? entry() : nullptr;
+  Entry entry = nullptr;
+  try {
+    entry =
+        reinterpret_cast<Entry>(plugin_entry(*path, "pistonopt_mpi_plugin", SymbolScope::global));
+  } catch (const std::runtime_error& e) {
+    throw ClusterError(e.what());
+  }
+  const PistonoptMpiPlugin* plugin = entry();
   if (plugin == nullptr || plugin->abi_version != kPistonoptMpiAbi) {
     throw ClusterError("the MPI plug-in " + path->string() +
                        " belongs to another build of pistonopt (rebuild it)");

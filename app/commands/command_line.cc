@@ -17,7 +17,9 @@
 #include "app/commands/simulate_command.h"
 #include "app/commands/study_command.h"
 #include "app/commands/worker_command.h"
+#include "app/install_dirs.h"
 #include "app/version.h"
+#include "optim/driver_library.h"
 #include "optim/names.h"
 
 namespace pistonopt::cli {
@@ -177,12 +179,18 @@ int run_command_line(int argc, char** argv) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitError;
   }
+  add_driver_library_candidates(plugin_places(kDriverPluginName));
   CLI::App app{"pistonopt: piston lubrication simulator of a hermetic compressor"};
   app.require_subcommand(1);
-  std::string version = version_text();
-  version.pop_back();  // CLI11 ends it with a newline
-  app.set_version_flag("--version", version,
-                       "print the version, the commit, the compiler and the libraries, and exit");
+  // Asked only for --version: it loads the drivers plug-in for its libraries' versions.
+  app.set_version_flag(
+      "--version",
+      [] {
+        std::string version = version_text();
+        version.pop_back();  // CLI11 ends it with a newline
+        return version;
+      },
+      "print the version, the commit, the compiler and the libraries, and exit");
   // Command-line errors read like every other bad input: "error: ...".
   app.failure_message([](const CLI::App* command, const CLI::Error& e) {
     return "error: " + CLI::FailureMessage::simple(command, e);

@@ -6,6 +6,7 @@
 
 #include "app/fingerprint.h"
 #include "app/history.h"
+#include "optim/driver_library.h"
 #include "optim/drivers.h"
 #include "optim/near_optimal.h"
 #include "optim/operating_map.h"
@@ -79,6 +80,9 @@ RecordedProblem::RecordedProblem(const OptimiseConfig& config, const OptimiseRun
 
 OptimiseOutcome run_optimise(const OptimiseConfig& config, const OptimiseRunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  // Ceres is in the drivers plug-in: one that cannot be loaded stops the run
+  // before anything is written.
+  if (config.driver.algorithm == Algorithm::ceres) driver_library();
   RecordedProblem recorded(config, options);
   DesignProblem& problem = recorded.problem();
   const int preloaded = recorded.preloaded();

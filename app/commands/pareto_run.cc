@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "optim/driver_library.h"
 #include "optim/pareto.h"
 
 namespace pistonopt {
@@ -9,6 +10,9 @@ namespace pistonopt {
 ParetoOutcome run_pareto(const OptimiseConfig& config, const OptimiseRunOptions& options,
                          const std::function<void(const std::string&)>& lines) {
   const auto start = std::chrono::steady_clock::now();
+  // NSGA-II and the hypervolume are in the drivers plug-in: one that cannot be
+  // loaded stops the run before anything is written.
+  driver_library();
   OptimiseRunOptions front_options = options;
   front_options.pareto = true;
   RecordedProblem recorded(config, front_options);
