@@ -14,9 +14,6 @@ namespace {
 
 constexpr double kBdf2[3] = {1.5, -2.0, 0.5};
 constexpr double kEuler[3] = {1.0, -1.0, 0.0};
-// A Newton update smaller than this (in clearances, StepNewtonOptions) may be
-// taken without evaluating the film at it.
-constexpr double kSmallUpdate = 1e-5;
 
 Eigen::Vector2d seg(const DynamicsState& y, int k) { return y.segment<2>(2 * k); }
 
@@ -233,12 +230,46 @@ void SecondaryDynamics::observe_fields(int step, const StepInput& in, const Eige
   field_observer_(f);
 }
 
+StepRecord SecondaryDynamics::step_record(const StepInput& in, double crank_deg,
+                                          const Eigen::Vector2d& q, const Eigen::Vector2d& v,
+                                          const FilmLoad& load, double norm) const {
+  const double L = options_.piston.length_m;
+  StepRecord s;
+  s.crank_deg = crank_deg;
+  s.cylinder_pressure_Pa = in.p_cyl_Pa;
+  s.sliding_velocity_m_s = in.crank.velocity_m_s;
+  s.pin_force_N = in.pin_force_N;
+  s.x_cm_m = q[0];
+  s.tilt_rad = q[1];
+  s.x_cm_rate_m_s = v[0];
+  s.tilt_rate_rad_s = v[1];
+  const Pose pose{q[0], q[1]};
+  s.film_skirt_thrust_m = film_.film(pose, 0.0, 0.0);
+  s.film_skirt_anti_m = film_.film(pose, 0.0, std::numbers::pi);
+  s.film_head_thrust_m = film_.film(pose, L, 0.0);
+  s.film_head_anti_m = film_.film(pose, L, std::numbers::pi);
+  s.min_film_m = load.min_film_m;
+  s.min_film_xi_m = load.min_film_xi_m;
+  s.min_film_theta_deg = load.min_film_theta_rad * 180.0 / std::numbers::pi;
+  s.film_force_N = load.film_force_N;
+  s.film_moment_N_m = load.film_moment_N_m;
+  s.contact_force_N = load.contact_force_N;
+  s.contact_moment_N_m = load.contact_moment_N_m;
+  s.friction_force_hyd_N = load.friction_hyd_N;
+  s.friction_force_bdy_N = load.friction_bdy_N;
+  s.friction_moment_N_m = load.friction_moment_N_m;
+  s.power_hyd_W = load.power_hyd_W;
+  s.power_bdy_W = load.power_bdy_W;
+  s.head_land_flow_m3_s = load.head_land_flow_m3_s;
+  s.eom_residual = norm;
+  return s;
+}
+
 CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool first_from_rest,
                                                bool record, bool sensitivity) {
   CycleResult out;
   out.start = start;
   const double cl = options_.piston.clearance_m;
-  const double L = options_.piston.length_m;
   const double sigma = options_.surface.roughness_m;
   DynamicsState y = start;
   Eigen::Matrix<double, 2, 8> s_qp = Eigen::Matrix<double, 2, 8>::Zero(), s_q = s_qp, s_vp = s_qp,
@@ -257,16 +288,11 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
 
   // q_{n-2}, q_{n-3} for the predictor (valid from steps 3 and 4).
   Eigen::Vector2d qpp = seg(y, 0), qppp = qpp;
-  // Newton matrix of the previous step and the pose it was evaluated at.
-  Eigen::Matrix2d J_previous = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d q_previous = Eigen::Vector2d::Zero();
-  // Pose of the last film evaluation, and of the previous step's (with its
-  // margins in margin_previous_).
-  Eigen::Vector2d q_evaluated = Eigen::Vector2d::Zero(), q_margin = Eigen::Vector2d::Zero();
-  Eigen::Vector2d load_margin = Eigen::Vector2d::Zero();  // its film load
-  bool have_previous = false;
-  const bool clipped_loads = options_.model.cavitation == CavitationModel::half_sommerfeld &&
-                             !options_.model.poiseuille_shear;
+  // The previous step's Newton matrix, the pose it was taken at, and the pose
+  // and load of its last evaluation (with its margins in margin_previous_):
+  // the first update's small-update reference.
+  UpdateReference previous;
+  previous.margin = &margin_previous_;
   // Mass-conserving cavitation: the contents of the start state's two poses,
   // and the cycle's oil balance (volumes, both halves).
   const bool mass = film_.mass_conserving();
@@ -281,217 +307,29 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
     const bool euler = from_rest || options_.numerics.integrator == IntegratorKind::backward_euler;
     const double* c = euler ? kEuler : kBdf2;
     const Eigen::Vector2d qn = seg(y, 1), qp = seg(y, 0), vn = seg(y, 3), vp = seg(y, 2);
+    const StepFrame frame{in, c, qn, qp, vn, vp};
     film_.set_time_step(c, dt_);
-    auto eval = [&](const Eigen::Vector2d& q, Eigen::Vector2d& r, double& norm,
-                    bool jacobian) -> const FilmLoad& {
-      const Eigen::Vector2d v = (c[0] * q + c[1] * qn + c[2] * qp) / dt_;
-      const Eigen::Vector2d a = (c[0] * v + c[1] * vn + c[2] * vp) / dt_;
-      film_.set_uncovered_length(in.uncovered_m);
-      const FilmLoad& load =
-          film_.evaluate({q[0], q[1]}, {v[0], v[1]}, in.crank.velocity_m_s, in.p_head_Pa, jacobian);
-      q_evaluated = q;
-      r = raw_residual(in, a, load);
-      norm = scaled_norm(in, r, load);
-      if (!load.ok || !std::isfinite(norm)) norm = std::numeric_limits<double>::infinity();
-      return load;
-    };
-    // Newton matrix at q, the pose of the film's last evaluation (G_v kept for
-    // the step sensitivity).
-    Eigen::Matrix2d Gv = Eigen::Matrix2d::Zero();
-    auto jacobian_at = [&](const Eigen::Vector2d& q) -> Eigen::Matrix2d {
-      const Eigen::Vector2d v = (c[0] * q + c[1] * qn + c[2] * qp) / dt_;
-      Eigen::Matrix2d Gq;
-      film_jacobians(in, q, v, Gq, Gv);
-      return mass_ * (c[0] * c[0] / (dt_ * dt_)) - Gq - Gv * (c[0] / dt_);
-    };
-    // Newton from the predictor (polynomial extrapolation of the pose); if that
-    // fails, once more from the previous pose; if that fails too, from the best
-    // iterate moved by the inertia alone (free_flight_start). Trial points of
-    // the line search are evaluated without the Jacobian; it is added only
-    // where it is used.
-    Eigen::Vector2d q, r, q_jacobian = Eigen::Vector2d::Zero();
-    Eigen::Matrix2d J;
-    double norm = std::numeric_limits<double>::infinity();
-    Eigen::Vector2d q_best = qn, r_best = Eigen::Vector2d::Zero();
-    double norm_best = std::numeric_limits<double>::infinity();
-    bool converged = false, jacobian_current = false;
-    for (int attempt = 0; attempt < 3 && !converged; ++attempt) {
-      if (attempt == 2) {
-        if (!std::isfinite(norm_best)) break;
-        q = free_flight_start(q_best, r_best, c[0]);
-      } else if (attempt == 1 || from_rest) {
-        q = qn;
-      } else if (k >= 4) {
-        // Cubic extrapolation: its first Newton update is ~10x smaller than the
-        // quadratic's (0.5 deg, base case, instrumented run: mostly
-        // 1e-10..1e-9 c against 1e-8..1e-7 c), so it is taken unevaluated more
-        // often (film evaluations per step 1.43 -> 1.25, cold 17 x 11);
-        // quartic was measured no better.
-        q = 4.0 * qn - 6.0 * qp + 4.0 * qpp - qppp;
-      } else if (k == 3) {
-        q = 3.0 * qn - 3.0 * qp + qpp;  // quadratic extrapolation
-      } else {
-        q = 2.0 * qn - qp;
-      }
-      eval(q, r, norm, false);
-      if (std::isfinite(norm)) {  // a failed evaluation has no Newton matrix
-        J = jacobian_at(q);
-        q_jacobian = q;
-        jacobian_current = true;
-      }
-      converged = norm < newton_.residual_tolerance;
-      // Reference of the small-update test: for the first update the previous
-      // step's last iterate, for later ones this step's previous iterate.
-      Eigen::Matrix2d J_ref = J_previous;
-      Eigen::Vector2d q_ref = q_previous, q_margin_ref = q_margin, load_ref = load_margin;
-      const Eigen::VectorXd* margin_ref = &margin_previous_;
-      bool have_ref = have_previous;
-      int it = 0;
-      for (; !converged && it < newton_.max_iterations && std::isfinite(norm); ++it) {
-        Eigen::Vector2d dq = -J.partialPivLu().solve(r);
-        const double size = update_size(dq);
-        if (!std::isfinite(size)) break;
-        if (newton_.accept_small_update && have_ref && size < kSmallUpdate) {
-          // Residual left by the full Newton update, <= (1/2) |dJ/dq| |dq|^2 in the
-          // scaled norms (Kantorovich), with the change of the Newton matrix
-          // since the reference iterate's as a bound of its derivative (from the
-          // previous step, that change also holds the time variation of U and
-          // p_head: conservative).
-          const Eigen::Vector2d dqs(dq[0] / cl, dq[1] * L / cl);
-          const Eigen::Vector2d moved((q[0] - q_ref[0]) / cl, (q[1] - q_ref[1]) * L / cl);
-          const double scale =
-              norm > 0.0 ? std::max(std::abs(r[0]), std::abs(r[1]) / L) / norm : 0.0;
-          Eigen::Matrix2d dJ = J - J_ref;
-          dJ.col(0) *= cl;
-          dJ.col(1) *= cl / L;
-          dJ.row(1) /= L;
-          const double curvature =
-              dJ.cwiseAbs().rowwise().sum().maxCoeff() / (scale * moved.cwiseAbs().maxCoeff());
-          // (Without the 1/2: a safety factor of 2 on the curvature bound.)
-          const double estimate = curvature * dqs.cwiseAbs().maxCoeff() * dqs.cwiseAbs().maxCoeff();
-          // The estimate assumes smooth loads: no cavitation-set change between
-          // the pose and the update, which a node's margin, extrapolated
-          // linearly from the previous step (with a safety factor 2), would show.
-          const Eigen::VectorXd& margin = film_.complementarity_margin();
-          // The update changes the film load by -r (it cancels the residual); the
-          // margins move with the load (squeeze rates change with the pose by
-          // c0/dt): the larger of the two ratios, update over previous step, in
-          // pose and in load.
-          const double pose_ratio =
-              dqs.cwiseAbs().maxCoeff() /
-              Eigen::Vector2d((q[0] - q_margin_ref[0]) / cl, (q[1] - q_margin_ref[1]) * L / cl)
-                  .cwiseAbs()
-                  .maxCoeff();
-          const Eigen::Vector2d& G = film_.last_load().load;
-          const double load_ratio = std::max(std::abs(r[0]) / std::abs(G[0] - load_ref[0]),
-                                             std::abs(r[1]) / std::abs(G[1] - load_ref[1]));
-          const double ratio = std::max(pose_ratio, load_ratio);
-          bool smooth = std::isfinite(ratio);
-          for (Eigen::Index m = 0; smooth && m < margin.size(); ++m) {
-            smooth = std::abs(margin[m]) > 2.0 * ratio * std::abs(margin[m] - (*margin_ref)[m]);
-          }
-          double bound = estimate;
-          if (!smooth && clipped_loads && std::isfinite(estimate) &&
-              estimate < newton_.residual_tolerance) {
-            // Half-Sommerfeld: the margins are the system pressure, clipped at 0
-            // in the loads only. Its change along the update, to first order
-            // (one back-substitution with this pose's factorisation), shows
-            // the nodes that cross 0; each moves the loads off the Jacobian's
-            // prediction by its weights times its pressure after the update
-            // (p1: crossing down the Jacobian counted dp, the loads lose p0;
-            // crossing up it counted nothing, the loads gain p1).
-            const Eigen::VectorXd& dp = film_.system_pressure_change(
-                {dq[0], dq[1]}, {c[0] / dt_ * dq[0], c[0] / dt_ * dq[1]});
-            const Eigen::MatrixXd& weights = film_.pressure_weights();
-            double kink_F = 0.0, kink_M = 0.0;
-            for (Eigen::Index m = 0; m < margin.size(); ++m) {
-              const double p0 = margin[m], p1 = p0 + dp[m];
-              if ((p0 > 0.0) == (p1 > 0.0)) continue;
-              kink_F += std::abs(weights(m, 0) * p1);
-              kink_M += std::abs(weights(m, 1) * p1);
-            }
-            // (A safety factor of 2 on the first-order pressure change.)
-            bound = estimate + 2.0 * std::max(kink_F, kink_M / L) / scale;
-            smooth = std::isfinite(bound);
-          }
-          if (smooth && std::isfinite(bound) && bound < newton_.residual_tolerance) {
-            q += dq;
-            norm = bound;
-            converged = true;
-            ++it;
-            break;
-          }
-        }
-        dq = limited_update(dq);
-        // This iterate (the film was last evaluated at q), the reference of the
-        // next update's small-update test.
-        const Eigen::Matrix2d J_iterate = J;
-        const Eigen::Vector2d q_iterate = q, load_iterate = film_.last_load().load;
-        margin_iterate_ = film_.complementarity_margin();
-        double lambda = 1.0;
-        bool accepted = false;
-        for (int ls = 0; ls < 12; ++ls, lambda *= 0.5) {
-          Eigen::Vector2d rt;
-          double nt;
-          const Eigen::Vector2d qt = q + lambda * dq;
-          eval(qt, rt, nt, false);
-          if (nt < norm) {
-            q = qt;
-            r = rt;
-            norm = nt;
-            accepted = true;
-            break;
-          }
-        }
-        if (!accepted) {
-          // Restore the film state of the current iterate.
-          eval(q, r, norm, false);
-          J = jacobian_at(q);
-          q_jacobian = q;
-          jacobian_current = true;
-          // Converged if the residual cannot be reduced and is within 100 x the
-          // tolerance (the half-Sommerfeld clipping and the active set make the
-          // residual piecewise smooth, which can stall the last digits).
-          converged = norm < 100.0 * newton_.residual_tolerance;
-          break;
-        }
-        jacobian_current = false;
-        converged = norm < newton_.residual_tolerance;
-        if (!converged) {
-          J = jacobian_at(q);
-          q_jacobian = q;
-          jacobian_current = true;
-          J_ref = J_iterate;
-          q_ref = q_margin_ref = q_iterate;
-          load_ref = load_iterate;
-          margin_ref = &margin_iterate_;
-          have_ref = true;
-        }
-      }
-      out.newton_iterations += it + 1;
-      if (norm < norm_best) {
-        norm_best = norm;
-        q_best = q;
-        r_best = r;
-      }
-    }
-    if (!converged) {
+    StepSolution step = solve_step(frame, k, from_rest, qpp, qppp, previous);
+    out.newton_iterations += step.iterations;
+    if (!step.converged) {
       std::ostringstream msg;
       msg << "Newton did not converge at crank angle " << 360.0 * k / steps_
-          << " deg (scaled residual " << norm << ")";
+          << " deg (scaled residual " << step.norm << ")";
       out.message = msg.str();
       return out;
     }
+    const Eigen::Vector2d q = step.q;
+    const double norm = step.norm;
     // The step sensitivity needs the Newton matrix at the accepted pose (after an
     // accepted small update: at the pose before it, |dq| < 1e-5 c away).
     // The same holds when the last update was evaluated (the line search's
     // first trial converged) but was that small: the Newton matrix of the
     // iterate before it serves (no extra Jacobian).
-    if (!jacobian_current && sensitivity) {
-      const double moved = update_size(q - q_jacobian);
+    if (!step.jacobian_current && sensitivity) {
+      const double moved = update_size(q - step.q_jacobian);
       if (!(newton_.accept_small_update && moved < kSmallUpdate)) {
-        J = jacobian_at(q);
-        q_jacobian = q;
+        step.J = newton_matrix(frame, q, step.Gv);
+        step.q_jacobian = q;
       }
     }
     const FilmLoad* load = &film_.last_load();
@@ -506,17 +344,14 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
       film_.commit_step();
     }
     margin_previous_ = film_.complementarity_margin();
-    q_margin = q_evaluated;
-    load_margin = film_.last_load().load;
-    J_previous = J;
-    q_previous = q_jacobian;
-    have_previous = true;
-    const Eigen::Vector2d v = (c[0] * q + c[1] * qn + c[2] * qp) / dt_;
+    previous = {step.J, step.q_jacobian, q_evaluated_, film_.last_load().load, &margin_previous_,
+                true};
+    const Eigen::Vector2d v = step_rate(frame, q);
     if (sensitivity) {
-      const Eigen::Matrix2d B = mass_ * (c[0] / dt_) - Gv;
+      const Eigen::Matrix2d B = mass_ * (c[0] / dt_) - step.Gv;
       const Eigen::Matrix<double, 2, 8> rhs =
           B * (c[1] * s_q + c[2] * s_qp) / dt_ + mass_ * (c[1] * s_v + c[2] * s_vp) / dt_;
-      const Eigen::Matrix<double, 2, 8> s_qnew = -J.partialPivLu().solve(rhs);
+      const Eigen::Matrix<double, 2, 8> s_qnew = -step.J.partialPivLu().solve(rhs);
       const Eigen::Matrix<double, 2, 8> s_vnew = (c[0] * s_qnew + c[1] * s_q + c[2] * s_qp) / dt_;
       s_qp = s_q;
       s_q = s_qnew;
@@ -531,7 +366,6 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
     y.segment<2>(6) = v;
 
     const double crank_deg = 360.0 * k / steps_;
-    const double U = in.crank.velocity_m_s;
     t.power_hyd_W += load->power_hyd_W;
     t.power_bdy_W += load->power_bdy_W;
     t.contact_work_rate_W += load->contact_work_rate_N_m_s;
@@ -546,35 +380,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
     }
     if (load->min_film_m < 3.0 * sigma) ++contact_steps;
     if (record) {
-      StepRecord s;
-      s.crank_deg = crank_deg;
-      s.cylinder_pressure_Pa = in.p_cyl_Pa;
-      s.sliding_velocity_m_s = U;
-      s.pin_force_N = in.pin_force_N;
-      s.x_cm_m = q[0];
-      s.tilt_rad = q[1];
-      s.x_cm_rate_m_s = v[0];
-      s.tilt_rate_rad_s = v[1];
-      const Pose pose{q[0], q[1]};
-      s.film_skirt_thrust_m = film_.film(pose, 0.0, 0.0);
-      s.film_skirt_anti_m = film_.film(pose, 0.0, std::numbers::pi);
-      s.film_head_thrust_m = film_.film(pose, L, 0.0);
-      s.film_head_anti_m = film_.film(pose, L, std::numbers::pi);
-      s.min_film_m = load->min_film_m;
-      s.min_film_xi_m = load->min_film_xi_m;
-      s.min_film_theta_deg = load->min_film_theta_rad * 180.0 / std::numbers::pi;
-      s.film_force_N = load->film_force_N;
-      s.film_moment_N_m = load->film_moment_N_m;
-      s.contact_force_N = load->contact_force_N;
-      s.contact_moment_N_m = load->contact_moment_N_m;
-      s.friction_force_hyd_N = load->friction_hyd_N;
-      s.friction_force_bdy_N = load->friction_bdy_N;
-      s.friction_moment_N_m = load->friction_moment_N_m;
-      s.power_hyd_W = load->power_hyd_W;
-      s.power_bdy_W = load->power_bdy_W;
-      s.head_land_flow_m3_s = load->head_land_flow_m3_s;
-      s.eom_residual = norm;
-      out.steps.push_back(s);
+      out.steps.push_back(step_record(in, crank_deg, q, v, *load, norm));
       if (std::find(snapshot_steps_.begin(), snapshot_steps_.end(), k) != snapshot_steps_.end()) {
         out.snapshots.push_back(snapshot(crank_deg));
       }

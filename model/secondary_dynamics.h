@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,66 @@ class SecondaryDynamics {
     double pin_force_N = 0.0;
     double uncovered_m = 0.0;  // the piston's length outside the bore [m]
   };
+  // One crank step: its inputs, its BDF coefficients (c0, c1, c2) and the poses
+  // and rates of the two steps before it.
+  struct StepFrame {
+    const StepInput& in;
+    const double* c;
+    Eigen::Vector2d qn, qp, vn, vp;
+  };
+  // The reference of the small-update test (StepNewtonOptions): a Newton
+  // matrix and the pose it was taken at, the pose and film load of the
+  // cavitation margins `margin`; valid = false: no reference (no test).
+  struct UpdateReference {
+    Eigen::Matrix2d J = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d q = Eigen::Vector2d::Zero(), q_margin = Eigen::Vector2d::Zero();
+    Eigen::Vector2d load = Eigen::Vector2d::Zero();
+    const Eigen::VectorXd* margin = nullptr;
+    bool valid = false;
+  };
+  // What a step's Newton ends with: the pose and its residual, the Newton
+  // matrix (taken at q_jacobian; jacobian_current: q_jacobian is the film's
+  // last evaluation) with the film's rate Jacobian G_v of it.
+  struct StepSolution {
+    Eigen::Vector2d q = Eigen::Vector2d::Zero(), r = Eigen::Vector2d::Zero();
+    Eigen::Vector2d q_jacobian = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d J = Eigen::Matrix2d::Zero(), Gv = Eigen::Matrix2d::Zero();
+    double norm = std::numeric_limits<double>::infinity();
+    bool converged = false, jacobian_current = false;
+    int iterations = 0;  // Newton iterations of every start
+  };
+  // The step's rates at pose q: (c0 q + c1 q_n + c2 q_{n-1}) / dt.
+  Eigen::Vector2d step_rate(const StepFrame& f, const Eigen::Vector2d& q) const;
+  // The film at pose q (rates from the frame), the residual r and its scaled
+  // norm (infinite for a failed evaluation); records q as q_evaluated_.
+  const FilmLoad& evaluate_step(const StepFrame& f, const Eigen::Vector2d& q, Eigen::Vector2d& r,
+                                double& norm);
+  // The Newton matrix M c0^2/dt^2 - G_q - G_v c0/dt at q, the pose of the
+  // film's last evaluation; G_v into Gv.
+  Eigen::Matrix2d newton_matrix(const StepFrame& f, const Eigen::Vector2d& q, Eigen::Matrix2d& Gv);
+  // The residual the full Newton update dq from (q, r, norm, J) leaves
+  // unevaluated, when the small-update test (StepNewtonOptions) accepts it
+  // against `ref`; none when it does not.
+  std::optional<double> small_update_residual(const StepFrame& f, const Eigen::Vector2d& q,
+                                              const Eigen::Vector2d& r, double norm,
+                                              const Eigen::Matrix2d& J, const Eigen::Vector2d& dq,
+                                              const UpdateReference& ref);
+  // Backtracking from q along dq (halving, 12 trials): the first trial with a
+  // smaller scaled residual replaces (q, r, norm); false when none has one.
+  bool line_search(const StepFrame& f, Eigen::Vector2d& q, Eigen::Vector2d& r, double& norm,
+                   const Eigen::Vector2d& dq);
+  // Newton from `start` until the step converges, stalls or runs out of
+  // iterations, into `s` (its Newton matrix kept across starts).
+  void newton_from(const StepFrame& f, const Eigen::Vector2d& start,
+                   const UpdateReference& previous, StepSolution& s);
+  // Step k's Newton: from the predictor (the extrapolation of q_n, q_{n-1},
+  // qpp, qppp), then from q_n, then from the best iterate moved by the inertia
+  // alone (free_flight_start).
+  StepSolution solve_step(const StepFrame& f, int k, bool from_rest, const Eigen::Vector2d& qpp,
+                          const Eigen::Vector2d& qppp, const UpdateReference& previous);
+  // The record of an accepted step (pose q, rates v, its film load).
+  StepRecord step_record(const StepInput& in, double crank_deg, const Eigen::Vector2d& q,
+                         const Eigen::Vector2d& v, const FilmLoad& load, double norm) const;
   // M a - F_pin - G: the unscaled residual of the equations of motion.
   Eigen::Vector2d raw_residual(const StepInput& in, const Eigen::Vector2d& a,
                                const FilmLoad& load) const;
@@ -164,6 +225,9 @@ class SecondaryDynamics {
   Eigen::Vector2d free_flight_start(const Eigen::Vector2d& q, const Eigen::Vector2d& r,
                                     double c0) const;
 
+  // A Newton update smaller than this (in clearances, StepNewtonOptions) may be
+  // taken without evaluating the film at it.
+  static constexpr double kSmallUpdate = 1e-5;
   PistonModelOptions options_;
   SliderCrank crank_;
   CylinderPressure pressure_;
@@ -184,6 +248,7 @@ class SecondaryDynamics {
   double force_floor_N_ = 0.0;
   Eigen::VectorXd margin_previous_;  // cavitation margins of the previous step's last evaluation
   Eigen::VectorXd margin_iterate_;   // and of the previous Newton iterate of this step
+  Eigen::Vector2d q_evaluated_ = Eigen::Vector2d::Zero();  // pose of the last step evaluation
 };
 
 // The multistep state (q_prev, q, v_prev, v) at a step `ratio` times finer
