@@ -88,6 +88,12 @@ constexpr int kContentAndersonMemory = 5;
 // A trial of the accelerated orbit search whose residual exceeds the current
 // one by this factor is rejected.
 constexpr double kContentRejectGrowth = 10.0;
+// The accelerated orbit search restarts its history (the next step is the
+// unaccelerated update) when this many accepted trials in a row have not
+// halved the residual it had before them: a history of nearly dependent
+// differences can hold the mixer at one residual cycle after cycle.
+constexpr int kContentStallTrials = kContentAndersonMemory + 1;
+constexpr double kContentStallProgress = 0.5;
 
 // The joint iterate of the mass-conserving periodic search: the scaled
 // multistep state (8) and the film fractions (PistonFilm::fraction_previous,
@@ -375,6 +381,9 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
     double content_res = current.totals.content_periodic_residual;
     // After a failed cycle: 1 the unaccelerated update, 2 the plain cycle's end.
     int fallback = 0;
+    // The residual before the accepted trials since the last progress, and their number.
+    double window_start = std::max(res, content_res);
+    int stalled = 0;
     while (res > tol || content_res > tol) {
       if (sum.cycles >= options.numerics.max_cycles) {
         std::ostringstream msg;
@@ -421,6 +430,14 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
       res = res_trial;
       content_res = content_trial;
       report("anderson", std::max(res, content_res));
+      if (std::max(res, content_res) < kContentStallProgress * window_start) {
+        window_start = std::max(res, content_res);
+        stalled = 0;
+      } else if (++stalled >= kContentStallTrials) {
+        mixer.reset();
+        window_start = std::max(res, content_res);
+        stalled = 0;
+      }
     }
     result.periodic_state.assign(y.data(), y.data() + 8);
     return finish(SimulationStatus::converged, "", &current, res);

@@ -81,6 +81,19 @@ TEST(MassConservingCycleSlow, AFarOffTrialCycleDoesNotDerailTheOrbitSearch) {
   EXPECT_LE(s.cycles, 20);
 }
 
+// At 4 mPa s the mixer's history fills with nearly dependent differences and
+// holds the search near one residual: without a restart it stalls after 60
+// cycles at 1.5e-4; restarted when six accepted cycles in a row have not
+// halved the residual, it reaches the orbit in 41.
+TEST(MassConservingCycleSlow, AStalledOrbitSearchRestartsItsHistory) {
+  const PistonModelOptions o =
+      coarse_mass_conserving({"numerics.grid=thesis", "lubricant.viscosity_Pa_s=0.004"});
+  const SimulationSummary s = simulate(o).summary;
+  ASSERT_TRUE(s.converged()) << s.message;
+  EXPECT_LE(s.content_periodic_residual, o.numerics.periodic_tolerance);
+  EXPECT_LT(std::abs(s.mass_balance_error), 1e-12);
+}
+
 // The film load's Jacobian at a step (film, contact and friction, the
 // cavitation split held) against central differences of whole evaluations:
 // the step's Newton matrix uses d_pose + (c0 / dt) d_rate.
