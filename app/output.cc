@@ -252,7 +252,12 @@ std::string work_text(const SimulationSummary& s) {
         << s.coarse_steps_per_cycle << " per cycle)";
   }
   out << ", " << s.film_evaluations << " film evaluations (" << s.film_jacobians
-      << " with the Jacobian)\n";
+      << " with the Jacobian)";
+  if (s.cut_steps > 0) {
+    out << "; " << s.cut_steps << (s.cut_steps == 1 ? " step" : " steps")
+        << " of the cycle taken in substeps";
+  }
+  out << "\n";
   return out.str();
 }
 }  // namespace

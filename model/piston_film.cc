@@ -499,6 +499,24 @@ void PistonFilm::set_fractions(const Eigen::VectorXd& previous, const Eigen::Vec
   fraction_now_ = current;
 }
 
+PistonFilm::CommittedHistory PistonFilm::committed_history() const {
+  return {content_prev_, content_now_, fraction_prev_, fraction_now_};
+}
+
+void PistonFilm::restore(const CommittedHistory& history) {
+  if (!jfo_) return;
+  content_prev_ = history.content_prev;
+  content_now_ = history.content_now;
+  fraction_prev_ = history.fraction_prev;
+  fraction_now_ = history.fraction_now;
+}
+
+void PistonFilm::forget_substeps(const CommittedHistory& before) {
+  if (!jfo_) return;
+  content_prev_ = before.content_now;
+  fraction_prev_ = before.fraction_now;
+}
+
 void PistonFilm::start_contents(const Pose& q_prev, const Pose& q) {
   if (!jfo_) return;
   const auto d0 = direction_.col(0).array(), d1 = direction_.col(1).array();

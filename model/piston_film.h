@@ -115,6 +115,17 @@ class PistonFilm {
   const Eigen::VectorXd& fraction_previous() const { return fraction_prev_; }
   const Eigen::VectorXd& fraction_current() const { return fraction_now_; }
   void set_fractions(const Eigen::VectorXd& previous, const Eigen::VectorXd& current);
+  // The contents and fractions of the last two commits, to take a step in
+  // substeps (each committed) and give the step its own history after them:
+  // restore() puts a saved history back; after the substeps,
+  // forget_substeps(before) keeps the newest commit and makes `before`'s
+  // newest the one before it again.
+  struct CommittedHistory {
+    Eigen::VectorXd content_prev, content_now, fraction_prev, fraction_now;
+  };
+  CommittedHistory committed_history() const;
+  void restore(const CommittedHistory& history);
+  void forget_substeps(const CommittedHistory& before);
   const MassConservingReynolds* mass_conserving_solver() const { return jfo_.get(); }
   // Of the last evaluation, per node: the film h of the land surface [m] (the
   // groove's depth not added) and the asperity contact pressure p_c [Pa] (0

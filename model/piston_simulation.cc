@@ -175,6 +175,7 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
       sum.head_land_flow_m3_per_s = t.head_land_flow_m3_s;
       sum.mass_balance_error = t.mass_balance_error;
       sum.content_periodic_residual = t.content_periodic_residual;
+      sum.cut_steps = last->cut_steps;
       result.steps = std::move(last->steps);
       result.snapshots = std::move(last->snapshots);
     }

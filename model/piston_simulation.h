@@ -84,6 +84,9 @@ struct SimulationSummary {
   int newton_iterations = 0;  // total over all cycles
   long film_evaluations = 0;  // Reynolds solves (film load evaluations), all cycles
   long film_jacobians = 0;    // of which with the pose/rate Jacobian
+  // Crank steps of the reported cycle taken in substeps, where a full step's
+  // Newton failed (SecondaryDynamics::cut_step).
+  int cut_steps = 0;
   // With NumericsOptions::mesh_extrapolation: the estimated relative error of
   // the extrapolated h_min and P_total (model/mesh_extrapolation.h); NaN
   // without the extrapolation.

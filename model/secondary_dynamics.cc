@@ -61,18 +61,9 @@ SecondaryDynamics::SecondaryDynamics(const PistonModelOptions& options, const Me
       film_(options, mesh) {
   steps_ = static_cast<int>(std::lround(2.0 * std::numbers::pi / options.numerics.step_rad));
   dt_ = 2.0 * std::numbers::pi / steps_ / options.crank.speed_rad_s;
-  const double R = 0.5 * options.piston.diameter_m;
-  const double area = std::numbers::pi * R * R;
   inputs_.resize(static_cast<size_t>(steps_));
   for (int k = 1; k <= steps_; ++k) {
-    StepInput& in = inputs_[static_cast<size_t>(k - 1)];
-    const double alpha = 2.0 * std::numbers::pi * k / steps_;
-    in.crank = crank_.evaluate(alpha);
-    in.p_cyl_Pa = pressure_.absolute_Pa(alpha);
-    in.p_head_Pa = in.p_cyl_Pa - options.pressure.shell_Pa;
-    in.pin_force_N =
-        crank_.lateral_pin_force_N(in.crank, in.p_head_Pa * area, options.piston.mass_kg);
-    in.uncovered_m = uncovered_length_m(options, crank_.z_top_m(), in.crank.z_m);
+    inputs_[static_cast<size_t>(k - 1)] = input_at(2.0 * std::numbers::pi * k / steps_);
   }
   // Force scale of the residual: never below 1 % of the largest side force of
   // the cycle, so steps where F_pin crosses zero are not held to a vanishing
@@ -94,6 +85,19 @@ SecondaryDynamics::SecondaryDynamics(const PistonModelOptions& options, const Me
     mass_(0, 0) = options.piston.mass_kg;
     mass_(1, 1) = options.piston.inertia_kg_m2;
   }
+}
+
+SecondaryDynamics::StepInput SecondaryDynamics::input_at(double alpha) const {
+  const double R = 0.5 * options_.piston.diameter_m;
+  const double area = std::numbers::pi * R * R;
+  StepInput in;
+  in.crank = crank_.evaluate(alpha);
+  in.p_cyl_Pa = pressure_.absolute_Pa(alpha);
+  in.p_head_Pa = in.p_cyl_Pa - options_.pressure.shell_Pa;
+  in.pin_force_N =
+      crank_.lateral_pin_force_N(in.crank, in.p_head_Pa * area, options_.piston.mass_kg);
+  in.uncovered_m = uncovered_length_m(options_, crank_.z_top_m(), in.crank.z_m);
+  return in;
 }
 
 Eigen::Vector2d SecondaryDynamics::raw_residual(const StepInput& in, const Eigen::Vector2d& a,
@@ -122,8 +126,23 @@ Eigen::Vector2d SecondaryDynamics::limited_update(const Eigen::Vector2d& dq) con
 }
 
 Eigen::Vector2d SecondaryDynamics::free_flight_start(const Eigen::Vector2d& q,
-                                                     const Eigen::Vector2d& r, double c0) const {
-  return q + limited_update(-(mass_ * (c0 * c0 / (dt_ * dt_))).inverse() * r);
+                                                     const Eigen::Vector2d& r, double c0,
+                                                     double dt) const {
+  return q + limited_update(-(mass_ * (c0 * c0 / (dt * dt))).inverse() * r);
+}
+
+Eigen::Vector2d SecondaryDynamics::predictor(int k, bool from_rest, const Eigen::Vector2d& qn,
+                                             const Eigen::Vector2d& qp, const Eigen::Vector2d& qpp,
+                                             const Eigen::Vector2d& qppp) {
+  if (from_rest) return qn;
+  // Cubic extrapolation: its first Newton update is ~10x smaller than the
+  // quadratic's (0.5 deg, base case, instrumented run: mostly 1e-10..1e-9 c
+  // against 1e-8..1e-7 c), so it is taken unevaluated more often (film
+  // evaluations per step 1.43 -> 1.25, cold 17 x 11); quartic was measured no
+  // better.
+  if (k >= 4) return 4.0 * qn - 6.0 * qp + 4.0 * qpp - qppp;
+  if (k == 3) return 3.0 * qn - 3.0 * qp + qpp;  // quadratic extrapolation
+  return 2.0 * qn - qp;
 }
 
 Eigen::Vector2d SecondaryDynamics::residual(int step, const Eigen::Vector2d& q,
@@ -265,6 +284,95 @@ StepRecord SecondaryDynamics::step_record(const StepInput& in, double crank_deg,
   return s;
 }
 
+void SecondaryDynamics::accept_jacobian(const StepFrame& f, StepSolution& s) {
+  // The step sensitivity needs the Newton matrix at the accepted pose (after an
+  // accepted small update: at the pose before it, |dq| < 1e-5 c away).
+  // The same holds when the last update was evaluated (the line search's
+  // first trial converged) but was that small: the Newton matrix of the
+  // iterate before it serves (no extra Jacobian).
+  if (s.jacobian_current) return;
+  const double moved = update_size(s.q - s.q_jacobian);
+  if (!(newton_.accept_small_update && moved < kSmallUpdate)) {
+    s.J = newton_matrix(f, s.q, s.Gv);
+    s.q_jacobian = s.q;
+  }
+}
+
+void SecondaryDynamics::commit_contents(const double* c, double dt, OilBalance& oil) {
+  // The step's content change from the committed contents and the new one.
+  const FilmLoad& load = film_.last_load();
+  const Eigen::VectorXd& area = film_.content_areas();
+  const Eigen::VectorXd& fresh = film_.mass_conserving_solver()->content();
+  oil.content_change_m3 +=
+      area.dot(c[0] * fresh + c[1] * film_.content_current() + c[2] * film_.content_previous());
+  oil.net_m3 += dt * (load.oil_in_m3_s - load.oil_out_m3_s);
+  oil.through_m3 += dt * 0.5 * (load.oil_in_m3_s + load.oil_out_m3_s);
+  film_.commit_step();
+}
+
+void SecondaryDynamics::advance_sensitivity(const StepFrame& f, const StepSolution& s,
+                                            StepSensitivity& S) const {
+  const double* c = f.c;
+  const Eigen::Matrix2d B = mass_ * (c[0] / f.dt) - s.Gv;
+  const Eigen::Matrix<double, 2, 8> rhs =
+      B * (c[1] * S.q + c[2] * S.qp) / f.dt + mass_ * (c[1] * S.v + c[2] * S.vp) / f.dt;
+  const Eigen::Matrix<double, 2, 8> s_qnew = -s.J.partialPivLu().solve(rhs);
+  const Eigen::Matrix<double, 2, 8> s_vnew = (c[0] * s_qnew + c[1] * S.q + c[2] * S.qp) / f.dt;
+  S.qp = S.q;
+  S.q = s_qnew;
+  S.vp = S.v;
+  S.v = s_vnew;
+}
+
+bool SecondaryDynamics::cut_step(const StepFrame& f, int k, bool sensitivity, StepSolution& s,
+                                 Eigen::Vector2d& v, OilBalance& oil, StepSensitivity& S,
+                                 int& iterations) {
+  const bool mass = film_.mass_conserving();
+  const PistonFilm::CommittedHistory before = film_.committed_history();
+  for (int m = 2; m <= kMaxSubsteps; m *= 2) {
+    film_.restore(before);
+    const double h = f.dt / m;
+    Eigen::Vector2d q = f.qn, rate = f.vn;
+    OilBalance sub_oil;
+    StepSensitivity sub = S;
+    bool ok = true;
+    for (int j = 1; j <= m && ok; ++j) {
+      // The substep's inputs at its end; the last one's are the step's.
+      const StepInput in =
+          j == m ? f.in : input_at(2.0 * std::numbers::pi * (k - 1 + double(j) / m) / steps_);
+      const StepFrame g{in, kEuler, h, q, q, rate, rate};
+      film_.set_time_step(kEuler, h);
+      UpdateReference none;
+      none.margin = &margin_previous_;
+      StepSolution sj = solve_step(g, Eigen::Vector2d(q + h * rate), none);
+      iterations += sj.iterations;
+      ok = sj.converged;
+      if (!ok) break;
+      if (sensitivity) accept_jacobian(g, sj);
+      if (mass) commit_contents(kEuler, h, sub_oil);
+      if (sensitivity) advance_sensitivity(g, sj, sub);
+      rate = step_rate(g, sj.q);
+      q = sj.q;
+      s = sj;
+    }
+    if (!ok) continue;
+    // The multistep state's history is the step's: q_n and q_{n+1}, v_n and
+    // v_{n+1}, the contents C_n and C_{n+1}.
+    film_.forget_substeps(before);
+    oil.net_m3 += sub_oil.net_m3;
+    oil.through_m3 += sub_oil.through_m3;
+    oil.content_change_m3 += sub_oil.content_change_m3;
+    S.qp = S.q;
+    S.q = sub.q;
+    S.vp = S.v;
+    S.v = sub.v;
+    v = rate;
+    return true;
+  }
+  film_.restore(before);
+  return false;
+}
+
 CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool first_from_rest,
                                                bool record, bool sensitivity) {
   CycleResult out;
@@ -272,12 +380,13 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   const double cl = options_.piston.clearance_m;
   const double sigma = options_.surface.roughness_m;
   DynamicsState y = start;
-  Eigen::Matrix<double, 2, 8> s_qp = Eigen::Matrix<double, 2, 8>::Zero(), s_q = s_qp, s_vp = s_qp,
-                              s_v = s_qp;
-  s_qp.block<2, 2>(0, 0).setIdentity();
-  s_q.block<2, 2>(0, 2).setIdentity();
-  s_vp.block<2, 2>(0, 4).setIdentity();
-  s_v.block<2, 2>(0, 6).setIdentity();
+  StepSensitivity S;
+  S.qp.setZero();
+  S.q = S.vp = S.v = S.qp;
+  S.qp.block<2, 2>(0, 0).setIdentity();
+  S.q.block<2, 2>(0, 2).setIdentity();
+  S.vp.block<2, 2>(0, 4).setIdentity();
+  S.v.block<2, 2>(0, 6).setIdentity();
   if (record) out.steps.reserve(static_cast<size_t>(steps_));
   CycleTotals& t = out.totals;
   t.min_film_m = std::numeric_limits<double>::infinity();
@@ -299,7 +408,7 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   if (mass) out.fractions_start = stacked_fractions(film_);
   film_.start_contents({seg(y, 0)[0], seg(y, 0)[1]}, {seg(y, 1)[0], seg(y, 1)[1]});
   const Eigen::VectorXd content_start = film_.content_current();
-  double oil_net_m3 = 0.0, oil_through_m3 = 0.0, content_change_m3 = 0.0;
+  OilBalance oil;
   for (int k = 1; k <= steps_; ++k) {
     if (step_observer_ && k % observe_every_ == 0) step_observer_(k, steps_);
     const StepInput& in = inputs_[static_cast<size_t>(k - 1)];
@@ -307,57 +416,37 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
     const bool euler = from_rest || options_.numerics.integrator == IntegratorKind::backward_euler;
     const double* c = euler ? kEuler : kBdf2;
     const Eigen::Vector2d qn = seg(y, 1), qp = seg(y, 0), vn = seg(y, 3), vp = seg(y, 2);
-    const StepFrame frame{in, c, qn, qp, vn, vp};
+    const StepFrame frame{in, c, dt_, qn, qp, vn, vp};
     film_.set_time_step(c, dt_);
-    StepSolution step = solve_step(frame, k, from_rest, qpp, qppp, previous);
+    StepSolution step = solve_step(frame, predictor(k, from_rest, qn, qp, qpp, qppp), previous);
     out.newton_iterations += step.iterations;
-    if (!step.converged) {
-      std::ostringstream msg;
-      msg << "Newton did not converge at crank angle " << 360.0 * k / steps_
-          << " deg (scaled residual " << step.norm << ")";
-      out.message = msg.str();
-      return out;
+    Eigen::Vector2d v;
+    const bool cut = !step.converged || k == forced_cut_step_;
+    if (cut) {
+      // Where the step's Newton fails from every start, the step is taken in
+      // substeps (cut_step); their Newton matrices are not this step size's,
+      // so the next step's small-update test has no reference.
+      const double norm = step.norm;
+      if (!cut_step(frame, k, sensitivity, step, v, oil, S, out.newton_iterations)) {
+        std::ostringstream msg;
+        msg << "Newton did not converge at crank angle " << 360.0 * k / steps_
+            << " deg (scaled residual " << norm << "), nor in " << kMaxSubsteps << " substeps";
+        out.message = msg.str();
+        return out;
+      }
+      ++out.cut_steps;
+    } else {
+      if (sensitivity) accept_jacobian(frame, step);
+      if (mass) commit_contents(c, dt_, oil);
+      if (sensitivity) advance_sensitivity(frame, step, S);
+      v = step_rate(frame, step.q);
     }
     const Eigen::Vector2d q = step.q;
     const double norm = step.norm;
-    // The step sensitivity needs the Newton matrix at the accepted pose (after an
-    // accepted small update: at the pose before it, |dq| < 1e-5 c away).
-    // The same holds when the last update was evaluated (the line search's
-    // first trial converged) but was that small: the Newton matrix of the
-    // iterate before it serves (no extra Jacobian).
-    if (!step.jacobian_current && sensitivity) {
-      const double moved = update_size(q - step.q_jacobian);
-      if (!(newton_.accept_small_update && moved < kSmallUpdate)) {
-        step.J = newton_matrix(frame, q, step.Gv);
-        step.q_jacobian = q;
-      }
-    }
     const FilmLoad* load = &film_.last_load();
-    if (mass) {
-      // The step's content change from the committed contents and the new one.
-      const Eigen::VectorXd& area = film_.content_areas();
-      const Eigen::VectorXd& fresh = film_.mass_conserving_solver()->content();
-      content_change_m3 +=
-          area.dot(c[0] * fresh + c[1] * film_.content_current() + c[2] * film_.content_previous());
-      oil_net_m3 += dt_ * (load->oil_in_m3_s - load->oil_out_m3_s);
-      oil_through_m3 += dt_ * 0.5 * (load->oil_in_m3_s + load->oil_out_m3_s);
-      film_.commit_step();
-    }
     margin_previous_ = film_.complementarity_margin();
     previous = {step.J, step.q_jacobian, q_evaluated_, film_.last_load().load, &margin_previous_,
-                true};
-    const Eigen::Vector2d v = step_rate(frame, q);
-    if (sensitivity) {
-      const Eigen::Matrix2d B = mass_ * (c[0] / dt_) - step.Gv;
-      const Eigen::Matrix<double, 2, 8> rhs =
-          B * (c[1] * s_q + c[2] * s_qp) / dt_ + mass_ * (c[1] * s_v + c[2] * s_vp) / dt_;
-      const Eigen::Matrix<double, 2, 8> s_qnew = -step.J.partialPivLu().solve(rhs);
-      const Eigen::Matrix<double, 2, 8> s_vnew = (c[0] * s_qnew + c[1] * s_q + c[2] * s_qp) / dt_;
-      s_qp = s_q;
-      s_q = s_qnew;
-      s_vp = s_v;
-      s_v = s_vnew;
-    }
+                !cut};
     qppp = qpp;
     qpp = qp;
     y.segment<2>(0) = qn;
@@ -400,17 +489,17 @@ CycleResult SecondaryDynamics::integrate_cycle(const DynamicsState& start, bool 
   t.head_land_flow_m3_s /= n;
   t.contact_fraction = contact_steps / n;
   if (mass) {
-    t.mass_balance_error = (oil_net_m3 - content_change_m3) / oil_through_m3;
+    t.mass_balance_error = (oil.net_m3 - oil.content_change_m3) / oil.through_m3;
     t.content_periodic_residual =
         (film_.content_current() - content_start).cwiseAbs().maxCoeff() / cl;
     out.fractions_end = stacked_fractions(film_);
   }
   out.end = y;
   if (sensitivity) {
-    out.monodromy.block<2, 8>(0, 0) = s_qp;
-    out.monodromy.block<2, 8>(2, 0) = s_q;
-    out.monodromy.block<2, 8>(4, 0) = s_vp;
-    out.monodromy.block<2, 8>(6, 0) = s_v;
+    out.monodromy.block<2, 8>(0, 0) = S.qp;
+    out.monodromy.block<2, 8>(2, 0) = S.q;
+    out.monodromy.block<2, 8>(4, 0) = S.vp;
+    out.monodromy.block<2, 8>(6, 0) = S.v;
   }
   if (!out.end.allFinite()) {
     out.message = "non-finite state at the end of the cycle";

@@ -65,6 +65,7 @@ struct CycleResult {
   std::vector<StepRecord> steps;            // when recording
   std::vector<PressureSnapshot> snapshots;  // at the steps set by set_snapshot_steps
   int newton_iterations = 0;
+  int cut_steps = 0;  // steps taken in substeps (SecondaryDynamics::cut_step)
   // Mass-conserving cavitation: the film fractions (PistonFilm::fraction_previous
   // then fraction_current, 2 x nodes) the cycle started from and ended with;
   // empty with the other models.
@@ -134,6 +135,9 @@ class SecondaryDynamics {
   // Changes nothing the integrator computes; empty: none. The work arrays are
   // sized here, so that the cycle loop still allocates nothing.
   void set_field_observer(std::function<void(const StepFields&)> observer, int stride);
+  // Tests: step k (1..N; 0 none) of every cycle is taken in substeps
+  // (cut_step) as if its Newton had failed.
+  void set_forced_cut_step(int k) { forced_cut_step_ = k; }
 
  private:
   struct StepInput {
@@ -148,6 +152,7 @@ class SecondaryDynamics {
   struct StepFrame {
     const StepInput& in;
     const double* c;
+    double dt;  // the step [s]
     Eigen::Vector2d qn, qp, vn, vp;
   };
   // The reference of the small-update test (StepNewtonOptions): a Newton
@@ -195,14 +200,47 @@ class SecondaryDynamics {
   // iterations, into `s` (its Newton matrix kept across starts).
   void newton_from(const StepFrame& f, const Eigen::Vector2d& start,
                    const UpdateReference& previous, StepSolution& s);
-  // Step k's Newton: from the predictor (the extrapolation of q_n, q_{n-1},
-  // qpp, qppp), then from q_n, then from the best iterate moved by the inertia
-  // alone (free_flight_start).
-  StepSolution solve_step(const StepFrame& f, int k, bool from_rest, const Eigen::Vector2d& qpp,
-                          const Eigen::Vector2d& qppp, const UpdateReference& previous);
+  // Step k's start: q_n from rest, else the extrapolation of q_n, q_{n-1},
+  // q_{n-2}, q_{n-3} (as many as there are).
+  static Eigen::Vector2d predictor(int k, bool from_rest, const Eigen::Vector2d& qn,
+                                   const Eigen::Vector2d& qp, const Eigen::Vector2d& qpp,
+                                   const Eigen::Vector2d& qppp);
+  // A step's Newton: from the predictor, then from q_n, then from the best
+  // iterate moved by the inertia alone (free_flight_start).
+  StepSolution solve_step(const StepFrame& f, const Eigen::Vector2d& predictor,
+                          const UpdateReference& previous);
+  // The cycle's oil balance (mass-conserving cavitation) over the steps taken.
+  struct OilBalance {
+    double net_m3 = 0.0, through_m3 = 0.0, content_change_m3 = 0.0;
+  };
+  // The monodromy's rows of the last two steps, d(q_{n-1}, q_n, v_{n-1}, v_n)/dy_0.
+  struct StepSensitivity {
+    Eigen::Matrix<double, 2, 8> qp, q, vp, v;
+  };
+  // The Newton matrix at the accepted pose for the step sensitivity, unless the
+  // one the Newton ended with serves (taken there, or a small update away).
+  void accept_jacobian(const StepFrame& f, StepSolution& s);
+  // Adds the step just accepted (its coefficients c over dt) to `oil` and
+  // commits the film's contents.
+  void commit_contents(const double* c, double dt, OilBalance& oil);
+  // Moves S over an accepted step: dq_{n+1} = -J^-1 (the history's terms).
+  void advance_sensitivity(const StepFrame& f, const StepSolution& s, StepSensitivity& S) const;
+  // Step k (frame f), whose Newton failed from every start, again in 2, 4,
+  // then up to kMaxSubsteps backward-Euler substeps from (q_n, v_n), each a
+  // step of its own (inputs at its end, Newton from q + h v): a kink of the
+  // film load (the film ruptures or reforms over a patch) that a full step
+  // crosses with no root its starts reach lies within one substep. On success
+  // s is the last substep's solution, v the step's end rate, and oil and S
+  // hold the step (S as a step from q_n, v_n); iterations counts every Newton
+  // iteration. The step's history stays a BDF2 one: q_n, q_{n+1} and the
+  // contents C_n, C_{n+1}.
+  bool cut_step(const StepFrame& f, int k, bool sensitivity, StepSolution& s, Eigen::Vector2d& v,
+                OilBalance& oil, StepSensitivity& S, int& iterations);
   // The record of an accepted step (pose q, rates v, its film load).
   StepRecord step_record(const StepInput& in, double crank_deg, const Eigen::Vector2d& q,
                          const Eigen::Vector2d& v, const FilmLoad& load, double norm) const;
+  // The inputs of a step ending at crank angle alpha [rad].
+  StepInput input_at(double alpha) const;
   // M a - F_pin - G: the unscaled residual of the equations of motion.
   Eigen::Vector2d raw_residual(const StepInput& in, const Eigen::Vector2d& a,
                                const FilmLoad& load) const;
@@ -219,15 +257,18 @@ class SecondaryDynamics {
   // dq, shortened to StepNewtonOptions::max_step if it is longer.
   Eigen::Vector2d limited_update(const Eigen::Vector2d& dq) const;
   // The pose at which pose q's residual r would vanish if the film carried no
-  // load change (the Newton step of the inertia alone, M c0 / dt^2). Where the
+  // load change (the Newton step of the inertia alone, M c0^2 / dt^2). Where the
   // film ruptures completely its load drops to zero at a kink, and the Newton
   // matrix of the loaded side points the wrong way; this start is on the other.
-  Eigen::Vector2d free_flight_start(const Eigen::Vector2d& q, const Eigen::Vector2d& r,
-                                    double c0) const;
+  Eigen::Vector2d free_flight_start(const Eigen::Vector2d& q, const Eigen::Vector2d& r, double c0,
+                                    double dt) const;
 
   // A Newton update smaller than this (in clearances, StepNewtonOptions) may be
   // taken without evaluating the film at it.
   static constexpr double kSmallUpdate = 1e-5;
+  // The most substeps a failed step is cut into (cut_step).
+  static constexpr int kMaxSubsteps = 8;
+  int forced_cut_step_ = 0;
   PistonModelOptions options_;
   SliderCrank crank_;
   CylinderPressure pressure_;

@@ -11,14 +11,14 @@ namespace pistonopt {
 
 Eigen::Vector2d SecondaryDynamics::step_rate(const StepFrame& f, const Eigen::Vector2d& q) const {
   const double* c = f.c;
-  return (c[0] * q + c[1] * f.qn + c[2] * f.qp) / dt_;
+  return (c[0] * q + c[1] * f.qn + c[2] * f.qp) / f.dt;
 }
 
 const FilmLoad& SecondaryDynamics::evaluate_step(const StepFrame& f, const Eigen::Vector2d& q,
                                                  Eigen::Vector2d& r, double& norm) {
   const double* c = f.c;
   const Eigen::Vector2d v = step_rate(f, q);
-  const Eigen::Vector2d a = (c[0] * v + c[1] * f.vn + c[2] * f.vp) / dt_;
+  const Eigen::Vector2d a = (c[0] * v + c[1] * f.vn + c[2] * f.vp) / f.dt;
   film_.set_uncovered_length(f.in.uncovered_m);
   const FilmLoad& load =
       film_.evaluate({q[0], q[1]}, {v[0], v[1]}, f.in.crank.velocity_m_s, f.in.p_head_Pa, false);
@@ -35,7 +35,7 @@ Eigen::Matrix2d SecondaryDynamics::newton_matrix(const StepFrame& f, const Eigen
   const Eigen::Vector2d v = step_rate(f, q);
   Eigen::Matrix2d Gq;
   film_jacobians(f.in, q, v, Gq, Gv);
-  return mass_ * (c[0] * c[0] / (dt_ * dt_)) - Gq - Gv * (c[0] / dt_);
+  return mass_ * (c[0] * c[0] / (f.dt * f.dt)) - Gq - Gv * (c[0] / f.dt);
 }
 
 std::optional<double> SecondaryDynamics::small_update_residual(
@@ -93,7 +93,7 @@ std::optional<double> SecondaryDynamics::small_update_residual(
     // Jacobian counted dp, the loads lose p0; crossing up it counted nothing,
     // the loads gain p1).
     const Eigen::VectorXd& dp =
-        film_.system_pressure_change({dq[0], dq[1]}, {c[0] / dt_ * dq[0], c[0] / dt_ * dq[1]});
+        film_.system_pressure_change({dq[0], dq[1]}, {c[0] / f.dt * dq[0], c[0] / f.dt * dq[1]});
     const Eigen::MatrixXd& weights = film_.pressure_weights();
     double kink_F = 0.0, kink_M = 0.0;
     for (Eigen::Index m = 0; m < margin.size(); ++m) {
@@ -186,33 +186,18 @@ void SecondaryDynamics::newton_from(const StepFrame& f, const Eigen::Vector2d& s
   s.iterations += it + 1;
 }
 
-SecondaryDynamics::StepSolution SecondaryDynamics::solve_step(const StepFrame& f, int k,
-                                                              bool from_rest,
-                                                              const Eigen::Vector2d& qpp,
-                                                              const Eigen::Vector2d& qppp,
+SecondaryDynamics::StepSolution SecondaryDynamics::solve_step(const StepFrame& f,
+                                                              const Eigen::Vector2d& predictor,
                                                               const UpdateReference& previous) {
   StepSolution s;
   s.q = f.qn;
   Eigen::Vector2d q_best = f.qn, r_best = Eigen::Vector2d::Zero();
   double norm_best = std::numeric_limits<double>::infinity();
   for (int attempt = 0; attempt < 3 && !s.converged; ++attempt) {
-    Eigen::Vector2d start;
+    Eigen::Vector2d start = attempt == 0 ? predictor : f.qn;
     if (attempt == 2) {
       if (!std::isfinite(norm_best)) break;
-      start = free_flight_start(q_best, r_best, f.c[0]);
-    } else if (attempt == 1 || from_rest) {
-      start = f.qn;
-    } else if (k >= 4) {
-      // Cubic extrapolation: its first Newton update is ~10x smaller than the
-      // quadratic's (0.5 deg, base case, instrumented run: mostly 1e-10..1e-9 c
-      // against 1e-8..1e-7 c), so it is taken unevaluated more often (film
-      // evaluations per step 1.43 -> 1.25, cold 17 x 11); quartic was
-      // measured no better.
-      start = 4.0 * f.qn - 6.0 * f.qp + 4.0 * qpp - qppp;
-    } else if (k == 3) {
-      start = 3.0 * f.qn - 3.0 * f.qp + qpp;  // quadratic extrapolation
-    } else {
-      start = 2.0 * f.qn - f.qp;
+      start = free_flight_start(q_best, r_best, f.c[0], f.dt);
     }
     newton_from(f, start, previous, s);
     if (s.norm < norm_best) {

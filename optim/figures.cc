@@ -54,6 +54,8 @@ const std::vector<FigureSpec> kFigures = {
      [](const S& s) { return static_cast<double>(s.film_evaluations); }},
     {Figure::film_jacobians, "film_jacobians", "-", "film Jacobians", kSolver, true,
      [](const S& s) { return static_cast<double>(s.film_jacobians); }},
+    {Figure::cut_steps, "cut_steps", "-", "crank steps of the cycle taken in substeps", kSolver,
+     true, [](const S& s) { return static_cast<double>(s.cut_steps); }},
     {Figure::periodic_residual, "periodic_residual", "-", "periodic residual", kSolver, false,
      [](const S& s) { return s.periodic_residual; }},
     {Figure::wall_time, "wall_time_s", "s", "wall time of the simulation", kSolver, false,

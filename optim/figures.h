@@ -36,6 +36,7 @@ enum class Figure {
   steps_integrated,
   film_evaluations,
   film_jacobians,
+  cut_steps,
   periodic_residual,
   wall_time,
   min_film_mesh_error,

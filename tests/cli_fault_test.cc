@@ -257,13 +257,14 @@ TEST_F(CliFault, NonConvergedSimulationIsAStatusWithAReason) {
   EXPECT_NE(read(dir_ / "stderr").find("not_converged"), std::string::npos);
 }
 
-// A crank step whose Newton iteration fails (an absurdly thin oil, 10^-6 Pa s,
-// on 5 degree steps: the piston is thrown into contact at once): exit code 3,
+// A crank step whose Newton iteration fails, even in substeps (an absurdly
+// thin oil, 10^-8 Pa s, on 10 degree steps: the piston is thrown into contact
+// at once): exit code 3,
 // status numerical_failure with the crank angle and the residual, and no figure
 // at all — null in JSON, empty in the history — since no cycle was completed.
 const std::vector<std::string> kFailing = {
     "--set", "numerics.axial_nodes=9", "--set", "numerics.circumferential_nodes=5",
-    "--set", "numerics.step_deg=5",    "--set", "lubricant.viscosity_Pa_s=1e-6"};
+    "--set", "numerics.step_deg=10",   "--set", "lubricant.viscosity_Pa_s=1e-8"};
 
 TEST_F(CliFault, NumericalFailureIsAStatusWithTheCrankAngleAndNoFigures) {
   std::vector<std::string> a = {"simulate", (kSourceDir / "configs/base.toml").string(), "--json",
@@ -301,8 +302,8 @@ TEST_F(CliFault, NumericalFailureIsAStatusWithTheCrankAngleAndNoFigures) {
   // reason, its figures empty, no NaN.
   std::ofstream(dir_ / "v.toml")
       << "base = \"" << (kSourceDir / "configs/base.toml").string() << "\"\n"
-      << "[[variable]]\nkey = \"lubricant.viscosity_Pa_s\"\nlower = 1e-6\nupper = 0.004\n"
-      << "initial = 1e-6\n[objective]\nfigure = \"power_total_W\"\n"
+      << "[[variable]]\nkey = \"lubricant.viscosity_Pa_s\"\nlower = 1e-8\nupper = 0.004\n"
+      << "initial = 1e-8\n[objective]\nfigure = \"power_total_W\"\n"
       << "[driver]\nmax_evaluations = 3\n";
   std::vector<std::string> o = {"optimise", (dir_ / "v.toml").string(), "--out",
                                 (dir_ / "opt").string()};
@@ -313,10 +314,10 @@ TEST_F(CliFault, NumericalFailureIsAStatusWithTheCrankAngleAndNoFigures) {
   EXPECT_TRUE(optimised.code == 0 || optimised.code == 3) << read(dir_ / "stderr");
   const std::vector<std::string> rows = complete_rows(dir_ / "opt/history.csv");
   ASSERT_GE(rows.size(), 2u);
-  EXPECT_NE(rows[1].find(",false,false,numerical_failure,Newton did not converge at crank angle"),
+  EXPECT_NE(rows[1].find(",false,false,numerical_failure,\"Newton did not converge at crank angle"),
             std::string::npos)
       << rows[1];
-  EXPECT_NE(rows[1].find("1e-06,,,,"), std::string::npos) << rows[1];
+  EXPECT_NE(rows[1].find("1e-08,,,,"), std::string::npos) << rows[1];
   EXPECT_EQ(read(dir_ / "opt/history.csv").find("nan"), std::string::npos);
 }
 

@@ -80,6 +80,7 @@ SimulationResult every_field_set() {
   m.newton_iterations = 16;
   m.film_evaluations = (1L << 41) + 1;
   m.film_jacobians = (1L << 42) + 3;
+  m.cut_steps = 5;
   pistonopt::StepRecord step;
   step.crank_deg = 42.0;
   step.eom_residual = 1e-9;
@@ -131,6 +132,7 @@ TEST(ClusterWire, ASimulationComesBackWholeSummaryStepsSnapshotsAndStates) {
   EXPECT_EQ(n.newton_iterations, m.newton_iterations);
   EXPECT_EQ(n.film_evaluations, m.film_evaluations);
   EXPECT_EQ(n.film_jacobians, m.film_jacobians);
+  EXPECT_EQ(n.cut_steps, m.cut_steps);
   ASSERT_EQ(b.steps.size(), 2u);
   EXPECT_EQ(std::memcmp(b.steps.data(), s.steps.data(), 2 * sizeof(pistonopt::StepRecord)), 0);
   ASSERT_EQ(b.snapshots.size(), 1u);

@@ -81,17 +81,67 @@ TEST(MassConservingCycleSlow, AFarOffTrialCycleDoesNotDerailTheOrbitSearch) {
   EXPECT_LE(s.cycles, 20);
 }
 
-// At 4 mPa s the mixer's history fills with nearly dependent differences and
-// holds the search near one residual: without a restart it stalls after 60
-// cycles at 1.5e-4; restarted when six accepted cycles in a row have not
-// halved the residual, it reaches the orbit in 41.
+// Without the groove the mixer's history fills with nearly dependent
+// differences and holds the search near one residual: without a restart it
+// stalls after 60 cycles at 2.5e-4; restarted when six accepted cycles in a row
+// have not halved the residual, it reaches the orbit in 29.
 TEST(MassConservingCycleSlow, AStalledOrbitSearchRestartsItsHistory) {
   const PistonModelOptions o =
-      coarse_mass_conserving({"numerics.grid=thesis", "lubricant.viscosity_Pa_s=0.004"});
+      coarse_mass_conserving({"numerics.grid=thesis", "groove.enabled=false"});
   const SimulationSummary s = simulate(o).summary;
   ASSERT_TRUE(s.converged()) << s.message;
   EXPECT_LE(s.content_periodic_residual, o.numerics.periodic_tolerance);
   EXPECT_LT(std::abs(s.mass_balance_error), 1e-12);
+}
+
+// With the wristpin 2 mm further to the skirt, one crank step near 198 deg
+// has no root any of its Newton's three starts reach (the film ruptures over
+// the step): the step is taken in substeps, and the orbit found through it.
+// The substeps' contents are committed and the step's history restored, so
+// the oil balance still closes to round-off; without the cut the run fails at
+// that step.
+TEST(MassConservingCycleSlow, AStepWithoutARootInReachIsTakenInSubsteps) {
+  const PistonModelOptions o =
+      coarse_mass_conserving({"numerics.grid=thesis", "piston.wristpin_from_skirt_mm=4.665"});
+  const SimulationSummary s = simulate(o).summary;
+  ASSERT_TRUE(s.converged()) << s.message;
+  EXPECT_GE(s.cut_steps, 1);
+  EXPECT_LE(s.content_periodic_residual, o.numerics.periodic_tolerance);
+  EXPECT_LT(std::abs(s.mass_balance_error), 1e-12);
+}
+
+// A step taken in substeps where it need not be: the two backward-Euler
+// halves follow the BDF2 step to its local error, and the steps after it
+// follow the uncut cycle's, since the step's history is the BDF2 one
+// (q_n, q_{n+1} and the contents C_n, C_{n+1}, not the last half step's).
+TEST(MassConservingCycle, AForcedCutStepFollowsTheFullStep) {
+  const PistonModelOptions o = coarse_mass_conserving();
+  SecondaryDynamics full(o, MeshOptions{17, 11, 0}), cut(o, MeshOptions{17, 11, 0});
+  const CycleResult first = full.integrate_cycle(DynamicsState::Zero(), true, false, false);
+  ASSERT_TRUE(first.ok) << first.message;
+  const Eigen::Index n = first.fractions_end.size() / 2;
+  for (SecondaryDynamics* d : {&full, &cut}) {
+    d->film().set_fractions(first.fractions_end.head(n), first.fractions_end.tail(n));
+  }
+  const int k = 120;  // 120 deg: partly filled zones on the unloaded side
+  cut.set_forced_cut_step(k);
+  const CycleResult a = full.integrate_cycle(first.end, false, true, false);
+  const CycleResult b = cut.integrate_cycle(first.end, false, true, false);
+  ASSERT_TRUE(a.ok && b.ok) << a.message << b.message;
+  EXPECT_EQ(a.cut_steps, 0);
+  EXPECT_EQ(b.cut_steps, 1);
+  const double c = o.piston.clearance_m;
+  double at_cut = 0.0, after = 0.0;
+  for (int j = k - 1; j < k + 20; ++j) {
+    const auto sj = static_cast<size_t>(j);
+    const double d = std::abs(a.steps[sj].x_cm_m - b.steps[sj].x_cm_m) / c;
+    (j == k - 1 ? at_cut : after) = std::max(j == k - 1 ? at_cut : after, d);
+  }
+  // Measured: 6.8e-7 c at the cut step, at most 1.3e-6 c over the 20 after it;
+  // with the last half step's contents as the history, 3.3e-5 c after it.
+  EXPECT_LT(at_cut, 1e-5);
+  EXPECT_LT(after, 1e-5);
+  EXPECT_LT(std::abs(b.totals.mass_balance_error), 1e-12);
 }
 
 // The film load's Jacobian at a step (film, contact and friction, the

@@ -7,8 +7,8 @@ namespace pistonopt::cluster {
 static_assert(std::is_trivially_copyable_v<StepRecord>);
 // A new field of the summary must be sent too (put_summary, get_summary and the
 // round-trip test): its size with libstdc++'s string on an LP64 system is that
-// of the status, the message, 15 doubles, 6 ints and 3 longs, padding included.
-static_assert(sizeof(std::string) != 32 || sizeof(long) != 8 || sizeof(SimulationSummary) == 232,
+// of the status, the message, 15 doubles, 7 ints and 3 longs, padding included.
+static_assert(sizeof(std::string) != 32 || sizeof(long) != 8 || sizeof(SimulationSummary) == 240,
               "SimulationSummary changed: update put_summary and get_summary");
 
 void WireWriter::put_text(std::string_view text) {
@@ -110,11 +110,11 @@ void put_summary(WireWriter& w, const SimulationSummary& s) {
         s.content_periodic_residual}) {
     w.put(v);
   }
-  for (const long v :
-       {static_cast<long>(s.cycles), static_cast<long>(s.coarse_cycles),
-        static_cast<long>(s.coarse_steps_per_cycle), s.steps_integrated,
-        static_cast<long>(s.shooting_iterations), static_cast<long>(s.steps_per_cycle),
-        static_cast<long>(s.newton_iterations), s.film_evaluations, s.film_jacobians}) {
+  for (const long v : {static_cast<long>(s.cycles), static_cast<long>(s.coarse_cycles),
+                       static_cast<long>(s.coarse_steps_per_cycle), s.steps_integrated,
+                       static_cast<long>(s.shooting_iterations),
+                       static_cast<long>(s.steps_per_cycle), static_cast<long>(s.newton_iterations),
+                       s.film_evaluations, s.film_jacobians, static_cast<long>(s.cut_steps)}) {
     w.put(v);
   }
 }
@@ -144,6 +144,7 @@ SimulationSummary get_summary(WireReader& r) {
   s.newton_iterations = static_cast<int>(r.get<long>());
   s.film_evaluations = r.get<long>();
   s.film_jacobians = r.get<long>();
+  s.cut_steps = static_cast<int>(r.get<long>());
   return s;
 }
 
