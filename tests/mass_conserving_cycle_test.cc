@@ -22,6 +22,16 @@ PistonModelOptions coarse_mass_conserving(std::vector<std::string> overrides = {
   return load_config(std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"), overrides);
 }
 
+// The simulation of o, expected to reach an orbit periodic in its poses and its
+// node contents with the oil balance closed to round-off.
+SimulationSummary expect_orbit(const PistonModelOptions& o) {
+  const SimulationSummary s = simulate(o).summary;
+  EXPECT_TRUE(s.converged()) << s.message;
+  EXPECT_LE(s.content_periodic_residual, o.numerics.periodic_tolerance);
+  EXPECT_LT(std::abs(s.mass_balance_error), 1e-12);
+  return s;
+}
+
 TEST(MassConservingCycle, OilBalanceClosesOverTheCycle) {
   const PistonModelOptions o = coarse_mass_conserving();
   SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
@@ -73,11 +83,8 @@ TEST(MassConservingCycleSlow, TheBaseOrbitIsPeriodicInPosesAndContents) {
 // the search does with a trial whose residual grows tenfold, the orbit is
 // found in 13, the figures the same.
 TEST(MassConservingCycleSlow, AFarOffTrialCycleDoesNotDerailTheOrbitSearch) {
-  const PistonModelOptions o =
-      coarse_mass_conserving({"numerics.grid=thesis", "lubricant.viscosity_Pa_s=0.001"});
-  const SimulationSummary s = simulate(o).summary;
-  ASSERT_TRUE(s.converged()) << s.message;
-  EXPECT_LE(s.content_periodic_residual, o.numerics.periodic_tolerance);
+  const SimulationSummary s = expect_orbit(
+      coarse_mass_conserving({"numerics.grid=thesis", "lubricant.viscosity_Pa_s=0.001"}));
   EXPECT_LE(s.cycles, 20);
 }
 
@@ -86,12 +93,7 @@ TEST(MassConservingCycleSlow, AFarOffTrialCycleDoesNotDerailTheOrbitSearch) {
 // stalls after 60 cycles at 2.5e-4; restarted when six accepted cycles in a row
 // have not halved the residual, it reaches the orbit in 29.
 TEST(MassConservingCycleSlow, AStalledOrbitSearchRestartsItsHistory) {
-  const PistonModelOptions o =
-      coarse_mass_conserving({"numerics.grid=thesis", "groove.enabled=false"});
-  const SimulationSummary s = simulate(o).summary;
-  ASSERT_TRUE(s.converged()) << s.message;
-  EXPECT_LE(s.content_periodic_residual, o.numerics.periodic_tolerance);
-  EXPECT_LT(std::abs(s.mass_balance_error), 1e-12);
+  expect_orbit(coarse_mass_conserving({"numerics.grid=thesis", "groove.enabled=false"}));
 }
 
 // With the wristpin 2 mm further to the skirt, one crank step near 198 deg
@@ -101,13 +103,9 @@ TEST(MassConservingCycleSlow, AStalledOrbitSearchRestartsItsHistory) {
 // the oil balance still closes to round-off; without the cut the run fails at
 // that step.
 TEST(MassConservingCycleSlow, AStepWithoutARootInReachIsTakenInSubsteps) {
-  const PistonModelOptions o =
-      coarse_mass_conserving({"numerics.grid=thesis", "piston.wristpin_from_skirt_mm=4.665"});
-  const SimulationSummary s = simulate(o).summary;
-  ASSERT_TRUE(s.converged()) << s.message;
+  const SimulationSummary s = expect_orbit(
+      coarse_mass_conserving({"numerics.grid=thesis", "piston.wristpin_from_skirt_mm=4.665"}));
   EXPECT_GE(s.cut_steps, 1);
-  EXPECT_LE(s.content_periodic_residual, o.numerics.periodic_tolerance);
-  EXPECT_LT(std::abs(s.mass_balance_error), 1e-12);
 }
 
 // A step taken in substeps where it need not be: the two backward-Euler

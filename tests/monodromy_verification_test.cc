@@ -26,16 +26,15 @@ DynamicsState scale_of(const PistonModelOptions& o) {
   return s;
 }
 
-class MonodromyTest : public ::testing::TestWithParam<bool> {};
-
-TEST_P(MonodromyTest, MatchesFiniteDifferencesOfTheCycleMap) {
-  const bool inertia = GetParam();
-  PistonModelOptions o = thesis_grid_options(inertia);
-  SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
+// The third cycle from rest, with its monodromy, against central finite
+// differences of the cycle map; cut_steps: the steps it takes in substeps.
+void expect_monodromy_matches_finite_differences(const PistonModelOptions& o,
+                                                 SecondaryDynamics& dyn, int cut_steps) {
   DynamicsState y = dyn.integrate_cycle(DynamicsState::Zero(), true, false, false).end;
   y = dyn.integrate_cycle(y, false, false, false).end;
   const CycleResult base = dyn.integrate_cycle(y, false, false, true);
   ASSERT_TRUE(base.ok) << base.message;
+  ASSERT_EQ(base.cut_steps, cut_steps);
   const DynamicsState s = scale_of(o);
   const Monodromy S = s.asDiagonal(), Si = s.cwiseInverse().asDiagonal();
   const Monodromy analytic = Si * base.monodromy * S;
@@ -58,6 +57,14 @@ TEST_P(MonodromyTest, MatchesFiniteDifferencesOfTheCycleMap) {
   EXPECT_GT(fd.cwiseAbs().maxCoeff(), 0.1);
 }
 
+class MonodromyTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(MonodromyTest, MatchesFiniteDifferencesOfTheCycleMap) {
+  const PistonModelOptions o = thesis_grid_options(GetParam());
+  SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
+  expect_monodromy_matches_finite_differences(o, dyn, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Inertia, MonodromyTest, ::testing::Bool());
 
 // The same through a step taken in substeps (SecondaryDynamics::cut_step): the
@@ -67,27 +74,7 @@ TEST(MonodromyThroughACutStep, MatchesFiniteDifferencesOfTheCycleMap) {
   const PistonModelOptions o = thesis_grid_options(true);
   SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
   dyn.set_forced_cut_step(240);  // 120 deg at 0.5 deg steps
-  DynamicsState y = dyn.integrate_cycle(DynamicsState::Zero(), true, false, false).end;
-  y = dyn.integrate_cycle(y, false, false, false).end;
-  const CycleResult base = dyn.integrate_cycle(y, false, false, true);
-  ASSERT_TRUE(base.ok) << base.message;
-  ASSERT_EQ(base.cut_steps, 1);
-  const DynamicsState s = scale_of(o);
-  const Monodromy S = s.asDiagonal(), Si = s.cwiseInverse().asDiagonal();
-  const Monodromy analytic = Si * base.monodromy * S;
-  Monodromy fd;
-  for (int j = 0; j < 8; ++j) {
-    const double h = 1e-5 * s[j];
-    DynamicsState yp = y, ym = y;
-    yp[j] += h;
-    ym[j] -= h;
-    const CycleResult a = dyn.integrate_cycle(yp, false, false, false);
-    const CycleResult b = dyn.integrate_cycle(ym, false, false, false);
-    ASSERT_TRUE(a.ok && b.ok);
-    fd.col(j) = Si * (a.end - b.end) / (2 * h) * s[j];
-  }
-  EXPECT_LT((analytic - fd).cwiseAbs().maxCoeff(), 1e-4 * fd.cwiseAbs().maxCoeff());
-  EXPECT_GT(fd.cwiseAbs().maxCoeff(), 0.1);
+  expect_monodromy_matches_finite_differences(o, dyn, 1);
 }
 
 }  // namespace
