@@ -258,13 +258,14 @@ TEST_F(CliFault, NonConvergedSimulationIsAStatusWithAReason) {
 }
 
 // A crank step whose Newton iteration fails, even in substeps (an absurdly
-// thin oil, 10^-8 Pa s, on 10 degree steps: the piston is thrown into contact
-// at once): exit code 3,
+// thin oil, 10^-8 Pa s, on 10 degree steps and without the piston's inertia:
+// the piston is thrown into contact at once): exit code 3,
 // status numerical_failure with the crank angle and the residual, and no figure
 // at all — null in JSON, empty in the history — since no cycle was completed.
 const std::vector<std::string> kFailing = {
-    "--set", "numerics.axial_nodes=9", "--set", "numerics.circumferential_nodes=5",
-    "--set", "numerics.step_deg=10",   "--set", "lubricant.viscosity_Pa_s=1e-8"};
+    "--set", "numerics.axial_nodes=9",       "--set", "numerics.circumferential_nodes=5",
+    "--set", "numerics.step_deg=10",         "--set", "model.inertia=false",
+    "--set", "lubricant.viscosity_Pa_s=1e-8"};
 
 TEST_F(CliFault, NumericalFailureIsAStatusWithTheCrankAngleAndNoFigures) {
   std::vector<std::string> a = {"simulate", (kSourceDir / "configs/base.toml").string(), "--json",

@@ -261,5 +261,23 @@ TEST(BoreLength, ShorterThanThePistonIsAnError) {
   }
 }
 
+// Without the piston's inertia a crank step has no free flight to start from
+// (its inertia matrix is zero): a step that fails from the predictor and the
+// previous pose ends as a failed step with its crank angle, never as a
+// non-finite pose handed to the film (it threw "greenwood_tripp_f52: argument
+// is NaN").
+TEST(QuasiStatic, AFailingStepIsANumericalFailureNotANonFinitePose) {
+  const PistonModelOptions o = load_config(
+      std::string(PISTONOPT_SOURCE_DIR "/configs/base.toml"),
+      {"numerics.grid=custom", "numerics.axial_nodes=9", "numerics.circumferential_nodes=5",
+       "numerics.step_deg=10", "model.inertia=false", "lubricant.viscosity_Pa_s=1e-8"});
+  SimulationResult r;
+  ASSERT_NO_THROW(r = simulate(o));
+  EXPECT_NE(r.summary.status, SimulationStatus::converged);
+  if (r.summary.status == SimulationStatus::numerical_failure) {
+    EXPECT_NE(r.summary.message.find("at crank angle"), std::string::npos) << r.summary.message;
+  }
+}
+
 }  // namespace
 }  // namespace pistonopt
