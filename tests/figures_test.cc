@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iterator>
 #include <set>
 #include <string>
@@ -81,6 +82,18 @@ TEST(Figures, NamesAreUniqueCarryTheirUnitAndFindTheirFigure) {
     }
   }
   EXPECT_FALSE(find_figure("power_total").has_value());
+}
+
+// docs/user-guide.md's table of the summary's keys has a row for every figure
+// of the registry (a new figure is documented where users look for it).
+TEST(Figures, EveryFigureHasItsRowInTheUserGuidesSummaryTable) {
+  std::ifstream in(PISTONOPT_SOURCE_DIR "/docs/user-guide.md");
+  ASSERT_TRUE(in) << "docs/user-guide.md";
+  const std::string guide((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const FigureSpec& spec : figure_table()) {
+    EXPECT_NE(guide.find("\n| `" + std::string(spec.name) + "` |"), std::string::npos)
+        << spec.name << " has no row in docs/user-guide.md's summary table";
+  }
 }
 
 TEST(Figures, OnlyPhysicalFiguresCanBeOptimised) {
