@@ -34,7 +34,7 @@ SimulationSummary expect_orbit(const PistonModelOptions& o) {
 
 TEST(MassConservingCycle, OilBalanceClosesOverTheCycle) {
   const PistonModelOptions o = coarse_mass_conserving();
-  SecondaryDynamics dyn(o, MeshOptions{17, 11, 0});
+  SecondaryDynamics dyn(o, MeshOptions{9, 5, 0});  // the balance holds on any grid
   const CycleResult first = dyn.integrate_cycle(DynamicsState::Zero(), true, false, false);
   ASSERT_TRUE(first.ok) << first.message;
   // From rest (backward Euler first) and on a later cycle (BDF2 throughout).
@@ -114,7 +114,7 @@ TEST(MassConservingCycleSlow, AStepWithoutARootInReachIsTakenInSubsteps) {
 // (q_n, q_{n+1} and the contents C_n, C_{n+1}, not the last half step's).
 TEST(MassConservingCycle, AForcedCutStepFollowsTheFullStep) {
   const PistonModelOptions o = coarse_mass_conserving();
-  SecondaryDynamics full(o, MeshOptions{17, 11, 0}), cut(o, MeshOptions{17, 11, 0});
+  SecondaryDynamics full(o, MeshOptions{9, 5, 0}), cut(o, MeshOptions{9, 5, 0});
   const CycleResult first = full.integrate_cycle(DynamicsState::Zero(), true, false, false);
   ASSERT_TRUE(first.ok) << first.message;
   const Eigen::Index n = first.fractions_end.size() / 2;
@@ -135,8 +135,8 @@ TEST(MassConservingCycle, AForcedCutStepFollowsTheFullStep) {
     const double d = std::abs(a.steps[sj].x_cm_m - b.steps[sj].x_cm_m) / c;
     (j == k - 1 ? at_cut : after) = std::max(j == k - 1 ? at_cut : after, d);
   }
-  // Measured: 6.8e-7 c at the cut step, at most 1.3e-6 c over the 20 after it;
-  // with the last half step's contents as the history, 3.3e-5 c after it.
+  // Measured (9 x 5): 6.9e-7 c at the cut step, at most 1.3e-6 c over the 20
+  // after it; with the last half step's contents as the history, 4.0e-5 c.
   EXPECT_LT(at_cut, 1e-5);
   EXPECT_LT(after, 1e-5);
   EXPECT_LT(std::abs(b.totals.mass_balance_error), 1e-12);
