@@ -107,12 +107,12 @@ find_package(Pagmo 2.18 REQUIRED)
 # (app/vtk_output.cc).
 find_package(ZLIB 1.2 REQUIRED)
 
-# --- Precompiled headers: the standard library and Eigen for the simulator and
-# the design layer, pybind11 for the Python module, GoogleTest and Eigen for the
-# tests, parsed once per target (for the
-# tests once for all of them) instead of once per file. Not for pistonopt_app: a
-# precompiled CLI11, toml++ or nlohmann-json costs its files more to load than
-# they spend parsing what they include (gcc 12 and clang 14 alike).
+# --- Precompiled headers: the standard library and Eigen for the simulator, the
+# design layer and the application, pybind11 for the Python module, GoogleTest
+# and Eigen for the tests, parsed once per target (for the tests once for all of
+# them) instead of once per file. Not CLI11, toml++ or nlohmann-json for
+# pistonopt_app: precompiled, they cost its files more to load than they spend
+# parsing what they include (gcc 12 and clang 14 alike).
 # -DPISTONOPT_PCH=OFF compiles every file on its own includes. ---
 option(PISTONOPT_PCH "Precompile the shared external headers of each layer" ON)
 set(PISTONOPT_STD_HEADERS <algorithm> <cmath> <cstddef> <filesystem> <fstream> <functional>
@@ -226,6 +226,7 @@ target_compile_definitions(pistonopt_app PRIVATE
                            PISTONOPT_PLUGIN_FROM_BINDIR="${PISTONOPT_PLUGIN_FROM_BINDIR}"
                            PISTONOPT_VERSION="${PROJECT_VERSION}")
 pistonopt_warnings(pistonopt_app)
+pistonopt_precompile(pistonopt_app <Eigen/Core> <Eigen/SparseCore>)
 pistonopt_fuzz_coverage(pistonopt_app)
 # Files, text and the command line, no loops that matter: -O1 compiles them in
 # about 75 % of the time of -O3 (CLI11's file in 55 %), and under the
