@@ -430,13 +430,12 @@ SimulationResult simulate_level(const PistonModelOptions& options, const Simulat
       r = r_trial;
       res = res_trial;
       content_res = content_trial;
-      report("anderson", std::max(res, content_res));
-      if (std::max(res, content_res) < kContentStallProgress * window_start) {
-        window_start = std::max(res, content_res);
-        stalled = 0;
-      } else if (++stalled >= kContentStallTrials) {
-        mixer.reset();
-        window_start = std::max(res, content_res);
+      const double worst = std::max(res, content_res);
+      report("anderson", worst);
+      const bool progress = worst < kContentStallProgress * window_start;
+      if (progress || ++stalled >= kContentStallTrials) {
+        if (!progress) mixer.reset();
+        window_start = worst;
         stalled = 0;
       }
     }

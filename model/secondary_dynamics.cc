@@ -125,10 +125,13 @@ Eigen::Vector2d SecondaryDynamics::limited_update(const Eigen::Vector2d& dq) con
   return size > newton_.max_step ? Eigen::Vector2d(dq * (newton_.max_step / size)) : dq;
 }
 
-Eigen::Vector2d SecondaryDynamics::free_flight_start(const Eigen::Vector2d& q,
-                                                     const Eigen::Vector2d& r, double c0,
-                                                     double dt) const {
-  return q + limited_update(-(mass_ * (c0 * c0 / (dt * dt))).inverse() * r);
+std::optional<Eigen::Vector2d> SecondaryDynamics::free_flight_start(const Eigen::Vector2d& q,
+                                                                    const Eigen::Vector2d& r,
+                                                                    double c0, double dt) const {
+  if (!options_.model.inertia) return std::nullopt;
+  const Eigen::Vector2d start = q + limited_update(-(mass_ * (c0 * c0 / (dt * dt))).inverse() * r);
+  if (!start.allFinite()) return std::nullopt;
+  return start;
 }
 
 Eigen::Vector2d SecondaryDynamics::predictor(int k, bool from_rest, const Eigen::Vector2d& qn,
@@ -148,17 +151,21 @@ Eigen::Vector2d SecondaryDynamics::predictor(int k, bool from_rest, const Eigen:
 Eigen::Vector2d SecondaryDynamics::residual(int step, const Eigen::Vector2d& q,
                                             const DynamicsState& y, bool backward_euler,
                                             Eigen::Matrix2d* jacobian) {
-  const double* c = backward_euler ? kEuler : kBdf2;
-  const StepInput& in = inputs_[static_cast<size_t>(step - 1)];
-  const Eigen::Vector2d v = (c[0] * q + c[1] * seg(y, 1) + c[2] * seg(y, 0)) / dt_;
-  const Eigen::Vector2d a = (c[0] * v + c[1] * seg(y, 3) + c[2] * seg(y, 2)) / dt_;
-  film_.set_uncovered_length(in.uncovered_m);
-  const FilmLoad& load = film_.evaluate({q[0], q[1]}, {v[0], v[1]}, in.crank.velocity_m_s,
-                                        in.p_head_Pa, jacobian != nullptr);
+  const StepFrame f{inputs_[static_cast<size_t>(step - 1)],
+                    backward_euler ? kEuler : kBdf2,
+                    dt_,
+                    seg(y, 1),
+                    seg(y, 0),
+                    seg(y, 3),
+                    seg(y, 2)};
+  Eigen::Vector2d r;
+  double norm;
+  evaluate_step(f, q, r, norm);
   if (jacobian) {
-    *jacobian = mass_ * (c[0] * c[0] / (dt_ * dt_)) - load.d_pose - load.d_rate * (c[0] / dt_);
+    Eigen::Matrix2d Gv;
+    *jacobian = newton_matrix(f, q, Gv);
   }
-  return raw_residual(in, a, load);
+  return r;
 }
 
 void SecondaryDynamics::film_jacobians(const StepInput& in, const Eigen::Vector2d& q,
@@ -359,9 +366,7 @@ bool SecondaryDynamics::cut_step(const StepFrame& f, int k, bool sensitivity, St
     // The multistep state's history is the step's: q_n and q_{n+1}, v_n and
     // v_{n+1}, the contents C_n and C_{n+1}.
     film_.forget_substeps(before);
-    oil.net_m3 += sub_oil.net_m3;
-    oil.through_m3 += sub_oil.through_m3;
-    oil.content_change_m3 += sub_oil.content_change_m3;
+    oil += sub_oil;
     S.qp = S.q;
     S.q = sub.q;
     S.vp = S.v;

@@ -106,8 +106,9 @@ class SecondaryDynamics {
   CycleResult integrate_cycle(const DynamicsState& start, bool first_from_rest, bool record,
                               bool sensitivity);
 
-  // Scaled residual of the equations of motion at a given step, pose and history
-  // (for tests). Also returns the Newton Jacobian.
+  // The residual M a - F_pin - G of the equations of motion at a given step,
+  // pose and history (for tests), as a crank step evaluates it; with a
+  // jacobian, also the step's Newton matrix there.
   Eigen::Vector2d residual(int step, const Eigen::Vector2d& q, const DynamicsState& history,
                            bool backward_euler, Eigen::Matrix2d* jacobian);
 
@@ -212,6 +213,12 @@ class SecondaryDynamics {
   // The cycle's oil balance (mass-conserving cavitation) over the steps taken.
   struct OilBalance {
     double net_m3 = 0.0, through_m3 = 0.0, content_change_m3 = 0.0;
+    OilBalance& operator+=(const OilBalance& o) {
+      net_m3 += o.net_m3;
+      through_m3 += o.through_m3;
+      content_change_m3 += o.content_change_m3;
+      return *this;
+    }
   };
   // The monodromy's rows of the last two steps, d(q_{n-1}, q_n, v_{n-1}, v_n)/dy_0.
   struct StepSensitivity {
@@ -260,8 +267,11 @@ class SecondaryDynamics {
   // load change (the Newton step of the inertia alone, M c0^2 / dt^2). Where the
   // film ruptures completely its load drops to zero at a kink, and the Newton
   // matrix of the loaded side points the wrong way; this start is on the other.
-  Eigen::Vector2d free_flight_start(const Eigen::Vector2d& q, const Eigen::Vector2d& r, double c0,
-                                    double dt) const;
+  // None without the piston's inertia (model.inertia = false: M = 0) or when
+  // it is not finite.
+  std::optional<Eigen::Vector2d> free_flight_start(const Eigen::Vector2d& q,
+                                                   const Eigen::Vector2d& r, double c0,
+                                                   double dt) const;
 
   // A Newton update smaller than this (in clearances, StepNewtonOptions) may be
   // taken without evaluating the film at it.

@@ -196,10 +196,10 @@ SecondaryDynamics::StepSolution SecondaryDynamics::solve_step(const StepFrame& f
   for (int attempt = 0; attempt < 3 && !s.converged; ++attempt) {
     Eigen::Vector2d start = attempt == 0 ? predictor : f.qn;
     if (attempt == 2) {
-      // Without inertia (model.inertia = false) there is no free flight.
-      if (!std::isfinite(norm_best) || !(mass_.diagonal().array() > 0.0).all()) break;
-      start = free_flight_start(q_best, r_best, f.c[0], f.dt);
-      if (!start.allFinite()) break;
+      const std::optional<Eigen::Vector2d> free_flight =
+          std::isfinite(norm_best) ? free_flight_start(q_best, r_best, f.c[0], f.dt) : std::nullopt;
+      if (!free_flight) break;
+      start = *free_flight;
     }
     newton_from(f, start, previous, s);
     if (s.norm < norm_best) {

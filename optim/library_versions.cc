@@ -18,8 +18,9 @@ std::vector<std::pair<std::string, std::string>> design_library_versions() {
   // Without the plug-in the drivers cannot run; --version still answers.
   std::string ceres = "unknown (no drivers plug-in)", pagmo = ceres;
   try {
-    ceres = driver_library().ceres_version;
-    pagmo = driver_library().pagmo_version;
+    const DriverLibrary& drivers = driver_library();
+    ceres = drivers.ceres_version;
+    pagmo = drivers.pagmo_version;
   } catch (const std::runtime_error&) {
   }
   return {
